@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.22)
+project(sdfdem VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release with asserts: -O2 plus -g, and SDFDEM_ASSERT stays on in every build type.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SDFDEM_WERROR "Treat warnings in sdfdem's own code as errors" OFF)
+option(SDFDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
+include(Warnings)
+include(Sanitizers)
+
+# ---- dependencies (all Debian packages; scripts/install-deps installs them) ----
+find_package(TBB REQUIRED)
+find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+find_package(CGAL REQUIRED)
+find_package(assimp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 QUIET)  # header-only; Debian ships the header without a config file
+find_package(tomlplusplus REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Threads REQUIRED)
+if(NOT TARGET CLI11::CLI11)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 SYSTEM INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+add_subdirectory(core)
+add_subdirectory(sdfgrid)
+add_subdirectory(tools/mesh2sdf)
+add_subdirectory(bench)
+
+if(SDFDEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

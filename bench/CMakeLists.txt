@@ -1,0 +1,1 @@
+# benchmarks are scripts; see bench/README.md

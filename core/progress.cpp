@@ -1,0 +1,96 @@
+#include "core/progress.h"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace sdfdem {
+
+namespace {
+volatile std::sig_atomic_t gInterrupted = 0;
+void onInterrupt(int) { gInterrupted = 1; }
+}  // namespace
+
+void assertionFailed(const char* expr, const char* file, int line, const char* msg) {
+    std::fprintf(stderr, "sdfdem internal error: %s\n  assertion '%s' failed at %s:%d\n"
+                         "  please report this with the command line that caused it\n",
+                 msg, expr, file, line);
+    std::abort();
+}
+
+Progress::Progress(Mode mode, std::string program) : mode_(mode), program_(std::move(program)) {
+    if (mode_ == Mode::Auto) mode_ = ::isatty(STDERR_FILENO) ? Mode::Bar : Mode::Lines;
+}
+
+Progress::~Progress() {
+    if (active_) endStage();
+}
+
+void Progress::installInterruptHandler() { std::signal(SIGINT, onInterrupt); }
+
+bool Progress::wasInterrupted() const { return gInterrupted != 0; }
+
+void Progress::beginStage(const std::string& name, std::uint64_t total) {
+    if (active_) endStage();
+    stage_ = name;
+    total_ = total;
+    done_ = 0;
+    stageStart_ = lastDraw_ = std::chrono::steady_clock::now();
+    active_ = true;
+    if (mode_ == Mode::Bar) draw(false);
+}
+
+void Progress::advance(std::uint64_t done) {
+    done_.fetch_add(done, std::memory_order_relaxed);
+    if (mode_ != Mode::Bar) return;
+    std::unique_lock<std::mutex> lock(drawMutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastDraw_ < std::chrono::milliseconds(100)) return;
+    lastDraw_ = now;
+    draw(false);
+}
+
+double Progress::stageSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - stageStart_).count();
+}
+
+void Progress::draw(bool final) {
+    const double fraction =
+        total_ == 0 ? 1.0 : std::min(1.0, static_cast<double>(done_.load()) / total_);
+    const int width = 30;
+    const int filled = static_cast<int>(fraction * width + 0.5);
+    std::string bar(filled, '#');
+    bar.append(width - filled, '.');
+    std::fprintf(stderr, "\r%s  %-18s [%s] %3d%%  %.1f s%s", program_.c_str(), stage_.c_str(),
+                 bar.c_str(), static_cast<int>(fraction * 100.0 + 0.5), stageSeconds(),
+                 final ? "\n" : "");
+    std::fflush(stderr);
+}
+
+void Progress::endStage() {
+    if (!active_) return;
+    active_ = false;
+    if (mode_ == Mode::Bar) {
+        std::lock_guard<std::mutex> lock(drawMutex_);
+        done_ = total_;
+        draw(true);
+    } else if (mode_ == Mode::Lines) {
+        std::fprintf(stderr, "%s: %s done in %.2f s\n", program_.c_str(), stage_.c_str(),
+                     stageSeconds());
+    }
+}
+
+void Progress::message(const std::string& text) {
+    if (mode_ == Mode::Quiet) return;
+    std::lock_guard<std::mutex> lock(drawMutex_);
+    if (mode_ == Mode::Bar && active_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s\n", text.c_str());
+}
+
+}  // namespace sdfdem

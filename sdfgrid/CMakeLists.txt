@@ -1,0 +1,8 @@
+# sdfdem_sdfgrid: the .vdb file contract (DESIGN.md): read/write named level-set FloatGrids
+# with the sdf_ metadata, validation on load. OpenVDB only.
+add_library(sdfdem_sdfgrid STATIC
+  grid_contract.cpp
+  grid_io.cpp
+  grid_validation.cpp)
+target_link_libraries(sdfdem_sdfgrid PUBLIC sdfdem_core OpenVDB::openvdb TBB::tbb
+                                     PRIVATE sdfdem_warnings)

@@ -1,0 +1,37 @@
+// Reading and writing .vdb files of named grids (OpenVDB's io::File), with sdfdem's error
+// tiers: anything unreadable becomes an InputError that names the file and the grid.
+//
+// Example:
+//   writeGridFile("die.vdb", {grid});                      // atomic: temp file + rename
+//   openvdb::GridBase::Ptr g = readGridFile("die.vdb", "die");
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <openvdb/openvdb.h>
+
+namespace sdfdem {
+
+/// openvdb::initialize(), once per process; every function here calls it.
+void initializeOpenVdb();
+
+/// Writes `grids` to `path` through a temporary file in the same directory, renamed into
+/// place when complete. Throws UsageError if the directory is not writable.
+void writeGridFile(const std::filesystem::path& path, const openvdb::GridCPtrVec& grids);
+
+/// Names and value types of the grids in a file, in file order.
+struct GridListing {
+    std::string name;
+    std::string valueType;  ///< "float", "vec3s", ...
+    std::string gridClass;  ///< "level set", "fog volume", ...
+};
+std::vector<GridListing> listGrids(const std::filesystem::path& path);
+
+/// Reads one grid. An empty `name` takes the file's only grid, or its first float grid.
+/// Throws InputError for a missing, unreadable or truncated file and an unknown grid name
+/// (the message lists the names in the file).
+openvdb::GridBase::Ptr readGridFile(const std::filesystem::path& path, const std::string& name);
+
+}  // namespace sdfdem

@@ -1,0 +1,12 @@
+# One <module>_test.cpp per module (GoogleTest), plus CLI tests that run the programs.
+set(SDFDEM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+add_executable(sdfdem_tests
+  test_meshes.cpp
+  length_spec_test.cpp
+  narrow_band_test.cpp)
+target_link_libraries(sdfdem_tests PRIVATE sdfdem_mesh2sdf GTest::gtest_main TBB::tbb sdfdem_warnings)
+target_compile_definitions(sdfdem_tests PRIVATE
+  SDFDEM_TEST_DATA="${SDFDEM_TEST_DATA}"
+  SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+include(GoogleTest)
+gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60)

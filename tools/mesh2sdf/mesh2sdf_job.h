@@ -1,0 +1,65 @@
+// One mesh2sdf run as a library call: import, diagnose, repair orientation, choose the sign
+// method, estimate memory, build the exact narrow band, attach the contract metadata, write the
+// grid (and the JSON report) atomically. main.cpp only parses flags into Mesh2SdfOptions.
+//
+// Example:
+//   Mesh2SdfOptions o;
+//   o.input = "die.stl";  o.output = "die.vdb";  o.voxel = "0.05mm";  o.band = "1mm";
+//   Progress progress(Progress::Mode::Auto, "mesh2sdf");
+//   Mesh2SdfResult r = runMesh2Sdf(o, progress, std::cout);
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/progress.h"
+#include "tools/mesh2sdf/mesh_diagnosis.h"
+#include "tools/mesh2sdf/narrow_band.h"
+
+namespace sdfdem {
+
+struct Mesh2SdfOptions {
+    std::filesystem::path input;
+    std::filesystem::path output;
+    std::string voxel = "auto";         ///< a length, or auto = longest extent / 200
+    std::string band = "3vox";          ///< exterior band
+    std::string interiorBand = "3vox";  ///< interior band
+    std::string unit;                   ///< empty: mm (m for glTF)
+    std::string meshName;               ///< empty: merge all meshes
+    std::string gridName;               ///< empty: the input's stem
+    std::string sign = "auto";          ///< auto, pseudonormal, winding
+    std::string search = "leaf";        ///< leaf (candidates per leaf) or tree (seeded queries)
+    bool invert = false;                ///< the mesh describes the cavity, not the solid
+    bool checkSelfIntersections = false;
+    std::filesystem::path report;       ///< JSON report, optional
+    std::string maxMemory;              ///< e.g. 8GiB; empty: 80% of physical memory
+    bool quiet = false;
+};
+
+struct Mesh2SdfResult {
+    MeshDiagnosis diagnosis;
+    std::string signMethod;
+    double voxelM = 0, exteriorBandM = 0, interiorBandM = 0;
+    NarrowBandStats stats;
+    std::size_t estimatedBytes = 0;
+    double seconds = 0;
+    std::vector<std::string> warnings;
+    nlohmann::json report;
+};
+
+/// Throws UsageError (exit 2) for bad options, InputError (exit 1) for bad data, Interrupted.
+/// Nothing is written unless the whole run succeeds.
+/// @param out  where the human-readable report goes (stdout in the program)
+Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& options, Progress& progress, std::ostream& out);
+
+/// Bytes from "8GiB", "512MiB", "2G", "1000000" (bytes); throws UsageError.
+std::size_t parseByteSize(const std::string& text, const std::string& what);
+/// 80% of the machine's physical memory.
+std::size_t defaultMemoryLimit();
+
+}  // namespace sdfdem

@@ -1,0 +1,40 @@
+// Reading a triangle mesh from any file format assimp reads (STL ascii/binary, OBJ, PLY, OFF,
+// glTF/GLB, 3MF, COLLADA, FBX, ...): node transforms applied, meshes merged (or one chosen by
+// name), polygons triangulated, vertices welded where their coordinates are identical so that
+// the mesh's topology (closed, manifold, oriented) can be diagnosed.
+//
+// Example:
+//   MeshImportOptions opt;
+//   opt.unit = "mm";
+//   ImportedMesh in = importMesh("die.stl", opt);   // in.mesh is in metres
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tools/mesh2sdf/triangle_mesh.h"
+
+namespace sdfdem {
+
+struct MeshImportOptions {
+    std::string unit;      ///< mm, cm, m, in; empty: mm, or m for glTF (metres by its spec)
+    std::string meshName;  ///< empty: merge every mesh in the file
+};
+
+struct ImportedMesh {
+    TriangleMesh mesh;            ///< metres
+    std::string format;           ///< assimp's name of the importer's format
+    std::string unit;             ///< the unit used
+    double scaleToM = 1.0;
+    std::vector<std::string> meshNames;  ///< every mesh in the file
+    std::size_t sourceVertices = 0;      ///< vertices before welding
+    std::size_t droppedPrimitives = 0;   ///< points and lines, which bound no volume
+    std::vector<std::string> notes;      ///< what the importer decided (unit choice, ...)
+};
+
+/// Throws InputError for a missing/unreadable file, an unknown mesh name, no triangles or a
+/// non-finite coordinate (naming the vertex); UsageError for an unknown unit.
+ImportedMesh importMesh(const std::filesystem::path& path, const MeshImportOptions& options);
+
+}  // namespace sdfdem
