@@ -3,8 +3,11 @@ set(SDFDEM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_executable(sdfdem_tests
   test_meshes.cpp
   length_spec_test.cpp
-  narrow_band_test.cpp)
-target_link_libraries(sdfdem_tests PRIVATE sdfdem_mesh2sdf GTest::gtest_main TBB::tbb sdfdem_warnings)
+  narrow_band_test.cpp
+  mesh_import_test.cpp
+  mesh_diagnosis_test.cpp
+  winding_number_test.cpp)
+target_link_libraries(sdfdem_tests PRIVATE sdfdem_mesh2sdf GTest::gtest_main TBB::tbb assimp::assimp sdfdem_warnings)
 target_compile_definitions(sdfdem_tests PRIVATE
   SDFDEM_TEST_DATA="${SDFDEM_TEST_DATA}"
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -1,0 +1,175 @@
+// Import through assimp: formats, node transforms, units, mesh selection, bad files.
+#include "tools/mesh2sdf/mesh_import.h"
+
+#include <assimp/material.h>
+#include <assimp/scene.h>
+#include <gtest/gtest.h>
+
+#include <assimp/Exporter.hpp>
+#include <fstream>
+
+#include "core/error.h"
+#include "test_meshes.h"
+#include "tools/mesh2sdf/mesh_diagnosis.h"
+
+namespace sdfdem {
+namespace {
+
+using Eigen::Vector3d;
+
+// A scene with one box mesh under a node translated by (10, 20, 30), for assimp's exporters.
+std::unique_ptr<aiScene> boxScene(const TriangleMesh& box) {
+    auto scene = std::make_unique<aiScene>();
+    scene->mRootNode = new aiNode("root");
+    auto* child = new aiNode("part");
+    child->mTransformation = aiMatrix4x4(1, 0, 0, 10, 0, 1, 0, 20, 0, 0, 1, 30, 0, 0, 0, 1);
+    child->mParent = scene->mRootNode;
+    scene->mRootNode->addChildren(1, &child);
+    child->mNumMeshes = 1;
+    child->mMeshes = new unsigned[1]{0};
+    scene->mNumMaterials = 1;
+    scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene->mNumMeshes = 1;
+    scene->mMeshes = new aiMesh*[1]{new aiMesh()};
+    aiMesh* mesh = scene->mMeshes[0];
+    mesh->mName = "box";
+    mesh->mMaterialIndex = 0;
+    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    mesh->mNumVertices = static_cast<unsigned>(box.vertices.size());
+    mesh->mVertices = new aiVector3D[mesh->mNumVertices];
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i)
+        mesh->mVertices[i] = aiVector3D(static_cast<float>(box.vertices[i].x()),
+                                        static_cast<float>(box.vertices[i].y()),
+                                        static_cast<float>(box.vertices[i].z()));
+    mesh->mNumFaces = static_cast<unsigned>(box.triangles.size());
+    mesh->mFaces = new aiFace[mesh->mNumFaces];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        mesh->mFaces[f].mNumIndices = 3;
+        mesh->mFaces[f].mIndices = new unsigned[3]{box.triangles[f][0], box.triangles[f][1],
+                                                   box.triangles[f][2]};
+    }
+    return scene;
+}
+
+class MeshImportFormats : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
+
+TEST_P(MeshImportFormats, ReadsTheBoxWithItsNodeTransform) {
+    const auto [exporter, extension] = GetParam();
+    const auto dir = test::freshDirectory("import_" + exporter);
+    const TriangleMesh box = test::makeBox(Vector3d(0, 0, 0), Vector3d(4, 2, 1));
+    auto scene = boxScene(box);
+    Assimp::Exporter out;
+    const auto path = dir / ("box." + extension);
+    ASSERT_EQ(out.Export(scene.get(), exporter, path.string()), AI_SUCCESS)
+        << out.GetErrorString();
+
+    MeshImportOptions options;
+    options.unit = "mm";
+    const ImportedMesh in = importMesh(path, options);
+    EXPECT_EQ(in.mesh.triangles.size(), 12u);
+    EXPECT_EQ(in.mesh.vertices.size(), 8u) << "corners must be welded into 8 vertices";
+    const MeshDiagnosis d = diagnoseMesh(in.mesh);
+    EXPECT_TRUE(d.watertight());
+    EXPECT_NEAR(d.signedVolume, 8e-9, 1e-15);  // 4 × 2 × 1 mm³ in m³, outward
+    // The node's translation, in metres. assimp 5.2's 3MF exporter writes no build transform,
+    // so that file holds the box where the mesh has it.
+    const Vector3d shift = exporter == "3mf" ? Vector3d(0, 0, 0) : Vector3d(0.010, 0.020, 0.030);
+    EXPECT_NEAR(d.bbox.min.x(), shift.x(), 1e-9);
+    EXPECT_NEAR(d.bbox.min.y(), shift.y(), 1e-9);
+    EXPECT_NEAR(d.bbox.max.z(), shift.z() + 0.001, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Assimp, MeshImportFormats,
+    ::testing::Values(std::pair{"stl", "stl"}, std::pair{"stlb", "stl"}, std::pair{"obj", "obj"},
+                      std::pair{"ply", "ply"}, std::pair{"plyb", "ply"},
+                      std::pair{"gltf2", "gltf"}, std::pair{"glb2", "glb"},
+                      std::pair{"3mf", "3mf"}, std::pair{"collada", "dae"}),
+    [](const auto& param) { return param.param.first; });
+
+TEST(MeshImport, ReadsOffAndAppliesTheUnit) {
+    const auto dir = test::freshDirectory("import_off");
+    std::ofstream(dir / "tet.off") << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    for (const auto& [unit, scale] : {std::pair{"mm", 1e-3}, std::pair{"cm", 1e-2},
+                                      std::pair{"m", 1.0}, std::pair{"in", 0.0254}}) {
+        MeshImportOptions o;
+        o.unit = unit;
+        const ImportedMesh in = importMesh(dir / "tet.off", o);
+        ASSERT_EQ(in.mesh.triangles.size(), 4u);
+        const MeshDiagnosis d = diagnoseMesh(in.mesh);
+        EXPECT_TRUE(d.watertight());
+        EXPECT_NEAR(d.signedVolume, scale * scale * scale / 6.0, 1e-12 * scale * scale * scale);
+        EXPECT_DOUBLE_EQ(d.bbox.max.x(), scale);
+    }
+}
+
+TEST(MeshImport, MergesMeshesOrPicksOneByName) {
+    const auto dir = test::freshDirectory("import_names");
+    std::ofstream(dir / "two.obj") << "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+                                      "o second\nv 5 0 0\nv 6 0 0\nv 5 1 0\nv 5 0 1\nf 4 5 6\nf 4 6 7\n";
+    MeshImportOptions all;
+    EXPECT_EQ(importMesh(dir / "two.obj", all).mesh.triangles.size(), 3u);
+    MeshImportOptions one;
+    one.meshName = "second";
+    EXPECT_EQ(importMesh(dir / "two.obj", one).mesh.triangles.size(), 2u);
+    one.meshName = "third";
+    try {
+        importMesh(dir / "two.obj", one);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("'third'"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("second"), std::string::npos) << e.what();
+    }
+}
+
+TEST(MeshImport, GltfDefaultsToMetres) {
+    const auto dir = test::freshDirectory("import_gltf_unit");
+    const TriangleMesh box = test::makeBox(Vector3d(0, 0, 0), Vector3d(1, 1, 1));
+    auto scene = boxScene(box);
+    Assimp::Exporter out;
+    ASSERT_EQ(out.Export(scene.get(), "glb2", (dir / "b.glb").string()), AI_SUCCESS);
+    const ImportedMesh in = importMesh(dir / "b.glb", {});
+    EXPECT_EQ(in.unit, "m");
+    EXPECT_FALSE(in.notes.empty());
+    EXPECT_NEAR(diagnoseMesh(in.mesh).bbox.min.x(), 10.0, 1e-9);
+}
+
+std::string importError(const std::filesystem::path& path) {
+    try {
+        importMesh(path, {});
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.exitCode(), 1);
+        return e.what();
+    }
+    ADD_FAILURE() << "no error for " << path;
+    return {};
+}
+
+TEST(MeshImport, BadFilesNameTheProblem) {
+    const auto dir = test::freshDirectory("import_bad");
+    EXPECT_NE(importError(dir / "missing.stl").find("no such file"), std::string::npos);
+    std::ofstream(dir / "empty.stl").close();
+    EXPECT_NE(importError(dir / "empty.stl").find("empty"), std::string::npos);
+    {
+        std::ofstream noise(dir / "noise.stl", std::ios::binary);
+        std::uint32_t x = 12345;
+        for (int i = 0; i < 4096; ++i) {
+            x = x * 1664525u + 1013904223u;
+            noise.put(static_cast<char>(x >> 24));
+        }
+    }
+    EXPECT_NE(importError(dir / "noise.stl").find("could not be read"), std::string::npos);
+    std::ofstream(dir / "nan.obj") << "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n";
+    const std::string nan = importError(dir / "nan.obj");
+    EXPECT_NE(nan.find("non-finite"), std::string::npos) << nan;
+    EXPECT_NE(nan.find("vertex 3"), std::string::npos) << nan;
+    std::ofstream(dir / "points.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    const std::string points = importError(dir / "points.obj");
+    EXPECT_TRUE(points.find("no triangles") != std::string::npos ||
+                points.find("could not be read") != std::string::npos)
+        << points;
+}
+
+}  // namespace
+}  // namespace sdfdem
