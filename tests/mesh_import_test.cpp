@@ -166,7 +166,7 @@ TEST(MeshImport, BadFilesNameTheProblem) {
     EXPECT_NE(nan.find("vertex 3"), std::string::npos) << nan;
     std::ofstream(dir / "points.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     const std::string points = importError(dir / "points.obj");
-    EXPECT_TRUE(points.find("no triangles") != std::string::npos ||
+    EXPECT_TRUE(points.find("no faces") != std::string::npos ||
                 points.find("could not be read") != std::string::npos)
         << points;
 }

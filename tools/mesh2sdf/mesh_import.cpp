@@ -165,7 +165,7 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
     result.droppedPrimitives = walker.dropped;
     if (result.mesh.triangles.empty()) {
         throw InputError(
-            fmt::format("'{}' has no triangles ({} vertices{})", path.string(),
+            fmt::format("'{}' has no faces, so no triangles ({} vertices{})", path.string(),
                         result.sourceVertices,
                         walker.dropped ? fmt::format(", {} points or lines", walker.dropped) : ""),
             "a signed distance needs a surface: export faces, not only points or curves");
