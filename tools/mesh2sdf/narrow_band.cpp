@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 
+#include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <openvdb/tools/SignedFloodFill.h>
 
@@ -40,6 +41,8 @@ struct LeafTriangle {
     double bound;            // a lower bound of the distance from the list's centre: sort key
     Eigen::Vector3d sphere;  // bounding sphere (centroid, max corner distance): a cheap bound
     double sphereRadius;
+    Eigen::Vector3d normal;  // unit normal and plane offset: |n·p − n·a| ≤ d(p, t)
+    double planeOffset;
     std::uint32_t index;
 };
 
@@ -161,7 +164,10 @@ private:
             const Eigen::Vector3d g = (a + b + c) / 3.0;
             const double sr = std::sqrt(std::max({(a - g).squaredNorm(), (b - g).squaredNorm(),
                                                   (c - g).squaredNorm()}));
-            leaf_.push_back({dc, g, sr, t});
+            Eigen::Vector3d n = (b - a).cross(c - a);
+            const double length = n.norm();
+            n = length > 0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero();
+            leaf_.push_back({dc, g, sr, n, n.dot(a), t});
         }
         sortByBound(leaf_);
     }
@@ -223,6 +229,7 @@ private:
         for (const LeafTriangle& t : list) {
             // d(p, t) ≥ d(centre, t) − |p − centre| ≥ bound − offset, and bounds ascend.
             if (t.bound - offset >= std::min(best.distance, cap)) break;
+            if (std::abs(t.normal.dot(p) - t.planeOffset) >= best.distance) continue;
             if ((p - t.sphere).norm() - t.sphereRadius >= best.distance) continue;
             if (t.index == best.triangle) continue;
             const TriangleClosestPoint c = closestPointOnTriangle(
