@@ -7,7 +7,8 @@ add_executable(sdfdem_tests
   mesh_import_test.cpp
   mesh_diagnosis_test.cpp
   winding_number_test.cpp
-  mesh2sdf_cli_test.cpp)
+  mesh2sdf_cli_test.cpp
+  sdfgrid_test.cpp)
 target_link_libraries(sdfdem_tests PRIVATE sdfdem_mesh2sdf GTest::gtest_main TBB::tbb assimp::assimp sdfdem_warnings)
 target_compile_definitions(sdfdem_tests PRIVATE
   SDFDEM_TEST_DATA="${SDFDEM_TEST_DATA}"

@@ -1,0 +1,145 @@
+// The grid file contract: metadata round trip, validation on load, atomic writing.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "sdfgrid/grid_contract.h"
+#include "sdfgrid/grid_io.h"
+#include "sdfgrid/grid_validation.h"
+#include "test_meshes.h"
+
+namespace sdfdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+openvdb::FloatGrid::Ptr smallLevelSet(const std::string& name, double voxel = 1e-3) {
+    initializeOpenVdb();
+    auto grid = openvdb::FloatGrid::create(static_cast<float>(3 * voxel));
+    grid->setName(name);
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(voxel));
+    grid->tree().setValue(openvdb::Coord(0, 0, 0), 0.5f * static_cast<float>(voxel));
+    return grid;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return std::string(e.what()) + " | " + e.hint();
+    }
+    ADD_FAILURE() << "no error";
+    return {};
+}
+
+TEST(GridContract, RoundTripsThroughAFile) {
+    const auto dir = test::freshDirectory("contract");
+    auto grid = smallLevelSet("die");
+    GridContract c;
+    c.generator = "mesh2sdf test";
+    c.source = "die.stl";
+    c.sourceSha256 = std::string(64, 'a');
+    c.sourceUnit = "mm";
+    c.scaleToM = 1e-3;
+    c.signMethod = "pseudonormal";
+    c.exteriorBandM = 3e-3;
+    c.interiorBandM = 2e-3;
+    c.triangles = 1234;
+    c.meshClosed = true;
+    c.inverted = true;
+    writeGridContract(*grid, c);
+    writeGridFile(dir / "die.vdb", {grid});
+    const WallGrid wall = loadWallGrid(dir / "die.vdb", "die");
+    EXPECT_TRUE(wall.hasContract);
+    EXPECT_TRUE(wall.missingKeys.empty());
+    EXPECT_TRUE(wall.warnings.empty());
+    EXPECT_EQ(wall.contract.source, "die.stl");
+    EXPECT_EQ(wall.contract.triangles, 1234);
+    EXPECT_TRUE(wall.contract.inverted);
+    EXPECT_DOUBLE_EQ(wall.exteriorBandM, 3e-3);
+    EXPECT_DOUBLE_EQ(wall.interiorBandM, 2e-3);
+    EXPECT_DOUBLE_EQ(wall.voxelM, 1e-3);
+}
+
+TEST(GridValidation, GridWithoutContractIsUsableWithAWarning) {
+    const auto dir = test::freshDirectory("nocontract");
+    writeGridFile(dir / "other.vdb", {smallLevelSet("other")});
+    const WallGrid wall = loadWallGrid(dir / "other.vdb", "");
+    EXPECT_FALSE(wall.hasContract);
+    EXPECT_EQ(wall.missingKeys.size(), gridContractKeys().size());
+    ASSERT_EQ(wall.warnings.size(), 1u);
+    EXPECT_NE(wall.warnings[0].find("lacks contract metadata"), std::string::npos);
+    EXPECT_DOUBLE_EQ(wall.exteriorBandM, static_cast<float>(3e-3));  // the background
+}
+
+TEST(GridValidation, RefusesWhatIsNotAUsableWall) {
+    const auto dir = test::freshDirectory("badgrids");
+    auto fog = smallLevelSet("fog");
+    fog->setGridClass(openvdb::GRID_FOG_VOLUME);
+    auto stretched = smallLevelSet("stretched");
+    openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(1e-3);
+    xform->preScale(openvdb::Vec3d(1.0, 1.0, 2.0));
+    stretched->setTransform(xform);
+    auto vectors = openvdb::Vec3SGrid::create();
+    vectors->setName("velocity");
+    writeGridFile(dir / "bad.vdb", {fog, stretched, vectors, smallLevelSet("thin")});
+    EXPECT_NE(errorOf([&] { loadWallGrid(dir / "bad.vdb", "fog"); }).find("not a level set"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { loadWallGrid(dir / "bad.vdb", "stretched"); }).find("non-uniform"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { loadWallGrid(dir / "bad.vdb", "velocity"); }).find("vec3s"),
+              std::string::npos);
+    const std::string names = errorOf([&] { loadWallGrid(dir / "bad.vdb", "nope"); });
+    EXPECT_NE(names.find("'thin'"), std::string::npos) << names;
+    WallGridRequirements need;
+    need.minExteriorBandM = 5e-3;
+    need.purpose = "particles of radius 4.5 mm + skin 0.5 mm";
+    const std::string band = errorOf([&] { loadWallGrid(dir / "bad.vdb", "thin", need); });
+    EXPECT_NE(band.find("narrower"), std::string::npos) << band;
+    EXPECT_NE(band.find("--band 5mm"), std::string::npos) << band;
+}
+
+TEST(GridIo, UnreadableFilesNameTheProblem) {
+    const auto dir = test::freshDirectory("gridio_bad");
+    EXPECT_NE(errorOf([&] { readGridFile(dir / "missing.vdb", ""); }).find("no such file"),
+              std::string::npos);
+    writeGridFile(dir / "good.vdb", {smallLevelSet("g")});
+    const auto size = fs::file_size(dir / "good.vdb");
+    fs::copy_file(dir / "good.vdb", dir / "truncated.vdb");
+    fs::resize_file(dir / "truncated.vdb", size / 2);
+    EXPECT_FALSE(errorOf([&] { readGridFile(dir / "truncated.vdb", ""); }).empty());
+    std::ofstream(dir / "text.vdb") << "not a vdb file at all";
+    EXPECT_NE(errorOf([&] { readGridFile(dir / "text.vdb", ""); }).find("not a readable OpenVDB"),
+              std::string::npos);
+}
+
+TEST(AtomicFile, LeavesNothingUnlessCommittedAndKeepsTheOldFile) {
+    const auto dir = test::freshDirectory("atomic");
+    std::ofstream(dir / "out.txt") << "old";
+    {
+        AtomicFile f(dir / "out.txt");
+        std::ofstream(f.tempPath()) << "half-written";
+    }  // no commit: as if an exception had left the scope
+    std::ifstream in(dir / "out.txt");
+    std::string text;
+    in >> text;
+    EXPECT_EQ(text, "old");
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 1u);
+    {
+        AtomicFile f(dir / "out.txt");
+        std::ofstream(f.tempPath()) << "new";
+        f.commit();
+    }
+    std::ifstream again(dir / "out.txt");
+    again >> text;
+    EXPECT_EQ(text, "new");
+    EXPECT_THROW(AtomicFile(dir / "no" / "such" / "dir.txt"), UsageError);
+}
+
+}  // namespace
+}  // namespace sdfdem
