@@ -1,5 +1,6 @@
 #include "tools/mesh2sdf/mesh2sdf_job.h"
 
+#include <tbb/parallel_invoke.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -320,11 +321,16 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     band.maxLeafBytes = memoryLimit > meshBytes / 4 ? memoryLimit - meshBytes / 4 : 1;
 
     progress.beginStage("search tree", 1);
-    const MeshDistance distance(mesh);
+    // The search tree and the sign structure are independent: build them side by side.
+    std::unique_ptr<MeshDistance> distancePtr;
     std::unique_ptr<PseudonormalSign> pseudo;
     std::unique_ptr<WindingNumber> windingNumber;
-    if (winding) windingNumber = std::make_unique<WindingNumber>(mesh);
-    else pseudo = std::make_unique<PseudonormalSign>(mesh);
+    tbb::parallel_invoke([&] { distancePtr = std::make_unique<MeshDistance>(mesh); },
+                         [&] {
+                             if (winding) windingNumber = std::make_unique<WindingNumber>(mesh);
+                             else pseudo = std::make_unique<PseudonormalSign>(mesh);
+                         });
+    const MeshDistance& distance = *distancePtr;
     progress.endStage();
 
     openvdb::FloatGrid::Ptr grid =
