@@ -187,6 +187,7 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
         {box + " -o " + out + " --voxel 0.5mm --interior-band 0.5vox", 2, "--interior-band"},
         {box + " -o " + out + " --unit furlong", 2, "unknown unit"},
         {box + " -o " + out + " --no-such-flag", 2, "no-such-flag"},
+        {box + " -o " + out + " --voxel 0.02mm --max-memory 1MiB", 2, "more than the limit"},
         {box + " -o " + (root ? (dir / "absent" / "out.vdb").string()
                               : (dir / "locked" / "out.vdb").string()),
          2, root ? "does not exist" : "not writable"},
