@@ -316,9 +316,8 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
                          fmt::format("choose a larger --voxel (twice the voxel needs a quarter of "
                                      "the memory), or raise --max-memory"));
     }
-    const std::size_t meshBytes = estimateNarrowBandBytes(diagnosis, band, winding) -
-                                  leafBytes(0);  // upper bound of what is not leaves
-    band.maxLeafBytes = memoryLimit > meshBytes / 4 ? memoryLimit - meshBytes / 4 : 1;
+    // Checked again once the band's leaves are known: they alone must fit under the limit.
+    band.maxLeafBytes = memoryLimit;
 
     progress.beginStage("search tree", 1);
     // The search tree and the sign structure are independent: build them side by side.
