@@ -25,8 +25,8 @@ TEST(WindingNumber, OpenBoxGivesHalfAtTheHoleAndTheRightSideAwayFromIt) {
     TriangleMesh open = test::makeBox(Vector3d(0, 0, 0), Vector3d(1, 1, 1));
     open.triangles.resize(10);  // no face at x = 1
     const WindingNumber w(open);
-    // On the hole's plane at its centre the hole subtends exactly half the sphere of
-    // directions... minus nothing: w is 1/2 there by symmetry of the missing square.
+    // At the centre of the missing face the closed box would give w = 1/2 (a point on a flat
+    // face), and the missing face, seen edge-on from its own plane, subtends no solid angle.
     EXPECT_NEAR(w(Vector3d(1.0, 0.5, 0.5)), 0.5, 1e-9);
     EXPECT_GT(w(Vector3d(0.5, 0.5, 0.5)), 0.5);
     EXPECT_LT(w(Vector3d(1.5, 0.5, 0.5)), 0.5);

@@ -53,6 +53,8 @@ public:
         if (pseudo_) return pseudo_->sign(p, nearest);
         return (*winding_)(p) > 0.5 ? -1.0 : 1.0;
     }
+    /// Pseudonormals need the nearest feature; the winding number needs only the point.
+    bool needsNearest() const { return pseudo_ != nullptr; }
 
 private:
     const PseudonormalSign* pseudo_;
@@ -61,10 +63,9 @@ private:
 
 class LeafBuilder {
 public:
-    LeafBuilder(const MeshDistance& distance, const SignOracle& sign, bool pseudonormal,
+    LeafBuilder(const MeshDistance& distance, const SignOracle& sign,
                 const NarrowBandOptions& options)
-        : distance_(distance), mesh_(distance.mesh()), sign_(sign), pseudonormal_(pseudonormal),
-          options_(options),
+        : distance_(distance), mesh_(distance.mesh()), sign_(sign), options_(options),
           leafHalf_(0.5 * (kLeafDim - 1) * std::sqrt(3.0) * options.voxelM),
           subHalf_(0.5 * (kSubDim - 1) * std::sqrt(3.0) * options.voxelM) {}
 
@@ -85,7 +86,7 @@ public:
         // distance h < d(q) lies on q's side: such voxels inherit the sign. Others get it from
         // one seeded tree query (pseudonormals) or from the winding number, which needs no
         // nearest point.
-        const bool propagate = pseudonormal_ && band > h * (1.0 + 1e-9);
+        const bool propagate = sign_.needsNearest() && band > h * (1.0 + 1e-9);
         far_.fill(0.0);
         signs_.fill(0.0);
         std::uint32_t previous = leaf.triangle;
@@ -109,7 +110,7 @@ public:
                     nearest = scan(sub_, p, subCentre, previous, band);
                     if (nearest.distance >= band) {
                         double inherited = 0.0;
-                        if (!pseudonormal_) inherited = sign_(p, nearest);  // winding: no nearest
+                        if (!sign_.needsNearest()) inherited = sign_(p, nearest);
                         else if (propagate) inherited = neighbourSign(i, j, k);
                         if (inherited != 0.0) {
                             signs_[offset] = inherited;
@@ -245,7 +246,6 @@ private:
     const MeshDistance& distance_;
     const TriangleMesh& mesh_;
     const SignOracle& sign_;
-    const bool pseudonormal_;
     const NarrowBandOptions& options_;
     const double leafHalf_, subHalf_;
     std::vector<std::uint32_t> indices_;
@@ -373,7 +373,7 @@ openvdb::FloatGrid::Ptr buildNarrowBand(const MeshDistance& distance,
                               interrupted = true;
                               return;
                           }
-                          LeafBuilder builder(distance, sign, pseudonormals != nullptr, options);
+                          LeafBuilder builder(distance, sign, options);
                           for (std::size_t i = range.begin(); i != range.end(); ++i)
                               leaves[i] = builder.build(candidates[i], activeCounts[i]);
                           progress.advance(range.size());

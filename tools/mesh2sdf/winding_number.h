@@ -26,7 +26,7 @@ class WindingNumber {
 public:
     /// @param mesh  any triangle soup; it must outlive this object
     /// @param beta  far-field acceptance ratio (distance / node radius); Barill et al. use 2,
-    ///              which errs by up to 0.04 on the bunny; 3 keeps the error below 2e-3
+    ///              which errs by up to 0.04 on the bunny; 3 keeps it below 0.02
     explicit WindingNumber(const TriangleMesh& mesh, double beta = 3.0);
 
     /// w(p): about 1 inside, 0 outside.
