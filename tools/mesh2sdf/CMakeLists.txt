@@ -8,6 +8,7 @@ add_library(sdfdem_mesh2sdf STATIC
   mesh_distance.cpp
   pseudonormal_sign.cpp
   winding_number.cpp
+  leaf_nearest.cpp
   narrow_band.cpp
   mesh2sdf_job.cpp)
 target_link_libraries(sdfdem_mesh2sdf

@@ -16,6 +16,7 @@
 #include <openvdb/tools/SignedFloodFill.h>
 
 #include "core/error.h"
+#include "tools/mesh2sdf/leaf_nearest.h"
 #include "tools/mesh2sdf/pseudonormal_sign.h"
 #include "tools/mesh2sdf/winding_number.h"
 
@@ -25,25 +26,14 @@ using LeafT = openvdb::FloatTree::LeafNodeType;
 
 namespace {
 
-constexpr int kLeafDim = 8;
+constexpr int kLeafDim = LeafNearest::kLeafDim;
+constexpr int kSubDim = LeafNearest::kSubDim;
 constexpr int kBlockDim = 32;  // topology blocks: 4³ leaves
-constexpr int kSubDim = 4;     // sub-blocks of a leaf with their own candidate lists
-constexpr double kNoCap = std::numeric_limits<double>::infinity();
 
 struct CandidateLeaf {
     openvdb::Coord origin;
     std::uint32_t triangle;  // nearest triangle of the leaf centre
     double centreDistance;
-};
-
-// A triangle gathered for a leaf, with what the per-voxel scan needs at hand.
-struct LeafTriangle {
-    double bound;            // a lower bound of the distance from the list's centre: sort key
-    Eigen::Vector3d sphere;  // bounding sphere (centroid, max corner distance): a cheap bound
-    double sphereRadius;
-    Eigen::Vector3d normal;  // unit normal and plane offset: |n·p − n·a| ≤ d(p, t)
-    double planeOffset;
-    std::uint32_t index;
 };
 
 class SignOracle {
@@ -65,17 +55,15 @@ class LeafBuilder {
 public:
     LeafBuilder(const MeshDistance& distance, const SignOracle& sign,
                 const NarrowBandOptions& options)
-        : distance_(distance), mesh_(distance.mesh()), sign_(sign), options_(options),
-          leafHalf_(0.5 * (kLeafDim - 1) * std::sqrt(3.0) * options.voxelM),
-          subHalf_(0.5 * (kSubDim - 1) * std::sqrt(3.0) * options.voxelM) {}
+        : distance_(distance), sign_(sign), options_(options),
+          search_(distance, options.voxelM) {}
 
     /// The leaf's values and active mask; nullptr when no voxel is in the band.
     std::unique_ptr<LeafT> build(const CandidateLeaf& leaf, std::size_t& active) {
         const double h = options_.voxelM;
         const bool candidates = options_.search == NearestSearch::LeafCandidates;
-        const Eigen::Vector3d centre = worldOf(leaf.origin, 0.5 * (kLeafDim - 1));
         const double band = std::max(options_.exteriorBandM, options_.interiorBandM);
-        if (candidates) gather(leaf, centre, band);
+        if (candidates) search_.beginLeaf(leaf.origin, leaf.centreDistance, leaf.triangle, band);
 
         auto node = std::make_unique<LeafT>(leaf.origin, static_cast<float>(options_.exteriorBandM));
         const float outside = static_cast<float>(options_.exteriorBandM);
@@ -94,9 +82,7 @@ public:
         for (int si = 0; si < kLeafDim; si += kSubDim)
         for (int sj = 0; sj < kLeafDim; sj += kSubDim)
         for (int sk = 0; sk < kLeafDim; sk += kSubDim) {
-            const openvdb::Coord subOrigin = leaf.origin.offsetBy(si, sj, sk);
-            const Eigen::Vector3d subCentre = worldOf(subOrigin, 0.5 * (kSubDim - 1));
-            if (candidates) narrow(subCentre, centre, previous, band);
+            if (candidates) search_.beginSubBlock(leaf.origin.offsetBy(si, sj, sk), previous);
             for (int i = si; i < si + kSubDim; ++i)
             for (int j = sj; j < sj + kSubDim; ++j)
             for (int k = sk; k < sk + kSubDim; ++k) {
@@ -107,7 +93,7 @@ public:
                 if (candidates) {
                     // A capped scan that ends below the cap is exact (every break test it made
                     // compared with the true best); one that does not says "beyond the band".
-                    nearest = scan(sub_, p, subCentre, previous, band);
+                    nearest = search_.nearest(p, previous);
                     if (nearest.distance >= band) {
                         double inherited = 0.0;
                         if (!sign_.needsNearest()) inherited = sign_(p, nearest);
@@ -142,66 +128,6 @@ public:
     }
 
 private:
-    Eigen::Vector3d worldOf(const openvdb::Coord& c, double offset) const {
-        const double h = options_.voxelM;
-        return Eigen::Vector3d((c.x() + offset) * h, (c.y() + offset) * h, (c.z() + offset) * h);
-    }
-
-    // Every voxel p of the leaf has |p − c| ≤ h (half-diagonal) and a nearest distance
-    // d(p) ≤ d₀ + h, so its nearest triangle t has d(c, t) ≤ d(p) + |p − c| ≤ d₀ + 2h; and
-    // only voxels with d(p) < band need it, whose t has d(c, t) < band + h. The list is
-    // sorted by the lower bound d(c, t).
-    void gather(const CandidateLeaf& leaf, const Eigen::Vector3d& centre, double band) {
-        const double radius = std::min(leaf.centreDistance + 2.0 * leafHalf_, band + leafHalf_);
-        const Eigen::Vector3d r = Eigen::Vector3d::Constant(radius);
-        indices_.clear();
-        distance_.trianglesInBox(centre - r, centre + r, indices_);
-        leaf_.clear();
-        for (std::uint32_t t : indices_) {
-            const Eigen::Vector3d &a = mesh_.corner(t, 0), &b = mesh_.corner(t, 1),
-                                  &c = mesh_.corner(t, 2);
-            const double dc = std::sqrt(closestPointOnTriangle(centre, a, b, c).squaredDistance);
-            if (dc > radius) continue;
-            const Eigen::Vector3d g = (a + b + c) / 3.0;
-            const double sr = std::sqrt(std::max({(a - g).squaredNorm(), (b - g).squaredNorm(),
-                                                  (c - g).squaredNorm()}));
-            Eigen::Vector3d n = (b - a).cross(c - a);
-            const double length = n.norm();
-            n = length > 0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero();
-            leaf_.push_back({dc, g, sr, n, n.dot(a), t});
-        }
-        sortByBound(leaf_);
-    }
-
-    // The same argument one level down, for a sub-block of kSubDim³ voxels with centre s:
-    // its voxels' nearest triangles satisfy d(s, t) ≤ min(d(s) + 2h_s, band + h_s). The bound of each is
-    // max(d(c, t) − |s − c|, |s − g_t| − r_t) ≤ d(s, t), taken from the leaf list without an
-    // exact distance; the sub-block list is sorted by it.
-    void narrow(const Eigen::Vector3d& subCentre, const Eigen::Vector3d& centre,
-                std::uint32_t seed, double band) {
-        const double offset = (subCentre - centre).norm();
-        const double limit = std::min(
-            scan(leaf_, subCentre, centre, seed, kNoCap).distance + 2.0 * subHalf_,
-            band + subHalf_);
-        sub_.clear();
-        for (const LeafTriangle& t : leaf_) {
-            if (t.bound - offset > limit) break;
-            const double bound =
-                std::max(t.bound - offset, (subCentre - t.sphere).norm() - t.sphereRadius);
-            if (bound > limit) continue;
-            LeafTriangle u = t;
-            u.bound = bound;
-            sub_.push_back(u);
-        }
-        sortByBound(sub_);
-    }
-
-    static void sortByBound(std::vector<LeafTriangle>& list) {
-        std::sort(list.begin(), list.end(), [](const LeafTriangle& x, const LeafTriangle& y) {
-            return x.bound < y.bound || (x.bound == y.bound && x.index < y.index);
-        });
-    }
-
     // The sign of an already computed face neighbour whose distance exceeds the voxel size;
     // 0 when there is none.
     double neighbourSign(int i, int j, int k) const {
@@ -217,39 +143,10 @@ private:
         return 0.0;
     }
 
-    // The nearest triangle of `list` (sorted by a lower bound of d(centre, t)). With a cap,
-    // the scan stops once no triangle can be nearer than the cap; a result at or beyond the
-    // cap then only says "farther than the cap". The seed gives the first upper bound.
-    MeshNearest scan(const std::vector<LeafTriangle>& list, const Eigen::Vector3d& p,
-                     const Eigen::Vector3d& centre, std::uint32_t seed, double cap) const {
-        const TriangleClosestPoint first = closestPointOnTriangle(
-            p, mesh_.corner(seed, 0), mesh_.corner(seed, 1), mesh_.corner(seed, 2));
-        MeshNearest best{seed, first.point, std::sqrt(first.squaredDistance), first.feature};
-        double best2 = first.squaredDistance;
-        const double offset = (p - centre).norm();
-        for (const LeafTriangle& t : list) {
-            // d(p, t) ≥ d(centre, t) − |p − centre| ≥ bound − offset, and bounds ascend.
-            if (t.bound - offset >= std::min(best.distance, cap)) break;
-            if (std::abs(t.normal.dot(p) - t.planeOffset) >= best.distance) continue;
-            if ((p - t.sphere).norm() - t.sphereRadius >= best.distance) continue;
-            if (t.index == best.triangle) continue;
-            const TriangleClosestPoint c = closestPointOnTriangle(
-                p, mesh_.corner(t.index, 0), mesh_.corner(t.index, 1), mesh_.corner(t.index, 2));
-            if (c.squaredDistance < best2) {
-                best2 = c.squaredDistance;
-                best = {t.index, c.point, std::sqrt(c.squaredDistance), c.feature};
-            }
-        }
-        return best;
-    }
-
     const MeshDistance& distance_;
-    const TriangleMesh& mesh_;
     const SignOracle& sign_;
     const NarrowBandOptions& options_;
-    const double leafHalf_, subHalf_;
-    std::vector<std::uint32_t> indices_;
-    std::vector<LeafTriangle> leaf_, sub_;
+    LeafNearest search_;
     std::array<double, LeafT::SIZE> far_{};    // |d| when known to exceed h, else 0
     std::array<double, LeafT::SIZE> signs_{};  // 0 until computed
 };
