@@ -42,6 +42,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(sdfgrid)
 add_subdirectory(tools/mesh2sdf)
+add_subdirectory(tools/sdfcheck)
 add_subdirectory(bench)
 
 if(SDFDEM_BUILD_TESTS)

@@ -8,10 +8,13 @@ add_executable(sdfdem_tests
   mesh_diagnosis_test.cpp
   winding_number_test.cpp
   mesh2sdf_cli_test.cpp
-  sdfgrid_test.cpp)
-target_link_libraries(sdfdem_tests PRIVATE sdfdem_mesh2sdf GTest::gtest_main TBB::tbb assimp::assimp sdfdem_warnings)
+  sdfgrid_test.cpp
+  sdfcheck_test.cpp)
+target_link_libraries(sdfdem_tests PRIVATE sdfdem_sdfcheck ${STB_LIBRARY} sdfdem_mesh2sdf GTest::gtest_main TBB::tbb assimp::assimp sdfdem_warnings)
 target_compile_definitions(sdfdem_tests PRIVATE
   SDFDEM_TEST_DATA="${SDFDEM_TEST_DATA}"
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 include(GoogleTest)
 gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60)
+target_include_directories(sdfdem_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+add_dependencies(sdfdem_tests mesh2sdf sdfcheck)

@@ -70,6 +70,39 @@ TriangleMesh makeIcosphere(const Vector3d& centre, double radius, int levels) {
     return m;
 }
 
+TriangleMesh makeBoxDie(double a, double b, double t, double cx, double cy, double depth) {
+    TriangleMesh m;
+    auto v = [&](double x, double y, double z) {
+        m.vertices.emplace_back(x, y, z);
+        return static_cast<std::uint32_t>(m.vertices.size() - 1);
+    };
+    auto quad = [&](std::uint32_t p, std::uint32_t q, std::uint32_t r, std::uint32_t s) {
+        m.triangles.push_back({p, q, r});  // counter-clockwise seen from outside
+        m.triangles.push_back({p, r, s});
+    };
+    // Outer corners (top ring at z = 0, bottom at z = −t) and the cavity's rim and floor.
+    const std::uint32_t o0 = v(-a, -b, 0), o1 = v(a, -b, 0), o2 = v(a, b, 0), o3 = v(-a, b, 0);
+    const std::uint32_t b0 = v(-a, -b, -t), b1 = v(a, -b, -t), b2 = v(a, b, -t), b3 = v(-a, b, -t);
+    const std::uint32_t r0 = v(-cx, -cy, 0), r1 = v(cx, -cy, 0), r2 = v(cx, cy, 0), r3 = v(-cx, cy, 0);
+    const std::uint32_t f0 = v(-cx, -cy, -depth), f1 = v(cx, -cy, -depth), f2 = v(cx, cy, -depth),
+                        f3 = v(-cx, cy, -depth);
+    quad(b0, b3, b2, b1);  // bottom, facing −z
+    quad(o0, b0, b1, o1);  // sides
+    quad(o1, b1, b2, o2);
+    quad(o2, b2, b3, o3);
+    quad(o3, b3, b0, o0);
+    quad(o0, o1, r1, r0);  // top ring around the opening, facing +z
+    quad(o1, o2, r2, r1);
+    quad(o2, o3, r3, r2);
+    quad(o3, o0, r0, r3);
+    quad(r0, r1, f1, f0);  // cavity walls, facing into the cavity
+    quad(r1, r2, f2, f1);
+    quad(r2, r3, f3, f2);
+    quad(r3, r0, f0, f3);
+    quad(f0, f1, f2, f3);  // cavity floor, facing +z
+    return m;
+}
+
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Affine3d& transform) {
     TriangleMesh m = mesh;
     for (auto& p : m.vertices) p = transform * p;

@@ -17,6 +17,9 @@ TriangleMesh makeBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 TriangleMesh makeRegularTetrahedron(const Eigen::Vector3d& centre, double edge);
 /// Icosahedron subdivided `levels` times, vertices on the sphere.
 TriangleMesh makeIcosphere(const Eigen::Vector3d& centre, double radius, int levels);
+/// A die table: the plate [−a, a] × [−b, b] × [−t, 0] with a box cavity
+/// [−cx, cx] × [−cy, cy] × [−depth, 0] open at the top; closed, outward oriented.
+TriangleMesh makeBoxDie(double a, double b, double t, double cx, double cy, double depth);
 /// Applies x → T x to every vertex.
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Affine3d& transform);
 /// Concatenates two meshes (no welding between them).

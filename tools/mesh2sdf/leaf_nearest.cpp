@@ -25,9 +25,7 @@ Eigen::Vector3d LeafNearest::blockCentre(const openvdb::Coord& origin, int dim) 
 // Every voxel p of the leaf has |p − c| ≤ h (half-diagonal) and d(p) ≤ d₀ + h, so its nearest
 // triangle t has d(c, t) ≤ d(p) + |p − c| ≤ d₀ + 2h; and only voxels with d(p) < cap need it,
 // whose t has d(c, t) < cap + h. The list is sorted by the lower bound d(c, t).
-void LeafNearest::beginLeaf(const openvdb::Coord& origin, double centreDistance,
-                            std::uint32_t seed, double cap) {
-    (void)seed;
+void LeafNearest::beginLeaf(const openvdb::Coord& origin, double centreDistance, double cap) {
     cap_ = cap;
     leafCentre_ = blockCentre(origin, kLeafDim);
     const double radius = std::min(centreDistance + 2.0 * leafHalf_, cap + leafHalf_);

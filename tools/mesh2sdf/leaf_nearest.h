@@ -10,7 +10,7 @@
 //
 // Example:
 //   LeafNearest search(distance, voxel);
-//   search.beginLeaf(origin, d0, seed, cap);
+//   search.beginLeaf(origin, d0, cap);
 //   search.beginSubBlock(origin.offsetBy(0, 0, 4), seed);
 //   MeshNearest n = search.nearest(p, seed);   // n.distance >= cap: "farther than the cap"
 #pragma once
@@ -35,9 +35,7 @@ public:
 
     /// Gathers the candidates of the leaf at `origin` for voxels nearer than `cap`.
     /// @param centreDistance  an upper bound of the leaf centre's distance to the mesh
-    /// @param seed            a triangle near the leaf centre
-    void beginLeaf(const openvdb::Coord& origin, double centreDistance, std::uint32_t seed,
-                   double cap);
+    void beginLeaf(const openvdb::Coord& origin, double centreDistance, double cap);
     /// Narrows the leaf's list to the sub-block (kSubDim³ voxels) at `subOrigin`.
     void beginSubBlock(const openvdb::Coord& subOrigin, std::uint32_t seed);
     /// The nearest triangle of voxel centre p in the current sub-block, exact when its

@@ -63,7 +63,7 @@ public:
         const double h = options_.voxelM;
         const bool candidates = options_.search == NearestSearch::LeafCandidates;
         const double band = std::max(options_.exteriorBandM, options_.interiorBandM);
-        if (candidates) search_.beginLeaf(leaf.origin, leaf.centreDistance, leaf.triangle, band);
+        if (candidates) search_.beginLeaf(leaf.origin, leaf.centreDistance, band);
 
         auto node = std::make_unique<LeafT>(leaf.origin, static_cast<float>(options_.exteriorBandM));
         const float outside = static_cast<float>(options_.exteriorBandM);

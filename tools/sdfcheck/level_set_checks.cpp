@@ -1,0 +1,207 @@
+#include "tools/sdfcheck/level_set_checks.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <openvdb/tree/LeafManager.h>
+
+namespace sdfdem {
+
+double quantile(std::vector<double>& values, double q) {
+    if (values.empty()) return 0.0;
+    const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(q * (values.size() - 1) + 0.5));
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+    return values[k];
+}
+
+namespace {
+
+struct LeafTally {
+    std::size_t active = 0, nonFinite = 0, badInactive = 0, outOfBand = 0, inconsistent = 0;
+    std::size_t kinks = 0;
+    std::vector<VoxelFinding> nonFiniteAt, badInactiveAt, outOfBandAt, inconsistentAt;
+    std::vector<double> eikonal;  // | |∇φ| − 1 | where the stencil is smooth
+};
+
+void note(std::vector<VoxelFinding>& list, std::size_t cap, const openvdb::FloatGrid& grid,
+          const openvdb::Coord& ijk, double value) {
+    if (list.size() < cap) list.push_back({ijk, voxelWorld(grid, ijk), value, 0.0});
+}
+
+std::string count(std::size_t n) { return fmt::format("{}", n); }
+
+}  // namespace
+
+LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol,
+                             Progress& progress) {
+    const openvdb::FloatGrid& grid = *wall.grid;
+    const double h = wall.voxelM;
+    const double background = grid.background();
+    const double outside = background;
+    const double inside = wall.hasContract && wall.contract.interiorBandM > 0
+                              ? -wall.contract.interiorBandM
+                              : -background;
+    auto isClamp = [&](double v) {
+        return std::abs(v - outside) <= 1e-6 * std::abs(outside) ||
+               std::abs(v - inside) <= 1e-6 * std::abs(inside);
+    };
+    const std::size_t cap = tol.maxListed;
+
+    openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(grid.tree());
+    std::vector<LeafTally> tallies(leaves.leafCount());
+    progress.beginStage("grid checks", leaves.leafCount());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.leafCount(), 16), [&](const auto& r) {
+        auto acc = grid.getConstUnsafeAccessor();
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const auto& leaf = leaves.leaf(i);
+            LeafTally& t = tallies[i];
+            for (auto it = leaf.cbeginValueAll(); it; ++it) {
+                const double v = *it;
+                const openvdb::Coord ijk = it.getCoord();
+                if (!std::isfinite(v)) {
+                    ++t.nonFinite;
+                    note(t.nonFiniteAt, cap, grid, ijk, v);
+                    continue;
+                }
+                if (!it.isValueOn()) {
+                    if (!isClamp(v)) {
+                        ++t.badInactive;
+                        note(t.badInactiveAt, cap, grid, ijk, v);
+                    }
+                    continue;
+                }
+                ++t.active;
+                if (v > outside * (1 + 1e-6) || v < inside * (1 + 1e-6)) {
+                    ++t.outOfBand;
+                    note(t.outOfBandAt, cap, grid, ijk, v);
+                }
+                // A sign change between neighbours a, b needs the surface between them, so
+                // |φ(a)| + |φ(b)| ≤ h for an exact distance.
+                bool inconsistent = false;
+                for (int a = 0; a < 3; ++a) {
+                    openvdb::Coord n = ijk;
+                    n[a] += 1;
+                    float w;
+                    if (!acc.probeValue(n, w) || !std::isfinite(w)) continue;
+                    if ((v < 0) != (w < 0) && v != 0 && w != 0 &&
+                        std::abs(v) + std::abs(w) > h * (1 + 1e-3))
+                        inconsistent = true;
+                }
+                if (inconsistent) {
+                    ++t.inconsistent;
+                    note(t.inconsistentAt, cap, grid, ijk, v);
+                }
+                // Eikonal residual by central differences, where forward and backward
+                // differences agree (the stencil does not straddle a kink of φ: an edge of the
+                // surface's medial axis or a corner's cone).
+                Eigen::Vector3d g;
+                if (!centralGradient(acc, ijk, h, g)) continue;
+                bool kink = false;
+                for (int a = 0; a < 3 && !kink; ++a) {
+                    openvdb::Coord up = ijk, down = ijk;
+                    up[a] += 1;
+                    down[a] -= 1;
+                    const double forward = (acc.getValue(up) - v) / h;
+                    const double backward = (v - acc.getValue(down)) / h;
+                    kink = std::abs(forward - backward) > 0.25;
+                }
+                if (kink) ++t.kinks;
+                else t.eikonal.push_back(std::abs(g.norm() - 1.0));
+            }
+            progress.advance();
+        }
+    });
+    progress.endStage();
+
+    LevelSetReport report;
+    std::vector<double> eikonal;
+    std::size_t kinks = 0;
+    for (auto& t : tallies) {
+        report.activeVoxels += t.active;
+        report.nonFinite += t.nonFinite;
+        report.badInactive += t.badInactive;
+        report.outOfBand += t.outOfBand;
+        report.signInconsistent += t.inconsistent;
+        kinks += t.kinks;
+        auto append = [cap](std::vector<VoxelFinding>& to, const std::vector<VoxelFinding>& from) {
+            for (const auto& f : from)
+                if (to.size() < cap) to.push_back(f);
+        };
+        append(report.nonFiniteAt, t.nonFiniteAt);
+        append(report.badInactiveAt, t.badInactiveAt);
+        append(report.outOfBandAt, t.outOfBandAt);
+        append(report.signInconsistentAt, t.inconsistentAt);
+        eikonal.insert(eikonal.end(), t.eikonal.begin(), t.eikonal.end());
+    }
+    // Tiles: none may be active; inactive ones must hold a clamp.
+    for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
+        if (it.isVoxelValue()) continue;
+        const double v = *it;
+        const openvdb::Coord ijk = it.getCoord();
+        if (it.isValueOn()) {
+            ++report.activeTiles;
+            continue;
+        }
+        if (!std::isfinite(v)) {
+            ++report.nonFinite;
+            note(report.nonFiniteAt, cap, grid, ijk, v);
+        } else if (!isClamp(v)) {
+            ++report.badInactive;
+            note(report.badInactiveAt, cap, grid, ijk, v);
+        }
+    }
+
+    auto item = [&](const std::string& name, bool pass, std::string measured, std::string limit,
+                    nlohmann::json details = nlohmann::json::object()) {
+        report.items.push_back({"grid", name, pass ? Verdict::Pass : Verdict::Fail,
+                                std::move(measured), std::move(limit), std::move(details)});
+    };
+    item("float level set, uniform voxels", true,
+         fmt::format("voxel {:.6g} m", h), "");
+    const bool backgroundOk = background >= h * (1 - 1e-6) &&
+                              (!wall.hasContract || wall.contract.exteriorBandM <= 0 ||
+                               std::abs(background - wall.contract.exteriorBandM) <=
+                                   1e-6 * background);
+    item("background = exterior band", backgroundOk,
+         fmt::format("{:.6g} m ({:.3g} voxels)", background, background / h),
+         wall.hasContract ? fmt::format("{:.6g} m, ≥ 1 voxel", wall.contract.exteriorBandM)
+                          : "≥ 1 voxel");
+    item("no active tiles", report.activeTiles == 0, count(report.activeTiles), "0");
+    item("finite values", report.nonFinite == 0, count(report.nonFinite), "0",
+         {{"count", report.nonFinite}, {"at", findingsJson(report.nonFiniteAt, false)}});
+    item("active values within the band", report.outOfBand == 0, count(report.outOfBand), "0",
+         {{"count", report.outOfBand}, {"at", findingsJson(report.outOfBandAt, false)}});
+    item("inactive values = band clamps", report.badInactive == 0, count(report.badInactive), "0",
+         {{"count", report.badInactive},
+          {"outside", outside},
+          {"inside", inside},
+          {"at", findingsJson(report.badInactiveAt, false)}});
+    item("sign consistency", report.signInconsistent == 0, count(report.signInconsistent), "0",
+         {{"count", report.signInconsistent},
+          {"at", findingsJson(report.signInconsistentAt, false)}});
+    double maxE = 0, meanE = 0;
+    for (double e : eikonal) maxE = std::max(maxE, e), meanE += e;
+    if (!eikonal.empty()) meanE /= eikonal.size();
+    const double p99 = quantile(eikonal, 0.99);
+    item("eikonal | |∇φ| − 1 | (p99)", p99 <= tol.eikonalP99,
+         fmt::format("p99 {:.3g}, mean {:.3g}, max {:.3g}", p99, meanE, maxE),
+         fmt::format("p99 ≤ {:.3g}", tol.eikonalP99),
+         {{"p99", p99}, {"mean", meanE}, {"max", maxE}, {"voxels", eikonal.size()},
+          {"kinks_excluded", kinks}});
+    CheckItem meta{"grid", "contract metadata", Verdict::Pass,
+                   wall.hasContract && wall.missingKeys.empty() ? "all sdf_ keys" : "", "",
+                   {{"missing", wall.missingKeys}, {"generator", wall.contract.generator}}};
+    if (!wall.missingKeys.empty()) {
+        meta.verdict = Verdict::Warn;
+        meta.measured = wall.hasContract ? fmt::format("{} keys missing", wall.missingKeys.size())
+                                         : "none (grid of another tool; checked all the same)";
+    }
+    report.items.push_back(meta);
+    return report;
+}
+
+}  // namespace sdfdem

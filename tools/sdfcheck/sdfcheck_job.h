@@ -1,0 +1,51 @@
+// One sdfcheck run as a library call: load the grid (any level-set .vdb), run the grid checks,
+// the DEM fitness checks and, with a mesh, the comparison against its exact signed distance;
+// print the table, write the JSON report and the PNG slices. main.cpp only parses flags.
+//
+// Example:
+//   SdfCheckOptions o;
+//   o.grid = "die.vdb";  o.mesh = "die.stl";  o.particleDiameter = "1mm";
+//   Progress progress(Progress::Mode::Auto, "sdfcheck");
+//   bool ok = runSdfCheck(o, progress, std::cout).passed;   // exit 0 or 1
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/progress.h"
+
+namespace sdfdem {
+
+struct SdfCheckOptions {
+    std::filesystem::path grid;
+    std::string gridName;             ///< empty: the file's first float grid
+    std::filesystem::path mesh;       ///< optional: compare with the exact distance
+    std::string unit;                 ///< mesh unit; empty: the grid's sdf_source_unit, else mm
+    std::string particleDiameter;     ///< e.g. 1mm; empty: no DEM fitness checks
+    std::string bandMargin = "1vox";  ///< exterior band ≥ radius + margin
+    std::size_t sample = 0;           ///< 0: every active voxel
+    std::uint64_t seed = 1;
+    std::filesystem::path report;     ///< JSON report
+    std::vector<std::string> slices;  ///< "z=0.012", "x=-3mm", ...
+    std::filesystem::path pngDir = ".";
+    std::string toleranceDistance = "1e-3vox";
+    double toleranceEikonal = 0.1;    ///< 99th percentile of | |∇φ| − 1 |
+    std::size_t worst = 10;
+    bool quiet = false;
+};
+
+struct SdfCheckResult {
+    bool passed = false;
+    nlohmann::json report;
+    std::vector<std::filesystem::path> pictures;
+};
+
+/// Throws InputError/UsageError for input that cannot be checked (exit 2 in the program).
+SdfCheckResult runSdfCheck(const SdfCheckOptions& options, Progress& progress, std::ostream& out);
+
+}  // namespace sdfdem
