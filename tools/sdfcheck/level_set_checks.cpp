@@ -24,7 +24,7 @@ struct LeafTally {
     std::size_t active = 0, nonFinite = 0, badInactive = 0, outOfBand = 0, inconsistent = 0;
     std::size_t kinks = 0;
     std::vector<VoxelFinding> nonFiniteAt, badInactiveAt, outOfBandAt, inconsistentAt;
-    std::vector<double> eikonal;  // | |∇φ| − 1 | where the stencil is smooth
+    std::vector<float> eikonal;  // | |∇φ| − 1 | where the stencil is smooth
 };
 
 void note(std::vector<VoxelFinding>& list, std::size_t cap, const openvdb::FloatGrid& grid,
@@ -110,7 +110,7 @@ LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol
                     kink = std::abs(forward - backward) > 0.25;
                 }
                 if (kink) ++t.kinks;
-                else t.eikonal.push_back(std::abs(g.norm() - 1.0));
+                else t.eikonal.push_back(static_cast<float>(std::abs(g.norm() - 1.0)));
             }
             progress.advance();
         }

@@ -24,6 +24,7 @@ struct MeshComparisonOptions {
     double signIgnoreM = 0;       ///< sign errors are ignored where |d| is below this
     std::size_t worst = 10;
     bool windingSign = false;     ///< the mesh is not watertight
+    bool keepErrors = false;      ///< keep every voxel's error (for slice overlays)
 };
 
 struct ErrorStats {
@@ -40,7 +41,7 @@ struct MeshComparison {
     std::vector<ErrorStats> byBand;  ///< |d| in [k, k+1) voxels
     ErrorStats angleDegrees;         ///< ∇φ against the exact direction, where defined
     std::vector<VoxelFinding> worst, signErrorAt, distanceErrorAt;
-    /// Per compared voxel, for slice overlays: index and error (value − exact), metres.
+    /// With keepErrors, per compared voxel: index and error (value − exact), metres.
     std::vector<std::pair<openvdb::Coord, float>> errors;
 };
 

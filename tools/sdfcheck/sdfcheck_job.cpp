@@ -187,6 +187,7 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
         mo.signIgnoreM = 1e-3 * h;
         mo.worst = o.worst;
         mo.windingSign = winding;
+        mo.keepErrors = !slices.empty();
         comparison = compareWithMesh(wall, mesh, mo, progress);
         items.push_back({"mesh", "distance error", comparison.distanceErrors ? Verdict::Fail : Verdict::Pass,
                          fmt::format("{} above tolerance; max {:.3g} vox, RMS {:.3g} vox", comparison.distanceErrors,
