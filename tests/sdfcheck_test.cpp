@@ -248,6 +248,15 @@ TEST(SdfCheck, FindsAThinWallAndANarrowGapWhereTheyAre) {
     EXPECT_NEAR(gap["min_width_m"].get<double>(), 0.6e-3, 0.1e-3);
     EXPECT_LT(gap["bbox_m"]["max"][0].get<double>() - gap["bbox_m"]["min"][0].get<double>(), 0.3e-3);
     EXPECT_TRUE(thinRegion(report(dir / "blocks.json"), "thin wall").is_null());
+    // Found whatever the band: with a band of 0.2 mm the gap's middle is outside it.
+    mesh2sdf(dir / "blocks.obj", dir / "narrowband.vdb", "--voxel 0.1mm --band 2vox --sign winding", dir);
+    r = runTool("sdfcheck", (dir / "narrowband.vdb").string() + " --particle-diameter 1mm --band-margin 0mm --report " +
+                                (dir / "narrowband.json").string(),
+                dir);
+    const json gap2 = thinRegion(report(dir / "narrowband.json"), "narrow gap");
+    ASSERT_FALSE(gap2.is_null()) << r.out;
+    EXPECT_NEAR(gap2["centroid_m"][0].get<double>(), 5.3e-3, 0.1e-3);
+    EXPECT_NEAR(gap2["min_width_m"].get<double>(), 0.6e-3, 0.1e-3);
     // With 0.5 mm particles the same gap is no longer narrow.
     r = runTool("sdfcheck", (dir / "blocks.vdb").string() + " --particle-diameter 0.5mm --report " +
                                 (dir / "blocks2.json").string(),

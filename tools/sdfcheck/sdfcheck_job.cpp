@@ -106,6 +106,7 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
         fs::create_directories(o.pngDir, ec);
         checkWritableDestination(o.pngDir / "slice.png", "--png-dir");
     }
+    const LengthSpec marginSpec = parseLength(o.bandMargin, "--band-margin");
     const WallGrid wall = loadWallGrid(o.grid, o.gridName);
     const double h = wall.voxelM;
     const LengthSpec tolSpec = parseLength(o.toleranceDistance, "--tolerance-distance");
@@ -129,7 +130,7 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
     const ThinFeatureReport thin = findThinFeatures(wall, diameter, progress);
     if (diameter > 0) {
         const double r = 0.5 * diameter;
-        const double margin = parseLength(o.bandMargin, "--band-margin").resolve(h);
+        const double margin = marginSpec.resolve(h);
         const double need = r + margin;
         items.push_back({"fitness", "exterior band ≥ radius + margin",
                          wall.exteriorBandM >= need * (1 - 1e-9) ? Verdict::Pass : Verdict::Fail,

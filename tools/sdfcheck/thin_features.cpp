@@ -8,6 +8,7 @@
 #include <map>
 #include <unordered_set>
 
+#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tree/LeafManager.h>
 
 #include "tools/sdfcheck/check_item.h"
@@ -44,50 +45,77 @@ ThinFeatureReport findThinFeatures(const WallGrid& wall, double diameter, Progre
     std::vector<std::vector<Flag>> perLeaf(leaves.leafCount());
     progress.beginStage("thin features", leaves.leafCount());
 
-    auto classify = [&](double s, double width) -> int {
-        if (s < 0) return width < wallLimit ? kWall : -1;
+    auto classify = [&](double material, double width) -> int {
+        if (material < 0) return width < wallLimit ? kWall : -1;
         if (width < 2.0 * h) return kUnresolvedGap;
         return width < gapLimit ? kNarrowGap : -1;
     };
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.leafCount(), 16), [&](const auto& r) {
         auto acc = grid.getConstUnsafeAccessor();
+        // Trilinear φ at an index-space position (voxel centres at integers).
+        auto sampleIndex = [&](const Eigen::Vector3d& x) {
+            return static_cast<double>(
+                openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3R(x.x(), x.y(), x.z())));
+        };
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             for (auto it = leaves.leaf(i).cbeginValueOn(); it; ++it) {
                 const double v = *it;
                 if (!std::isfinite(v) || v == 0) continue;
                 const double s = v < 0 ? -1.0 : 1.0;
                 const openvdb::Coord ijk = it.getCoord();
-                double best = std::numeric_limits<double>::infinity();
+                Eigen::Vector3d g0;
+                if (!centralGradient(acc, ijk, h, g0) || g0.norm() == 0) continue;
+                const Eigen::Vector3d n0 = g0.normalized();
+                // Unresolved sheet between x and x + e.
                 for (int a = 0; a < 3; ++a) {
-                    openvdb::Coord up = ijk, down = ijk;
+                    openvdb::Coord up = ijk;
                     up[a] += 1;
-                    down[a] -= 1;
-                    float fu, fd;
-                    const bool hasUp = acc.probeValue(up, fu) && std::isfinite(fu);
-                    const bool hasDown = acc.probeValue(down, fd) && std::isfinite(fd);
-                    Eigen::Vector3d g0, gu, gd;
-                    // Unresolved sheet between x and x + e.
-                    if (hasUp && (fu < 0) == (v < 0) && s * (v + fu) < h * (1 - 1e-3) &&
-                        centralGradient(acc, ijk, h, g0) && centralGradient(acc, up, h, gu) &&
-                        g0.normalized().dot(gu.normalized()) < -0.7)
-                        best = std::min(best, 0.0);
-                    // Ridge at x.
-                    if (!hasUp || !hasDown) continue;
-                    if (!(s * v >= s * fu && s * v >= s * fd)) continue;
-                    if (!centralGradient(acc, up, h, gu) || !centralGradient(acc, down, h, gd))
-                        continue;
-                    const Eigen::Vector3d nu = gu.normalized(), nd = gd.normalized();
-                    if (nu.dot(nd) >= -0.7) continue;
-                    const double slope = 0.5 * (std::abs(nu[a]) + std::abs(nd[a]));
-                    best = std::min(best, s * (fu + fd) + 2.0 * slope * h);
+                    float fu;
+                    Eigen::Vector3d gu;
+                    if (acc.probeValue(up, fu) && std::isfinite(fu) && (fu < 0) == (v < 0) &&
+                        s * (v + fu) < h * (1 - 1e-3) && centralGradient(acc, up, h, gu) &&
+                        n0.dot(gu.normalized()) < -0.7) {
+                        const int kind = classify(-s, 0.0);
+                        if (kind >= 0) perLeaf[i].push_back({ijk, kind, 0.0});
+                    }
                 }
-                if (!std::isfinite(best)) continue;
-                // A sheet thinner than a voxel between two voxels of one sign is of the other
-                // material: solid between free-space voxels, free space between solid ones.
-                const double material = best == 0.0 ? -s : s;
-                const int kind = classify(material, best);
-                if (kind >= 0) perLeaf[i].push_back({ijk, kind, best});
+                // A ray from the surface layer across the material of x (index space: voxels).
+                if (s * v >= h) continue;
+                const double limit = (s < 0 ? wallLimit : gapLimit) / h;
+                const Eigen::Vector3d start(ijk.x(), ijk.y(), ijk.z());
+                const Eigen::Vector3d direction = s * n0;
+                const double behind = s * v / h;  // distance back to the wall x sits on
+                double t = 0.0, previous = s * v / h;
+                for (int step = 0; step < 10000 && t + behind < limit; ++step) {
+                    const double advance = std::max(previous, 0.5);
+                    const double next = t + advance;
+                    const double f = s * sampleIndex(start + next * direction) / h;
+                    if (f <= 0.0) {
+                        const double crossing = t + advance * previous / (previous - f);
+                        const double width = crossing + behind;
+                        const Eigen::Vector3d end = start + crossing * direction;
+                        const double e = 0.5;
+                        Eigen::Vector3d ge;
+                        for (int a = 0; a < 3; ++a) {
+                            Eigen::Vector3d d = Eigen::Vector3d::Zero();
+                            d[a] = e;
+                            ge[a] = sampleIndex(end + d) - sampleIndex(end - d);
+                        }
+                        if (width < limit && ge.norm() > 0 && s * ge.normalized().dot(direction) < -0.7) {
+                            const int kind = classify(s, width * h);
+                            const Eigen::Vector3d mid = start + (0.5 * width - behind) * direction;
+                            if (kind >= 0)
+                                perLeaf[i].push_back({openvdb::Coord(static_cast<int>(std::lround(mid.x())),
+                                                                     static_cast<int>(std::lround(mid.y())),
+                                                                     static_cast<int>(std::lround(mid.z()))),
+                                                      kind, width * h});
+                        }
+                        break;
+                    }
+                    t = next;
+                    previous = f;
+                }
             }
             progress.advance();
         }
@@ -99,7 +127,11 @@ ThinFeatureReport findThinFeatures(const WallGrid& wall, double diameter, Progre
     std::vector<openvdb::Coord> order;
     for (const auto& list : perLeaf)
         for (const Flag& f : list) {
-            flagged.emplace(f.ijk, std::make_pair(f.kind, f.width));
+            auto [it, inserted] = flagged.emplace(f.ijk, std::make_pair(f.kind, f.width));
+            if (!inserted) {  // rays from both walls meet at the same midpoint
+                if (f.kind == it->second.first) it->second.second = std::min(it->second.second, f.width);
+                continue;
+            }
             order.push_back(f.ijk);
             if (f.kind == kWall) ++report.thinWallVoxels;
             else if (f.kind == kUnresolvedGap) ++report.unresolvedGapVoxels;

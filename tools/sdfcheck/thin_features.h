@@ -1,12 +1,13 @@
 // Thin solid walls and narrow gaps of a wall grid, found and located.
 //
-// Both are ridges of |φ| between two opposite surfaces: along a grid axis e, a voxel x where
-// s·φ (s the sign of φ(x)) has a local maximum and the gradients one voxel either side point
-// against each other (∇φ(x−e)·∇φ(x+e) < −0.7: walls facing each other, not a corner). With
-// the slope c = |∂φ/∂e| of the two flanks, the ridge of a tent-shaped profile peaks at
-// P = s(φ(x−e) + φ(x+e))/2 + c h, so the feature is 2P thick. A sheet thinner than a voxel can
-// hold no voxel of its own: it shows as two neighbours of the same sign, nearer to each other's
-// surface than a voxel (s φ(x) + s φ(x+e) < h) with opposite gradients.
+// From every voxel of the surface layer (0 < s·φ < h, s the side it is on) a ray leaves the
+// wall along s∇φ/|∇φ| through its own material and is marched by sphere tracing — each step
+// the sampled s·φ, a lower bound of the distance to any surface (the band's clamp beyond it), so
+// no surface is stepped over — until it crosses a surface that faces it (s∇φ·direction < −0.7:
+// walls facing each other, not a corner). The crossing's distance plus s·φ at the start is the
+// feature's width, found whatever the band; the ray's midpoint locates it. A sheet thinner than
+// a voxel holds no voxel of its own: it shows as two neighbours of the same sign, nearer to each
+// other's surface than a voxel (s φ(x) + s φ(x+e) < h), with opposite gradients.
 //
 // Solid (φ < 0) thinner than 2 voxels is a thin wall: the grid cannot resolve it. Free space
 // (φ > 0) thinner than 2 voxels is an unresolved gap; thinner than the particle diameter a
