@@ -9,10 +9,12 @@ add_executable(sdfdem_tests
   winding_number_test.cpp
   mesh2sdf_cli_test.cpp
   sdfgrid_test.cpp
-  sdfcheck_test.cpp)
+  sdfcheck_test.cpp
+  geometries_test.cpp)
 target_link_libraries(sdfdem_tests PRIVATE sdfdem_sdfcheck ${STB_LIBRARY} sdfdem_mesh2sdf GTest::gtest_main TBB::tbb assimp::assimp sdfdem_warnings)
 target_compile_definitions(sdfdem_tests PRIVATE
   SDFDEM_TEST_DATA="${SDFDEM_TEST_DATA}"
+  SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 include(GoogleTest)
 gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60)

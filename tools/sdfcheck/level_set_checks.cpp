@@ -11,7 +11,7 @@
 
 namespace sdfdem {
 
-double quantile(std::vector<double>& values, double q) {
+double quantile(std::vector<float>& values, double q) {
     if (values.empty()) return 0.0;
     const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(q * (values.size() - 1) + 0.5));
     std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
@@ -118,7 +118,7 @@ LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol
     progress.endStage();
 
     LevelSetReport report;
-    std::vector<double> eikonal;
+    std::vector<float> eikonal;
     std::size_t kinks = 0;
     for (auto& t : tallies) {
         report.activeVoxels += t.active;
@@ -136,6 +136,7 @@ LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol
         append(report.outOfBandAt, t.outOfBandAt);
         append(report.signInconsistentAt, t.inconsistentAt);
         eikonal.insert(eikonal.end(), t.eikonal.begin(), t.eikonal.end());
+        std::vector<float>().swap(t.eikonal);
     }
     // Tiles: none may be active; inactive ones must hold a clamp.
     for (auto it = grid.tree().cbeginValueAll(); it; ++it) {

@@ -39,6 +39,6 @@ LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol
                              Progress& progress);
 
 /// Quantile q ∈ [0, 1] of `values` (sorted in place).
-double quantile(std::vector<double>& values, double q);
+double quantile(std::vector<float>& values, double q);
 
 }  // namespace sdfdem

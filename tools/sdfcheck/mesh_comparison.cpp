@@ -30,16 +30,35 @@ struct VoxelResult {
     float angle;  // degrees, < 0 when undefined
 };
 
-ErrorStats statsOf(std::vector<double> v) {
+// Statistics of |errors| (or angles), reordering the values in place for the percentile.
+ErrorStats statsOf(std::vector<float>& v) {
     ErrorStats s;
     s.voxels = v.size();
     if (v.empty()) return s;
     double sum = 0, sum2 = 0;
-    for (double e : v) s.max = std::max(s.max, e), sum += e, sum2 += e * e;
+    for (float e : v) s.max = std::max(s.max, static_cast<double>(e)), sum += e, sum2 += double(e) * e;
     s.mean = sum / v.size();
     s.rms = std::sqrt(sum2 / v.size());
-    s.p99 = quantile(v, 0.99);
+    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(0.99 * (v.size() - 1) + 0.5));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    s.p99 = v[k];
     return s;
+}
+
+// What one leaf contributes; leaves are merged in tree order, so the result does not depend
+// on the thread count.
+struct LeafSummary {
+    std::size_t compared = 0, nonFinite = 0, signErrors = 0, distanceErrors = 0;
+    std::vector<VoxelFinding> signAt, distanceAt;
+    std::vector<std::vector<float>> bands;  // |error| by |d| band
+    std::vector<float> angles;
+    std::vector<VoxelResult> worst;          // the leaf's largest |error|, at most `worst`
+    std::vector<std::pair<openvdb::Coord, float>> errors;
+};
+
+bool larger(const VoxelResult& a, const VoxelResult& b) {
+    const float ea = std::abs(a.error), eb = std::abs(b.error);
+    return ea > eb || (ea == eb && a.ijk < b.ijk);
 }
 
 }  // namespace
@@ -87,7 +106,7 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
 
     const double cap = std::max(std::abs(static_cast<double>(grid.background())), wall.interiorBandM) +
                        2.0 * h;
-    std::vector<std::vector<VoxelResult>> results(leaves.leafCount());
+    std::vector<LeafSummary> summaries(leaves.leafCount());
     progress.beginStage("mesh distances", leaves.leafCount());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.leafCount(), 4), [&](const auto& r) {
         auto acc = grid.getConstUnsafeAccessor();
@@ -112,7 +131,37 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
             search.beginLeaf(origin, c.distance, cap);
             std::uint32_t seed = c.triangle;
             openvdb::Coord sub(std::numeric_limits<int>::min());
-            results[i].reserve(voxels.size());
+            LeafSummary& sum = summaries[i];
+            auto record = [&](const VoxelResult& v) {
+                const double exact = static_cast<double>(v.value) - v.error;
+                ++sum.compared;
+                if (o.keepErrors) sum.errors.emplace_back(v.ijk, v.error);
+                const bool signError = std::abs(exact) > o.signIgnoreM && (v.value < 0) != (exact < 0);
+                if (signError || std::abs(v.error) > o.toleranceM) {
+                    const VoxelFinding f{v.ijk, voxelWorld(grid, v.ijk), v.value, exact};
+                    if (signError) {
+                        ++sum.signErrors;
+                        if (sum.signAt.size() < 100) sum.signAt.push_back(f);
+                    } else {
+                        ++sum.distanceErrors;
+                        if (sum.distanceAt.size() < 100) sum.distanceAt.push_back(f);
+                    }
+                }
+                const auto band = static_cast<std::size_t>(std::abs(exact) / h);
+                if (sum.bands.size() <= band) sum.bands.resize(band + 1);
+                sum.bands[band].push_back(std::abs(v.error));
+                if (v.angle >= 0) sum.angles.push_back(v.angle);
+                if (o.worst > 0) {
+                    if (sum.worst.size() < o.worst) {
+                        sum.worst.push_back(v);
+                        std::push_heap(sum.worst.begin(), sum.worst.end(), larger);
+                    } else if (larger(v, sum.worst.front())) {
+                        std::pop_heap(sum.worst.begin(), sum.worst.end(), larger);
+                        sum.worst.back() = v;
+                        std::push_heap(sum.worst.begin(), sum.worst.end(), larger);
+                    }
+                }
+            };
             for (const openvdb::Coord& ijk : voxels) {
                 const openvdb::Coord subOrigin = ijk & ~openvdb::Coord::ValueType(3);
                 if (subOrigin != sub) {
@@ -121,7 +170,7 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
                 }
                 const float value = leaf.getValue(ijk);
                 if (!std::isfinite(value)) {
-                    results[i].push_back({ijk, value, 0.0f, -1.0f});
+                    ++sum.nonFinite;
                     continue;
                 }
                 const Eigen::Vector3d p = search.voxelCentre(ijk);
@@ -137,52 +186,42 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
                     angle = static_cast<float>(std::acos(cosine) * 180.0 / M_PI);
                 }
                 // The exact value is kept in double as a difference: value − exact is the error.
-                results[i].push_back({ijk, value, static_cast<float>(value - s * n.distance), angle});
+                record({ijk, value, static_cast<float>(value - s * n.distance), angle});
             }
         }
     });
     progress.endStage();
 
 MeshComparison out;
-    std::vector<double> all, angles;
-    std::vector<std::vector<double>> bands;
-    std::vector<std::pair<float, const VoxelResult*>> ranked;
-    for (const auto& list : results)
-        for (const VoxelResult& v : list) {
-            if (!std::isfinite(v.value)) {
-                ++out.skippedNonFinite;
-                continue;
-            }
-            ++out.compared;
-            const double error = v.error;
-            const double exact = static_cast<double>(v.value) - error;
-            if (o.keepErrors) out.errors.emplace_back(v.ijk, v.error);
-            const bool signError = std::abs(exact) > o.signIgnoreM && (v.value < 0) != (exact < 0);
-            const VoxelFinding f{v.ijk, voxelWorld(grid, v.ijk), v.value, exact};
-            if (signError) {
-                ++out.signErrors;
-                if (out.signErrorAt.size() < 100) out.signErrorAt.push_back(f);
-            } else if (std::abs(error) > o.toleranceM) {
-                ++out.distanceErrors;
-                if (out.distanceErrorAt.size() < 100) out.distanceErrorAt.push_back(f);
-            }
-            all.push_back(std::abs(error));
-            const auto band = static_cast<std::size_t>(std::abs(exact) / h);
-            if (bands.size() <= band) bands.resize(band + 1);
-            bands[band].push_back(std::abs(error));
-            if (v.angle >= 0) angles.push_back(v.angle);
-            ranked.emplace_back(std::abs(v.error), &v);
+    std::vector<float> all, angles;
+    std::vector<std::vector<float>> bands;
+    std::vector<VoxelResult> worst;
+    for (LeafSummary& sum : summaries) {
+        out.compared += sum.compared;
+        out.skippedNonFinite += sum.nonFinite;
+        out.signErrors += sum.signErrors;
+        out.distanceErrors += sum.distanceErrors;
+        for (const auto& f : sum.signAt)
+            if (out.signErrorAt.size() < 100) out.signErrorAt.push_back(f);
+        for (const auto& f : sum.distanceAt)
+            if (out.distanceErrorAt.size() < 100) out.distanceErrorAt.push_back(f);
+        if (bands.size() < sum.bands.size()) bands.resize(sum.bands.size());
+        for (std::size_t b = 0; b < sum.bands.size(); ++b) {
+            bands[b].insert(bands[b].end(), sum.bands[b].begin(), sum.bands[b].end());
+            all.insert(all.end(), sum.bands[b].begin(), sum.bands[b].end());
+            std::vector<float>().swap(sum.bands[b]);
         }
-    out.overall = statsOf(std::move(all));
-    for (auto& b : bands) out.byBand.push_back(statsOf(std::move(b)));
-    out.angleDegrees = statsOf(std::move(angles));
-    const std::size_t worst = std::min(o.worst, ranked.size());
-    std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(worst), ranked.end(),
-                      [](const auto& a, const auto& b) {
-                          return a.first > b.first || (a.first == b.first && a.second->ijk < b.second->ijk);
-                      });
-    for (std::size_t i = 0; i < worst; ++i) {
-        const VoxelResult& v = *ranked[i].second;
+        angles.insert(angles.end(), sum.angles.begin(), sum.angles.end());
+        std::vector<float>().swap(sum.angles);
+        worst.insert(worst.end(), sum.worst.begin(), sum.worst.end());
+        out.errors.insert(out.errors.end(), sum.errors.begin(), sum.errors.end());
+    }
+    out.overall = statsOf(all);
+    for (auto& b : bands) out.byBand.push_back(statsOf(b));
+    out.angleDegrees = statsOf(angles);
+    std::sort(worst.begin(), worst.end(), larger);
+    for (std::size_t i = 0; i < std::min(o.worst, worst.size()); ++i) {
+        const VoxelResult& v = worst[i];
         out.worst.push_back({v.ijk, voxelWorld(grid, v.ijk), v.value, static_cast<double>(v.value) - v.error});
     }
     return out;
