@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_meshes.h"
+#include "tool_run.h"
 #include "tools/mesh2sdf/mesh_diagnosis.h"
 #include "tools/mesh2sdf/mesh_import.h"
 
@@ -119,19 +120,12 @@ TEST(Geometries, EveryShippedStlIsClosedOutwardAndOfItsAnalyticVolume) {
     }
 }
 
-struct ToolRun {
-    int code;
-    std::string out;
-};
+using test::ToolRun;
 
 ToolRun run(const std::string& tool, const std::string& args, const fs::path& dir) {
-    const std::string cmd = std::string(SDFDEM_BIN_DIR) + "/" + tool + " " + args + " >" +
-                            (dir / "out.txt").string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(dir / "out.txt");
-    std::stringstream s;
-    s << in.rdbuf();
-    return {WEXITSTATUS(status), s.str()};
+    ToolRun r = test::runTool(tool, args, dir);
+    r.out += r.err;  // one transcript for the failure messages
+    return r;
 }
 
 nlohmann::json readJson(const fs::path& p) {

@@ -11,6 +11,7 @@
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
 #include "test_meshes.h"
+#include "tool_run.h"
 
 namespace sdfdem {
 namespace {
@@ -18,23 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
-struct CliRun {
-    int code;
-    std::string out, err;
-};
+using test::ToolRun;
 
-CliRun run(const std::string& args, const fs::path& dir) {
-    const std::string cmd = std::string(SDFDEM_BIN_DIR) + "/mesh2sdf " + args + " >" +
-                            (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
-    const int status = std::system(cmd.c_str());
-    auto slurp = [](const fs::path& p) {
-        std::ifstream in(p);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    };
-    return {WEXITSTATUS(status), slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
-}
+ToolRun run(const std::string& args, const fs::path& dir) { return test::runTool("mesh2sdf", args, dir); }
 
 openvdb::FloatGrid::Ptr load(const fs::path& path) {
     return loadWallGrid(path, "").grid;
@@ -48,7 +35,7 @@ TEST(Mesh2SdfCli, OpenBoxGetsTheWindingSignAwayFromTheHoleAndAWarning) {
     TriangleMesh box = test::makeBox(kLo, kHi);
     box.triangles.erase(box.triangles.begin() + 2, box.triangles.begin() + 4);  // no z = hi face
     test::writeObj(dir / "open.obj", box);
-    const CliRun r = run((dir / "open.obj").string() + " -o " + (dir / "open.vdb").string() +
+    const ToolRun r = run((dir / "open.obj").string() + " -o " + (dir / "open.vdb").string() +
                           " --voxel 0.25mm --band 3vox",
                       dir);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -85,7 +72,7 @@ TEST(Mesh2SdfCli, InvertedMeshIsFlippedWithAWarningAndGivesTheSameGrid) {
     test::writeObj(dir / "inverted.obj", box);
     const std::string flags = " --voxel 0.25mm --band 2vox --interior-band 2vox --name box";
     ASSERT_EQ(run((dir / "good.obj").string() + " -o " + (dir / "good.vdb").string() + flags, dir).code, 0);
-    const CliRun r = run((dir / "inverted.obj").string() + " -o " + (dir / "inverted.vdb").string() + flags, dir);
+    const ToolRun r = run((dir / "inverted.obj").string() + " -o " + (dir / "inverted.vdb").string() + flags, dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("negative"), std::string::npos) << r.err;
     const auto good = load(dir / "good.vdb"), inverted = load(dir / "inverted.vdb");
@@ -102,7 +89,7 @@ TEST(Mesh2SdfCli, HollowBoxHasAPositiveCavityAndANegativeShell) {
     TriangleMesh inner = test::makeBox(Vector3d(3.13, 2.21, 1.17), Vector3d(7.13, 4.21, 3.17));
     flipOrientation(inner);  // the cavity's faces point into it, away from the solid
     test::writeObj(dir / "hollow.obj", test::merged(test::makeBox(kLo, kHi), inner));
-    const CliRun r = run((dir / "hollow.obj").string() + " -o " + (dir / "hollow.vdb").string() +
+    const ToolRun r = run((dir / "hollow.obj").string() + " -o " + (dir / "hollow.vdb").string() +
                           " --voxel 0.2mm --band 2vox --interior-band 2vox",
                       dir);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -132,7 +119,7 @@ TEST(Mesh2SdfCli, PlateThinnerThanAVoxelKeepsBothSidesPositive) {
     const auto dir = test::freshDirectory("cli_plate");
     // 0.1 mm thick plate, voxel 0.2 mm.
     test::writeObj(dir / "plate.obj", test::makeBox(Vector3d(0.05, 0.05, 1.03), Vector3d(6.05, 4.05, 1.13)));
-    const CliRun r = run((dir / "plate.obj").string() + " -o " + (dir / "plate.vdb").string() +
+    const ToolRun r = run((dir / "plate.obj").string() + " -o " + (dir / "plate.vdb").string() +
                           " --voxel 0.2mm --band 3vox",
                       dir);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -193,7 +180,7 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
          2, root ? "does not exist" : "not writable"},
     };
     for (const Case& c : cases) {
-        const CliRun r = run(c.args, dir);
+        const ToolRun r = run(c.args, dir);
         EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
         EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
         EXPECT_FALSE(fs::exists(dir / "out.vdb")) << c.args;
@@ -218,18 +205,13 @@ TEST(Mesh2SdfCli, FailedRunKeepsThePreviousGood) {
     EXPECT_NO_THROW(load(dir / "box.vdb"));
 }
 
-std::string bytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+std::string bytes(const fs::path& p) { return test::slurp(p); }
 
 TEST(Mesh2SdfCli, OneAndTwoThreadsWriteIdenticalBytesButTheUuid) {
     const auto dir = test::freshDirectory("cli_threads");
     const std::string bunny = std::string(SDFDEM_TEST_DATA) + "/bunny.obj";
     for (int t : {1, 2}) {
-        const CliRun r = run(bunny + " --unit cm -o " + (dir / ("t" + std::to_string(t) + ".vdb")).string() +
+        const ToolRun r = run(bunny + " --unit cm -o " + (dir / ("t" + std::to_string(t) + ".vdb")).string() +
                               " --voxel 0.2mm --threads " + std::to_string(t) + " --quiet",
                           dir);
         ASSERT_EQ(r.code, 0) << r.err;

@@ -16,6 +16,7 @@
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
 #include "test_meshes.h"
+#include "tool_run.h"
 
 namespace sdfdem {
 namespace {
@@ -24,24 +25,9 @@ namespace fs = std::filesystem;
 using Eigen::Vector3d;
 using nlohmann::json;
 
-struct Result {
-    int code;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-Result runTool(const std::string& tool, const std::string& args, const fs::path& dir) {
-    const std::string cmd = std::string(SDFDEM_BIN_DIR) + "/" + tool + " " + args + " >" +
-                            (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string();
-    const int status = std::system(cmd.c_str());
-    return {WEXITSTATUS(status), slurp(dir / "out.txt"), slurp(dir / "err.txt")};
-}
+using test::runTool;
+using test::slurp;
+using Result = test::ToolRun;
 
 void mesh2sdf(const fs::path& mesh, const fs::path& grid, const std::string& flags,
               const fs::path& dir) {

@@ -4,6 +4,7 @@ add_library(sdfdem_mesh2sdf STATIC
   mesh_import.cpp
   mesh_diagnosis.cpp
   orientation_repair.cpp
+  mesh_preparation.cpp
   self_intersections.cpp
   mesh_distance.cpp
   pseudonormal_sign.cpp

@@ -18,7 +18,7 @@
 #include "sdfgrid/grid_contract.h"
 #include "sdfgrid/grid_io.h"
 #include "tools/mesh2sdf/mesh_import.h"
-#include "tools/mesh2sdf/orientation_repair.h"
+#include "tools/mesh2sdf/mesh_preparation.h"
 #include "tools/mesh2sdf/pseudonormal_sign.h"
 #include "tools/mesh2sdf/self_intersections.h"
 #include "tools/mesh2sdf/winding_number.h"
@@ -201,46 +201,15 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     for (const auto& note : imported.notes) progress.message("mesh2sdf: " + note);
     TriangleMesh& mesh = imported.mesh;
 
-    MeshDiagnosis diagnosis = diagnoseMesh(mesh);
+    MeshPreparation prep = prepareMesh(mesh, o.invert);
     if (!quiet) {
         out << fmt::format("mesh {} ({}, unit {})\n", o.input.string(), imported.format,
                            imported.unit);
-        printDiagnosis(out, diagnosis, imported.unit, imported.scaleToM);
+        printDiagnosis(out, prep.original, imported.unit, imported.scaleToM);
     }
-    if (diagnosis.boundaryEdges > 0) {
-        std::string where;
-        for (std::size_t i = 0; i < diagnosis.boundarySamples.size() && i < 3; ++i) {
-            const auto& e = diagnosis.boundarySamples[i];
-            where += fmt::format("{}({:.6g}, {:.6g}, {:.6g})–({:.6g}, {:.6g}, {:.6g}) m",
-                                 i ? ", " : "", e.pa.x(), e.pa.y(), e.pa.z(), e.pb.x(), e.pb.y(),
-                                 e.pb.z());
-        }
-        warn(fmt::format("the mesh is open: {} boundary edges, e.g. {}; the sign comes from the "
-                         "winding number and is uncertain within a few voxels of the holes",
-                         diagnosis.boundaryEdges, where));
-    }
-    if (diagnosis.nonManifoldEdges > 0)
-        warn(fmt::format("{} non-manifold edges (shared by three or more faces)",
-                         diagnosis.nonManifoldEdges));
-    if (diagnosis.inconsistentEdges > 0) {
-        const std::size_t flipped = repairOrientation(mesh, diagnosis.closed());
-        warn(fmt::format("inconsistent face orientation on {} edges: {} faces reoriented",
-                         diagnosis.inconsistentEdges, flipped));
-        diagnosis = diagnoseMesh(mesh);
-    }
-    bool flippedInverted = false;
-    if (diagnosis.signedVolume < 0) {
-        flipOrientation(mesh);
-        flippedInverted = true;
-        warn(fmt::format("the enclosed volume is negative ({:.6g} m³): the normals point inwards; "
-                         "the mesh was flipped",
-                         diagnosis.signedVolume));
-        diagnosis = diagnoseMesh(mesh);
-    }
-    if (o.invert) {
-        flipOrientation(mesh);  // the solid is what lies outside the given surface
-        diagnosis = diagnoseMesh(mesh);
-    }
+    for (const auto& w : prep.warnings) warn(w);
+    const MeshDiagnosis& diagnosis = prep.diagnosis;
+    const bool flippedInverted = prep.flippedInverted;
     result.diagnosis = diagnosis;
 
     json selfIntersectionJson = nullptr;

@@ -13,7 +13,7 @@
 #include "sdfgrid/grid_validation.h"
 #include "tools/mesh2sdf/mesh_diagnosis.h"
 #include "tools/mesh2sdf/mesh_import.h"
-#include "tools/mesh2sdf/orientation_repair.h"
+#include "tools/mesh2sdf/mesh_preparation.h"
 #include "tools/sdfcheck/level_set_checks.h"
 #include "tools/sdfcheck/mesh_comparison.h"
 #include "tools/sdfcheck/slice_image.h"
@@ -35,7 +35,7 @@ json itemJson(const CheckItem& c) {
             {"measured", c.measured}, {"limit", c.limit}, {"details", c.details}};
 }
 
-// The mesh as mesh2sdf saw it: the same orientation repairs, and --invert from the contract.
+// The mesh as mesh2sdf saw it: the same repairs (prepareMesh), and --invert from the contract.
 TriangleMesh meshForGrid(const SdfCheckOptions& o, const WallGrid& wall, std::string& unit,
                          bool& winding, std::vector<std::string>& notes) {
     MeshImportOptions io;
@@ -43,21 +43,10 @@ TriangleMesh meshForGrid(const SdfCheckOptions& o, const WallGrid& wall, std::st
     ImportedMesh imported = importMesh(o.mesh, io);
     unit = imported.unit;
     TriangleMesh mesh = std::move(imported.mesh);
-    MeshDiagnosis d = diagnoseMesh(mesh);
-    if (d.inconsistentEdges > 0) {
-        repairOrientation(mesh, d.closed());
-        notes.push_back("the mesh's orientation was made consistent, as mesh2sdf does");
-        d = diagnoseMesh(mesh);
-    }
-    if (d.signedVolume < 0) {
-        flipOrientation(mesh);
-        notes.push_back("the mesh's normals point inwards; flipped, as mesh2sdf does");
-    }
-    if (wall.contract.inverted) {
-        flipOrientation(mesh);
-        notes.push_back("the grid was made with --invert; so is the reference");
-    }
-    winding = !diagnoseMesh(mesh).watertight();
+    const MeshPreparation prep = prepareMesh(mesh, wall.contract.inverted);
+    for (const auto& w : prep.warnings) notes.push_back("mesh: " + w);
+    if (wall.contract.inverted) notes.push_back("the grid was made with --invert; so is the reference");
+    winding = !prep.diagnosis.watertight();
     if (winding) notes.push_back("the mesh is not watertight: the reference sign is the winding number");
     return mesh;
 }
