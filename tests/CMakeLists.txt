@@ -17,6 +17,12 @@ target_compile_definitions(sdfdem_tests PRIVATE
   SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 include(GoogleTest)
-gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60)
+set(_sdfdem_test_env "")
+if(SDFDEM_SANITIZE MATCHES "address")
+  # OpenVDB's own leak on truncated files (tests/lsan.supp); children inherit the setting.
+  set(_sdfdem_test_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()
+gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "${_sdfdem_test_env}")
 target_include_directories(sdfdem_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 add_dependencies(sdfdem_tests mesh2sdf sdfcheck)
