@@ -67,9 +67,9 @@ void Progress::draw(bool final) {
     const int filled = static_cast<int>(fraction * width + 0.5);
     std::string bar(filled, '#');
     bar.append(width - filled, '.');
-    std::fprintf(stderr, "\r%s  %-18s [%s] %3d%%  %.1f s%s", program_.c_str(), stage_.c_str(),
-                 bar.c_str(), static_cast<int>(fraction * 100.0 + 0.5), stageSeconds(),
-                 final ? "\n" : "");
+    std::fprintf(stderr, "\r%s  %-18s [%s] %3d%%  %.1f s  %s\033[K%s", program_.c_str(),
+                 stage_.c_str(), bar.c_str(), static_cast<int>(fraction * 100.0 + 0.5),
+                 stageSeconds(), detail_.c_str(), final ? "\n" : "");
     std::fflush(stderr);
 }
 
@@ -84,6 +84,11 @@ void Progress::endStage() {
         std::fprintf(stderr, "%s: %s done in %.2f s\n", program_.c_str(), stage_.c_str(),
                      stageSeconds());
     }
+}
+
+void Progress::setDetail(const std::string& text) {
+    std::lock_guard<std::mutex> lock(drawMutex_);
+    detail_ = text;
 }
 
 void Progress::message(const std::string& text) {

@@ -36,6 +36,11 @@ public:
     /// Prints a message on its own line without breaking the bar (stderr).
     void message(const std::string& text);
 
+    /// Extra text drawn after the bar, e.g. "t = 0.012 s  5400 steps/s  ETA 1m20s".
+    void setDetail(const std::string& text);
+
+    Mode mode() const { return mode_; }
+
     /// True once the user asked to stop (SIGINT when installInterruptHandler() was called).
     bool wasInterrupted() const;
     /// Makes Ctrl-C set the interrupted flag instead of killing the process.
@@ -49,6 +54,7 @@ private:
     Mode mode_;
     std::string program_;
     std::string stage_;
+    std::string detail_;
     std::uint64_t total_ = 0;
     std::atomic<std::uint64_t> done_{0};
     std::chrono::steady_clock::time_point stageStart_;

@@ -12,6 +12,23 @@
 
 namespace sdfdem {
 
+namespace {
+
+std::string toHex(const unsigned char* digest, unsigned int length) {
+    std::string hex;
+    for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
+    return hex;
+}
+
+}  // namespace
+
+std::string sha256Hex(const std::string& bytes) {
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int length = 0;
+    EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
+    return toHex(digest, length);
+}
+
 std::string sha256OfFile(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fmt::format("cannot read '{}' to hash it", path.string()));
@@ -25,9 +42,7 @@ std::string sha256OfFile(const std::filesystem::path& path) {
     unsigned char digest[EVP_MAX_MD_SIZE];
     unsigned int length = 0;
     EVP_DigestFinal_ex(ctx.get(), digest, &length);
-    std::string hex;
-    for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
-    return hex;
+    return toHex(digest, length);
 }
 
 }  // namespace sdfdem

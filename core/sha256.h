@@ -1,5 +1,6 @@
 // SHA-256 of a file's bytes (OpenSSL's libcrypto), as lowercase hex: the grid contract's
-// sdf_source_sha256, so that a grid names exactly which mesh it was made from.
+// sdf_source_sha256, so that a grid names exactly which mesh it was made from, and of byte
+// strings, so that two solver states can be compared bit for bit.
 #pragma once
 
 #include <filesystem>
@@ -9,5 +10,8 @@ namespace sdfdem {
 
 /// @return 64 hex digits; throws InputError if the file cannot be read.
 std::string sha256OfFile(const std::filesystem::path& path);
+
+/// @return 64 hex digits of the SHA-256 of `bytes` (e.g. a solver state, for determinism).
+std::string sha256Hex(const std::string& bytes);
 
 }  // namespace sdfdem
