@@ -1,0 +1,168 @@
+// A DEM scenario as plain data: what `sdfdem run scenario.toml` simulates.
+//
+// scenario_file.cpp fills it from TOML (docs/scenario.md documents every key); tests build it
+// directly. Every value is in SI units. `where` strings name the file, line and key a value
+// came from, so errors found later (a grid too coarse, a time step too large) still point the
+// user at the line to change.
+//
+// Example:
+//   Scenario s = loadScenarioFile("scenarios/drop.toml");
+//   Simulation sim(s, progress);
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sdfdem {
+
+using Vec3Spec = std::array<double, 3>;
+
+struct SimulationSpec {
+    std::string name;                    ///< default: the scenario file's stem
+    double timeStep = 0.0;               ///< s
+    double endTime = 0.0;                ///< s
+    Vec3Spec gravity = {0.0, 0.0, -9.81};
+    std::uint64_t seed = 1;
+    int threads = 0;                     ///< 0: every core
+    double skin = -1.0;                  ///< m; < 0: 0.1 × largest particle diameter
+    int reorderEvery = 20;               ///< neighbour rebuilds between reorderings by cell
+    std::string whereTimeStep;           ///< "file:line [simulation] time_step"
+};
+
+/// Particles whose centre leaves this box are removed and reported.
+struct DomainSpec {
+    Vec3Spec min{}, max{};
+    std::string where;
+};
+
+struct ContactSpec {
+    double normalStiffness = 0.0;        ///< k_n, N/m
+    double tangentialStiffness = -1.0;   ///< k_t, N/m; < 0: 2/7 k_n
+    /// false: η_n from each pair's restitution; true: the absolute values below (N s/m)
+    bool absoluteDamping = false;
+    double normalDamping = 0.0;          ///< η_n, N s/m, absolute damping only
+    double tangentialDamping = 0.0;      ///< η_t, N s/m, absolute damping only
+    std::string where;
+};
+
+struct MaterialSpec {
+    std::string name;
+    double density = 0.0;                ///< kg/m³
+    double restitution = 0.5;            ///< e in (0, 1]
+    double friction = 0.5;               ///< μ ≥ 0
+    double rollingFriction = 0.0;        ///< μ_r ≥ 0 (dimensionless, torque = μ_r R* |F_n|)
+    std::string where;
+};
+
+/// Contact overrides for one pair of materials (particle–particle or particle–wall).
+struct PairSpec {
+    std::string materialA, materialB;
+    std::optional<double> restitution, friction, rollingFriction;
+    std::string where;
+};
+
+/// A rigid pose: x_world = R x_wall + position, R from an axis and an angle.
+struct PoseSpec {
+    Vec3Spec position{};
+    Vec3Spec rotationAxis = {0.0, 0.0, 1.0};
+    double rotationAngleDeg = 0.0;
+};
+
+/// Prescribed wall motion, relative to the initial pose.
+struct MotionSpec {
+    enum class Type { Fixed, Velocity, Keyframes, Rotation };
+    Type type = Type::Fixed;
+    // Velocity: translation at `velocity` (m/s) during [start, stop].
+    Vec3Spec velocity{};
+    double start = 0.0;
+    double stop = std::numeric_limits<double>::infinity();
+    // Keyframes: position offsets (m) at times (s), linear in between, held outside.
+    std::vector<double> times;
+    std::vector<Vec3Spec> positions;
+    // Rotation about the axis through `center` (world) at `angularVelocity` (rad/s) during
+    // [start, stop], right-handed.
+    Vec3Spec axis = {0.0, 0.0, 1.0};
+    Vec3Spec center{};
+    double angularVelocity = 0.0;
+    std::string where;
+};
+
+struct WallSpec {
+    enum class Kind { Grid, Plane };
+    std::string name;
+    Kind kind = Kind::Grid;
+    std::filesystem::path gridFile;      ///< absolute (resolved against the scenario's folder)
+    std::string gridName;                ///< empty: the file's only grid
+    Vec3Spec planePoint{};               ///< Plane: a point on it, wall frame
+    Vec3Spec planeNormal = {0.0, 0.0, 1.0};  ///< Plane: into free space, wall frame
+    std::string material;
+    PoseSpec pose;
+    MotionSpec motion;
+    std::string where;                   ///< "file:line [[wall]] 'name'"
+    std::string whereGrid;               ///< "file:line [[wall]] 'name' key grid"
+};
+
+/// Particle diameters: fixed, or drawn from a distribution truncated to [min, max].
+struct DiameterSpec {
+    enum class Distribution { Fixed, Uniform, Normal, LogNormal };
+    Distribution distribution = Distribution::Fixed;
+    double value = 0.0;                  ///< Fixed
+    double mean = 0.0, std = 0.0;        ///< Normal, LogNormal: of the diameter itself (m)
+    double min = 0.0, max = 0.0;         ///< Uniform bounds; truncation for the others (0: none)
+    std::string where;
+};
+
+struct InsertionSpec {
+    enum class Pattern { Random, Lattice, List };
+    std::string name;                    ///< default "insertion N"
+    std::string material;
+    double time = 0.0;                   ///< s, when the particles appear
+    DiameterSpec diameter;
+    Pattern pattern = Pattern::Random;
+    Vec3Spec regionMin{}, regionMax{};   ///< Random, Lattice: the box
+    bool avoidWalls = true;              ///< only where φ > r for every wall
+    // Random: exactly one of these three (> 0).
+    std::uint64_t count = 0;
+    double mass = 0.0;                   ///< kg
+    double volumeFraction = 0.0;         ///< of the region's volume
+    double latticeSpacing = 0.0;         ///< Lattice: simple cubic, first point spacing/2 in
+    std::vector<Vec3Spec> positions;     ///< List
+    Vec3Spec velocity{};
+    Vec3Spec angularVelocity{};
+    std::string where;
+};
+
+struct OutputSpec {
+    double snapshotInterval = 0.0;       ///< s; 0: first and last state only
+    double seriesInterval = 0.0;         ///< s; 0: every 100 steps
+    double checkpointInterval = 0.0;     ///< s; 0: at the end only
+    bool wallSurfaces = true;            ///< extract wall iso-surfaces for ParaView
+};
+
+struct Scenario {
+    std::filesystem::path file;          ///< the scenario file (empty when built in code)
+    std::string text;                    ///< its full text (embedded in checkpoints)
+    SimulationSpec simulation;
+    DomainSpec domain;
+    ContactSpec contact;
+    std::vector<MaterialSpec> materials;
+    std::vector<PairSpec> pairs;
+    std::vector<WallSpec> walls;
+    std::vector<InsertionSpec> insertions;
+    OutputSpec output;
+};
+
+/// Reads and checks a scenario file. Throws UsageError naming file, line and key for unknown
+/// keys (with the nearest valid key), wrong types, missing required keys, out-of-range values
+/// and references to undefined materials. Paths are resolved against the file's folder.
+Scenario loadScenarioFile(const std::filesystem::path& file);
+
+/// The same from text; `file` is used for messages and to resolve relative paths.
+Scenario parseScenario(const std::string& text, const std::filesystem::path& file);
+
+}  // namespace sdfdem
