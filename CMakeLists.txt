@@ -43,6 +43,7 @@ add_subdirectory(core)
 add_subdirectory(sdfgrid)
 add_subdirectory(tools/mesh2sdf)
 add_subdirectory(tools/sdfcheck)
+add_subdirectory(solver)
 add_subdirectory(bench)
 
 if(SDFDEM_BUILD_TESTS)

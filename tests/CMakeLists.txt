@@ -26,3 +26,26 @@ gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "${_sdfdem_test_env}")
 target_include_directories(sdfdem_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 add_dependencies(sdfdem_tests mesh2sdf sdfcheck)
+
+# Solver tests, one executable per solver library so that each builds alone.
+add_executable(scenario_tests scenario_test.cpp)
+target_link_libraries(scenario_tests PRIVATE sdfdem_scenario GTest::gtest_main sdfdem_warnings)
+target_compile_definitions(scenario_tests PRIVATE SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(solver_io_tests solver_io_test.cpp)
+target_link_libraries(solver_io_tests PRIVATE sdfdem_solver_io sdfdem_sdfgrid OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
+gtest_discover_tests(solver_io_tests DISCOVERY_TIMEOUT 60)
+
+# The solver's physics against analytic answers; its SDF walls are made by mesh2sdf.
+add_executable(solver_tests
+  solver_test_support.cpp
+  test_meshes.cpp
+  simulation_test.cpp
+  sdfdem_cli_test.cpp)
+target_link_libraries(solver_tests PRIVATE sdfdem_solver sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
+target_compile_definitions(solver_tests PRIVATE
+  SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(solver_tests mesh2sdf sdfdem)
+gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)

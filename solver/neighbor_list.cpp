@@ -1,0 +1,224 @@
+#include "solver/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+
+namespace sdfdem {
+
+namespace {
+
+/// A uniform grid of cubic cells over the particles' bounding box. Cells are at least as wide
+/// as the largest interaction distance 2 r_max + skin, so neighbours are in the 27 cells around.
+struct CellGrid {
+    Vec3 origin;
+    double size = 1.0;
+    std::int64_t nx = 1, ny = 1, nz = 1;
+
+    CellGrid(const std::vector<Vec3>& x, const std::vector<double>& r, double skin) {
+        Vec3 lo = Vec3::Constant(0.0), hi = Vec3::Constant(0.0);
+        double rMax = 0.0;
+        if (!x.empty()) lo = hi = x[0];
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            lo = lo.cwiseMin(x[k]);
+            hi = hi.cwiseMax(x[k]);
+            rMax = std::max(rMax, r[k]);
+        }
+        size = std::max(2.0 * rMax + skin, 1e-12);
+        // A few far-flung particles must not make the dense cell array huge: at most ~8 cells
+        // per particle, by widening the cells (correct, only slower).
+        const double maxCells = 8.0 * static_cast<double>(std::max<std::size_t>(x.size(), 64));
+        for (;;) {
+            const Vec3 extent = (hi - lo) / size;
+            const double cells = (std::floor(extent.x()) + 1) * (std::floor(extent.y()) + 1) *
+                                 (std::floor(extent.z()) + 1);
+            if (cells <= maxCells) break;
+            size *= 1.5;
+        }
+        origin = lo;
+        nx = static_cast<std::int64_t>(std::floor((hi.x() - lo.x()) / size)) + 1;
+        ny = static_cast<std::int64_t>(std::floor((hi.y() - lo.y()) / size)) + 1;
+        nz = static_cast<std::int64_t>(std::floor((hi.z() - lo.z()) / size)) + 1;
+    }
+
+    std::int64_t count() const { return nx * ny * nz; }
+
+    void coords(const Vec3& p, std::int64_t& i, std::int64_t& j, std::int64_t& k) const {
+        i = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.x() - origin.x()) / size), 0,
+                                     nx - 1);
+        j = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y() - origin.y()) / size), 0,
+                                     ny - 1);
+        k = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.z() - origin.z()) / size), 0,
+                                     nz - 1);
+    }
+    std::int64_t index(const Vec3& p) const {
+        std::int64_t i, j, k;
+        coords(p, i, j, k);
+        return (k * ny + j) * nx + i;
+    }
+};
+
+/// Stable counting sort of slots by cell: start[c] .. start[c+1] index into `items`.
+void sortByCell(const CellGrid& grid, const std::vector<Vec3>& x, std::vector<std::uint32_t>& start,
+                std::vector<std::uint32_t>& items, std::vector<std::int64_t>& cellOf) {
+    const std::size_t n = x.size();
+    cellOf.resize(n);
+    start.assign(static_cast<std::size_t>(grid.count()) + 1, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+        cellOf[p] = grid.index(x[p]);
+        ++start[static_cast<std::size_t>(cellOf[p]) + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    items.resize(n);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t p = 0; p < n; ++p)
+        items[fill[static_cast<std::size_t>(cellOf[p])]++] = static_cast<std::uint32_t>(p);
+}
+
+}  // namespace
+
+const Vec3* findPairHistory(const std::vector<PairHistory>& h, std::uint64_t a, std::uint64_t b) {
+    if (a > b) std::swap(a, b);
+    auto it = std::lower_bound(h.begin(), h.end(), std::make_pair(a, b),
+                               [](const PairHistory& e, const std::pair<std::uint64_t, std::uint64_t>& k) {
+                                   return e.idLow < k.first ||
+                                          (e.idLow == k.first && e.idHigh < k.second);
+                               });
+    if (it != h.end() && it->idLow == a && it->idHigh == b) return &it->spring;
+    return nullptr;
+}
+
+namespace {
+
+/// Spreads the low 21 bits of v so that two zero bits follow each one (for Morton codes).
+std::uint64_t spreadBits(std::uint64_t v) {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> NeighborList::cellOrder(const std::vector<Vec3>& x,
+                                                   const std::vector<double>& r, double skin) {
+    // Cells in Morton (Z-curve) order: consecutive slots then fill compact, cube-like regions,
+    // so a block of kBlockSize particles has few neighbours in other blocks (few cross pairs)
+    // and the particles it touches share cache lines.
+    CellGrid grid(x, r, skin);
+    std::vector<std::uint64_t> code(x.size());
+    for (std::size_t p = 0; p < x.size(); ++p) {
+        std::int64_t i, j, k;
+        grid.coords(x[p], i, j, k);
+        code[p] = spreadBits(static_cast<std::uint64_t>(i)) |
+                  spreadBits(static_cast<std::uint64_t>(j)) << 1 |
+                  spreadBits(static_cast<std::uint64_t>(k)) << 2;
+    }
+    std::vector<std::uint32_t> order(x.size());
+    for (std::uint32_t p = 0; p < order.size(); ++p) order[p] = p;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });
+    return order;
+}
+
+void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& r,
+                         const std::vector<std::uint64_t>& ids, double skin,
+                         const std::vector<PairHistory>& history) {
+    const std::size_t n = x.size();
+    blocks_ = static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
+    CellGrid grid(x, r, skin);
+    std::vector<std::uint32_t> cellStart, cellItems;
+    std::vector<std::int64_t> cellOf;
+    sortByCell(grid, x, cellStart, cellItems, cellOf);
+
+    std::vector<std::vector<PairContact>> blockWithin(blocks_), blockCross(blocks_);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks_, 1), [&](const auto& range) {
+        for (std::uint32_t b = range.begin(); b != range.end(); ++b) {
+            auto& in = blockWithin[b];
+            auto& out = blockCross[b];
+            const std::uint32_t first = b * kBlockSize;
+            const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
+            for (std::uint32_t i = first; i < last; ++i) {
+                std::int64_t ci, cj, ck;
+                grid.coords(x[i], ci, cj, ck);
+                for (std::int64_t dk = -1; dk <= 1; ++dk) {
+                    const std::int64_t k = ck + dk;
+                    if (k < 0 || k >= grid.nz) continue;
+                    for (std::int64_t dj = -1; dj <= 1; ++dj) {
+                        const std::int64_t j = cj + dj;
+                        if (j < 0 || j >= grid.ny) continue;
+                        for (std::int64_t di = -1; di <= 1; ++di) {
+                            const std::int64_t ii = ci + di;
+                            if (ii < 0 || ii >= grid.nx) continue;
+                            const std::size_t c = static_cast<std::size_t>((k * grid.ny + j) * grid.nx + ii);
+                            for (std::uint32_t s = cellStart[c]; s < cellStart[c + 1]; ++s) {
+                                const std::uint32_t q = cellItems[s];
+                                if (q <= i) continue;
+                                const double reach = r[i] + r[q] + skin;
+                                if ((x[i] - x[q]).squaredNorm() >= reach * reach) continue;
+                                const Vec3* h = findPairHistory(history, ids[i], ids[q]);
+                                // History is stored as seen from the lower id; flip it when that is slot q.
+                                PairContact pc{i, q, h ? (ids[i] < ids[q] ? *h : Vec3(-*h)) : Vec3::Zero()};
+                                if (q / kBlockSize == b) in.push_back(pc);
+                                else out.push_back(pc);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    });
+
+    within.clear();
+    cross.clear();
+    withinStart.assign(blocks_ + 1, 0);
+    crossStart.assign(blocks_ + 1, 0);
+    for (std::uint32_t b = 0; b < blocks_; ++b) {
+        withinStart[b] = static_cast<std::uint32_t>(within.size());
+        crossStart[b] = static_cast<std::uint32_t>(cross.size());
+        within.insert(within.end(), blockWithin[b].begin(), blockWithin[b].end());
+        cross.insert(cross.end(), blockCross[b].begin(), blockCross[b].end());
+    }
+    withinStart[blocks_] = static_cast<std::uint32_t>(within.size());
+    crossStart[blocks_] = static_cast<std::uint32_t>(cross.size());
+
+    // Incidence of cross pairs per block, ascending by pair (two passes: count, fill).
+    incidenceStart.assign(blocks_ + 1, 0);
+    for (const PairContact& p : cross) {
+        ++incidenceStart[p.i / kBlockSize + 1];
+        ++incidenceStart[p.j / kBlockSize + 1];
+    }
+    for (std::uint32_t b = 1; b <= blocks_; ++b) incidenceStart[b] += incidenceStart[b - 1];
+    incidence.resize(incidenceStart[blocks_]);
+    std::vector<std::uint32_t> fill(incidenceStart.begin(), incidenceStart.end() - 1);
+    for (std::uint32_t c = 0; c < cross.size(); ++c) {
+        incidence[fill[cross[c].i / kBlockSize]++] = 2 * c;
+        incidence[fill[cross[c].j / kBlockSize]++] = 2 * c + 1;
+    }
+}
+
+std::vector<PairHistory> NeighborList::history(const std::vector<std::uint64_t>& ids) const {
+    std::vector<PairHistory> h;
+    auto collect = [&](const std::vector<PairContact>& list) {
+        for (const PairContact& p : list) {
+            if (p.spring.squaredNorm() == 0.0) continue;
+            const std::uint64_t a = ids[p.i], b = ids[p.j];
+            h.push_back({std::min(a, b), std::max(a, b), a < b ? p.spring : Vec3(-p.spring)});
+        }
+    };
+    collect(within);
+    collect(cross);
+    std::sort(h.begin(), h.end(), [](const PairHistory& u, const PairHistory& v) {
+        return u.idLow < v.idLow || (u.idLow == v.idLow && u.idHigh < v.idHigh);
+    });
+    return h;
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,79 @@
+// Verlet neighbour list with a skin, built from a cell list, organised for deterministic
+// parallel force accumulation.
+//
+// Particles are grouped into fixed blocks of consecutive slots (kBlockSize, independent of the
+// thread count). A pair whose two particles lie in one block is "within" that block: the
+// block's task applies its force to both particles directly. A pair spanning two blocks is
+// "cross": its force is computed into a buffer (by the block of its lower slot) and applied
+// afterwards by each block in ascending pair order. Every particle therefore sums its forces in
+// one fixed order — within pairs, wall contacts, cross pairs, each ascending — whatever the
+// number of threads, with no atomics. After reordering particles by cell, blocks are compact
+// in space and few pairs are cross.
+//
+// The list holds every pair closer than r_i + r_j + skin at build time; it stays valid until
+// some particle has moved more than skin/2 (two approaching particles close at most 2 × that).
+// Tangential springs live in the list and are carried over to the next list by particle ids.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sdfdem {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr std::uint32_t kBlockSize = 512;
+
+struct PairContact {
+    std::uint32_t i, j;  ///< slots, i < j
+    Vec3 spring;         ///< tangential history ξ, m
+};
+
+/// A tangential spring keyed by the ids of its two particles (idLow < idHigh), for carrying
+/// history across list rebuilds and checkpoints. The spring is as seen from particle idLow.
+struct PairHistory {
+    std::uint64_t idLow, idHigh;
+    Vec3 spring;
+};
+
+class NeighborList {
+public:
+    /// Builds the list for `positions` (slots as in the particle arrays).
+    /// @param radius  per slot
+    /// @param ids     per slot, to look up carried-over history
+    /// @param skin    m
+    /// @param history springs to carry over, sorted by (idLow, idHigh)
+    void build(const std::vector<Vec3>& positions, const std::vector<double>& radius,
+               const std::vector<std::uint64_t>& ids, double skin,
+               const std::vector<PairHistory>& history);
+
+    /// Slot order that sorts particles by cell (for locality), computed from `positions`.
+    static std::vector<std::uint32_t> cellOrder(const std::vector<Vec3>& positions,
+                                                const std::vector<double>& radius, double skin);
+
+    /// The non-zero springs of the current list, sorted by ids.
+    std::vector<PairHistory> history(const std::vector<std::uint64_t>& ids) const;
+
+    std::uint32_t blockCount() const { return blocks_; }
+    // Within pairs of block b: within[withinStart[b] .. withinStart[b+1]).
+    std::vector<PairContact> within;
+    std::vector<std::uint32_t> withinStart;
+    // Cross pairs whose lower slot is in block b: cross[crossStart[b] .. crossStart[b+1]).
+    std::vector<PairContact> cross;
+    std::vector<std::uint32_t> crossStart;
+    // Cross pairs touching block b, ascending: incidence[incidenceStart[b] .. [b+1]),
+    // each entry 2·crossIndex + (0 if the block holds i, 1 if it holds j).
+    std::vector<std::uint32_t> incidence;
+    std::vector<std::uint32_t> incidenceStart;
+
+private:
+    std::uint32_t blocks_ = 0;
+};
+
+/// Binary search of a sorted history for a pair of ids; null when absent.
+const Vec3* findPairHistory(const std::vector<PairHistory>& history, std::uint64_t a,
+                            std::uint64_t b);
+
+}  // namespace sdfdem

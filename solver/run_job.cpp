@@ -1,0 +1,295 @@
+#include "solver/run_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "sdfgrid/grid_validation.h"
+#include "solver/checkpoint.h"
+#include "solver/series_file.h"
+#include "solver/simulation.h"
+#include "solver/snapshot_file.h"
+
+namespace sdfdem {
+
+namespace {
+
+std::array<double, 16> poseMatrix(const RigidPose& p) {
+    std::array<double, 16> m{};
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) m[4 * r + c] = p.rotation(r, c);
+        m[4 * r + 3] = p.translation[r];
+    }
+    m[15] = 1.0;
+    return m;
+}
+
+SnapshotFrame makeFrame(const Simulation& sim) {
+    SnapshotFrame f;
+    f.time = sim.time();
+    f.step = sim.stepCount();
+    const Particles& p = sim.particles();
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            f.position.push_back(p.position[k][c]);
+            f.velocity.push_back(p.velocity[k][c]);
+            f.angularVelocity.push_back(p.angularVelocity[k][c]);
+        }
+    }
+    f.radius = p.radius;
+    f.id = p.id;
+    f.material = p.material;
+    for (std::size_t w = 0; w < sim.walls().size(); ++w)
+        f.walls.push_back({sim.walls()[w].name, poseMatrix(sim.wallKinematics(w).pose)});
+    return f;
+}
+
+NamedWallSurfaces wallSurfaces(const Scenario& s) {
+    NamedWallSurfaces out;
+    if (!s.output.wallSurfaces) return out;
+    const double size = 0.5 * std::sqrt(std::pow(s.domain.max[0] - s.domain.min[0], 2) +
+                                        std::pow(s.domain.max[1] - s.domain.min[1], 2) +
+                                        std::pow(s.domain.max[2] - s.domain.min[2], 2));
+    for (const WallSpec& w : s.walls) {
+        if (w.kind == WallSpec::Kind::Plane) {
+            out.emplace_back(w.name, planeSurface(w.planePoint, w.planeNormal, size));
+        } else {
+            WallGrid grid = loadWallGrid(w.gridFile, w.gridName);
+            out.emplace_back(w.name, extractWallSurface(*grid.grid));
+        }
+    }
+    return out;
+}
+
+std::string formatDuration(double s) {
+    if (!std::isfinite(s)) return "?";
+    if (s < 60) return fmt::format("{:.0f}s", s);
+    if (s < 3600) return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60));
+    return fmt::format("{:.0f}h{:02.0f}m", std::floor(s / 3600), std::fmod(s / 60, 60));
+}
+
+/// The output files a run writes, removed before a fresh run so nothing stale is mixed in.
+void clearPreviousRun(const std::filesystem::path& dir) {
+    for (const char* name : {"snapshots.h5", "snapshots.xdmf", "walls.h5", "series.csv",
+                             "summary.json", "checkpoint.h5"})
+        std::filesystem::remove(dir / name);
+    std::filesystem::remove_all(dir / "snapshots");
+}
+
+}  // namespace
+
+RunResult runScenario(const RunOptions& options, Progress& progress) {
+    const auto wallStart = std::chrono::steady_clock::now();
+    auto warn = [&](const std::string& w) { progress.message("warning: " + w); };
+
+    // 1. Everything that can be wrong with the input, before any output exists.
+    Scenario scenario;
+    std::optional<Checkpoint> checkpoint;
+    if (!options.restart.empty()) {
+        checkpoint = readCheckpoint(options.restart);
+        scenario = parseScenario(checkpoint->scenarioText, checkpoint->scenarioFile);
+        scenario.file = checkpoint->scenarioFile;
+    } else {
+        scenario = loadScenarioFile(options.scenario);
+    }
+    if (options.threads >= 0) scenario.simulation.threads = options.threads;
+    // A restart goes on to the end the interrupted run was heading for, unless told otherwise.
+    if (checkpoint) scenario.simulation.endTime = checkpoint->endTime;
+    if (options.endTime) {
+        if (!(*options.endTime > 0.0))
+            throw UsageError(fmt::format("--end-time {} must be > 0", *options.endTime));
+        scenario.simulation.endTime = *options.endTime;
+    }
+    std::filesystem::path dir = options.outputDir;
+    if (dir.empty())
+        dir = checkpoint ? options.restart.parent_path()
+                         : std::filesystem::path("out") / scenario.simulation.name;
+
+    Simulation sim(scenario, warn);
+    if (checkpoint) {
+        if (checkpoint->state.insertionDone.size() != scenario.insertions.size())
+            throw InputError(fmt::format("{}: the checkpoint's scenario has {} insertions, its "
+                                         "state {}",
+                                         options.restart.string(), scenario.insertions.size(),
+                                         checkpoint->state.insertionDone.size()));
+        sim.restore(checkpoint->state);
+    } else {
+        progress.beginStage("insert", 1);
+        sim.initialize();
+        progress.endStage();
+    }
+    progress.message(fmt::format(
+        "{}: {} particles, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} s",
+        scenario.simulation.name, sim.particles().size(), sim.walls().size(), sim.timeStep(),
+        sim.contactTime() / sim.timeStep(), sim.skin() * 1e3, scenario.simulation.endTime));
+
+    // 2. Outputs.
+    std::filesystem::create_directories(dir);
+    checkWritableDestination(dir / "summary.json", "-o");
+    OutputCounters counters = checkpoint ? checkpoint->counters : OutputCounters{};
+    const NamedWallSurfaces surfaces = wallSurfaces(scenario);
+    std::optional<SnapshotWriter> snapshots;
+    std::optional<SeriesFile> series;
+    if (checkpoint) {
+        snapshots.emplace(SnapshotWriter::resume(dir, sim.time(), sim.stepCount(), surfaces,
+                                                 sim.contactTable().names()));
+        series.emplace(SeriesFile::resume(dir / "series.csv", sim.stepCount()));
+    } else {
+        clearPreviousRun(dir);
+        snapshots.emplace(dir, surfaces, sim.contactTable().names());
+        series.emplace(SeriesFile::create(dir / "series.csv"));
+    }
+    const OutputSpec& out = scenario.output;
+    const double dt = sim.timeStep();
+    // Output times are k · interval, reached by the first step at or past them.
+    auto due = [&](double interval, std::uint64_t k) {
+        return sim.time() >= static_cast<double>(k) * interval - 0.5 * dt;
+    };
+    auto writeSnapshot = [&] {
+        snapshots->write(makeFrame(sim));
+        counters.lastSnapshotStep = sim.stepCount();
+    };
+    auto saveCheckpoint = [&] {
+        writeCheckpoint(dir / "checkpoint.h5",
+                        {sim.state(), counters, scenario.simulation.endTime,
+                         std::filesystem::absolute(scenario.file), scenario.text});
+    };
+    if (!checkpoint) {
+        series->append(sim);
+        counters.nextSeries = 1;
+        writeSnapshot();
+        counters.nextSnapshot = 1;
+    }
+
+    // 3. The step loop.
+    const double endTime = scenario.simulation.endTime;
+    const std::uint64_t endStep = static_cast<std::uint64_t>(std::llround(endTime / dt));
+    const std::uint64_t firstStep = sim.stepCount();
+    const std::uint64_t seriesEvery = 100;
+    bool interrupted = false;
+    progress.beginStage("simulate", endStep > firstStep ? endStep - firstStep : 0);
+    const auto loopStart = std::chrono::steady_clock::now();
+    auto lastLog = loopStart;
+    while (sim.stepCount() < endStep) {
+        sim.step();
+        const bool seriesDue = out.seriesInterval > 0.0
+                                   ? due(out.seriesInterval, counters.nextSeries)
+                                   : sim.stepCount() % seriesEvery == 0;
+        if (seriesDue) {
+            series->append(sim);
+            counters.nextSeries = out.seriesInterval > 0.0
+                                      ? static_cast<std::uint64_t>(std::floor(
+                                            (sim.time() + 0.5 * dt) / out.seriesInterval)) + 1
+                                      : counters.nextSeries + 1;
+        }
+        if (out.snapshotInterval > 0.0 && due(out.snapshotInterval, counters.nextSnapshot)) {
+            writeSnapshot();
+            counters.nextSnapshot =
+                static_cast<std::uint64_t>(std::floor((sim.time() + 0.5 * dt) /
+                                                      out.snapshotInterval)) + 1;
+        }
+        if (out.checkpointInterval > 0.0 &&
+            due(out.checkpointInterval, counters.nextCheckpoint) && sim.stepCount() < endStep) {
+            counters.nextCheckpoint =
+                static_cast<std::uint64_t>(std::floor((sim.time() + 0.5 * dt) /
+                                                      out.checkpointInterval)) + 1;
+            saveCheckpoint();
+        }
+        progress.advance(1);
+        const auto now = std::chrono::steady_clock::now();
+        if (now - lastLog > std::chrono::milliseconds(500)) {
+            const double elapsed = std::chrono::duration<double>(now - loopStart).count();
+            const double rate = static_cast<double>(sim.stepCount() - firstStep) / elapsed;
+            const double eta = static_cast<double>(endStep - sim.stepCount()) / rate;
+            const std::string detail =
+                fmt::format("t = {:.4g} s  {:.0f} steps/s  ETA {}", sim.time(), rate,
+                            formatDuration(eta));
+            progress.setDetail(detail);
+            if (progress.mode() == Progress::Mode::Lines &&
+                now - lastLog > std::chrono::seconds(10)) {
+                progress.message(fmt::format("{}: {}", scenario.simulation.name, detail));
+                lastLog = now;
+            } else if (progress.mode() != Progress::Mode::Lines) {
+                lastLog = now;
+            }
+        }
+        if (progress.wasInterrupted()) {
+            interrupted = true;
+            break;
+        }
+    }
+    progress.endStage();
+    const double loopSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - loopStart).count();
+
+    // 4. The end (or the interruption): last snapshot, checkpoint, summary.
+    if (counters.lastSnapshotStep != sim.stepCount()) writeSnapshot();
+    saveCheckpoint();
+    const std::uint64_t steps = sim.stepCount() - firstStep;
+    const StepStatistics& st = sim.statistics();
+    nlohmann::json summary;
+    summary["scenario"] = {{"file", std::filesystem::absolute(scenario.file).string()},
+                           {"name", scenario.simulation.name},
+                           {"text", scenario.text}};
+    summary["inputs"] = {{"time_step", dt},
+                         {"end_time", endTime},
+                         {"contact_time", sim.contactTime()},
+                         {"time_step_over_contact_time", dt / sim.contactTime()},
+                         {"skin", sim.skin()},
+                         {"threads", scenario.simulation.threads},
+                         {"seed", scenario.simulation.seed},
+                         {"walls", sim.walls().size()},
+                         {"restarted_from", options.restart.string()}};
+    summary["interrupted"] = interrupted;
+    summary["wall_clock_s"] = loopSeconds;
+    summary["total_wall_clock_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+    summary["steps"] = steps;
+    summary["particles"] = sim.particles().size();
+    summary["steps_per_s"] = loopSeconds > 0 ? static_cast<double>(steps) / loopSeconds : 0.0;
+    summary["particle_steps_per_s"] =
+        loopSeconds > 0
+            ? static_cast<double>(steps) * static_cast<double>(sim.particles().size()) / loopSeconds
+            : 0.0;
+    summary["neighbour_rebuilds"] = sim.rebuildCount();
+    nlohmann::json lostIds = nlohmann::json::array();
+    for (const LostParticle& l : sim.lost()) lostIds.push_back(l.id);
+    summary["final"] = {{"time", sim.time()},
+                        {"step", sim.stepCount()},
+                        {"kinetic_energy", sim.particles().kineticEnergy()},
+                        {"particles", sim.particles().size()},
+                        {"inserted", sim.insertedCount()},
+                        {"lost", sim.lost().size()},
+                        {"lost_ids", lostIds},
+                        {"inside_walls", st.insideWalls},
+                        {"pair_contacts", st.pairContacts},
+                        {"wall_contacts", st.wallContacts},
+                        {"max_overlap_over_r", st.maxOverlapRatio},
+                        {"state_sha256", sim.stateHash()}};
+    {
+        AtomicFile file(dir / "summary.json");
+        std::ofstream o(file.tempPath());
+        o << summary.dump(2) << "\n";
+        o.close();
+        if (!o) throw UsageError(fmt::format("cannot write {}", (dir / "summary.json").string()));
+        file.commit();
+    }
+    if (!sim.lost().empty())
+        progress.message(fmt::format("{} particles left the domain (ids in summary.json)",
+                                     sim.lost().size()));
+
+    RunResult r;
+    r.outputDir = dir;
+    r.interrupted = interrupted;
+    r.steps = steps;
+    r.wallClockSeconds = loopSeconds;
+    r.stateHash = sim.stateHash();
+    return r;
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,42 @@
+// `sdfdem run`: a scenario from file to finished output directory.
+//
+// Order of work, so that bad input never leaves a half-written directory: read the scenario,
+// load and check every wall, check the time step, do the t = 0 insertions — all before the
+// output directory is touched. Then outputs, the step loop with series rows, snapshots and
+// checkpoints at their intervals, and at the end a last snapshot, checkpoint.h5 and
+// summary.json (written atomically). Ctrl-C stops at the end of the current step, writes a
+// checkpoint and the summary, and the program exits with 130.
+//
+// Example:
+//   RunOptions o;
+//   o.scenario = "scenarios/validation_drop.toml";
+//   RunResult r = runScenario(o, progress);
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/progress.h"
+
+namespace sdfdem {
+
+struct RunOptions {
+    std::filesystem::path scenario;       ///< the scenario file (unless restarting)
+    std::filesystem::path restart;        ///< a checkpoint.h5 to continue from
+    std::filesystem::path outputDir;      ///< empty: out/<name> (restart: the checkpoint's folder)
+    int threads = -1;                     ///< < 0: the scenario's setting
+    std::optional<double> endTime;        ///< overrides [simulation] end_time
+};
+
+struct RunResult {
+    std::filesystem::path outputDir;
+    bool interrupted = false;
+    std::uint64_t steps = 0;
+    double wallClockSeconds = 0.0;
+    std::string stateHash;
+};
+
+RunResult runScenario(const RunOptions& options, Progress& progress);
+
+}  // namespace sdfdem

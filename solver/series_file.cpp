@@ -1,0 +1,62 @@
+#include "solver/series_file.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace sdfdem {
+
+const char* SeriesFile::header() {
+    return "time_s,step,kinetic_energy_J,pair_contacts,wall_contacts,max_overlap_over_r,"
+           "particles,inserted,lost,inside_walls";
+}
+
+SeriesFile SeriesFile::create(const std::filesystem::path& path) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw UsageError(fmt::format("cannot write {}", path.string()), "check the -o folder");
+    std::fprintf(f, "%s\n", header());
+    std::fflush(f);
+    return SeriesFile(path, f);
+}
+
+SeriesFile SeriesFile::resume(const std::filesystem::path& path, std::uint64_t step) {
+    std::ifstream in(path);
+    if (!in) return create(path);
+    std::string line, kept;
+    std::getline(in, line);
+    kept = std::string(header()) + "\n";
+    while (std::getline(in, line)) {
+        std::stringstream row(line);
+        std::string t, s;
+        if (!std::getline(row, t, ',') || !std::getline(row, s, ',')) continue;
+        if (std::stoull(s) <= step) kept += line + "\n";
+    }
+    in.close();
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw UsageError(fmt::format("cannot write {}", path.string()), "check the -o folder");
+    std::fputs(kept.c_str(), f);
+    std::fflush(f);
+    return SeriesFile(path, f);
+}
+
+SeriesFile::~SeriesFile() {
+    if (file_) std::fclose(file_);
+}
+
+void SeriesFile::append(const Simulation& sim) {
+    const StepStatistics& st = sim.statistics();
+    // %.17g keeps every double exactly, so two runs' series can be compared byte for byte.
+    std::fprintf(file_, "%.17g,%llu,%.17g,%llu,%llu,%.17g,%zu,%llu,%zu,%llu\n", sim.time(),
+                 static_cast<unsigned long long>(sim.stepCount()),
+                 sim.particles().kineticEnergy(),
+                 static_cast<unsigned long long>(st.pairContacts),
+                 static_cast<unsigned long long>(st.wallContacts), st.maxOverlapRatio,
+                 sim.particles().size(), static_cast<unsigned long long>(sim.insertedCount()),
+                 sim.lost().size(), static_cast<unsigned long long>(st.insideWalls));
+    std::fflush(file_);
+}
+
+}  // namespace sdfdem

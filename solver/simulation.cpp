@@ -1,0 +1,466 @@
+#include "solver/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include "core/error.h"
+#include "core/sha256.h"
+#include "sdfgrid/grid_validation.h"
+#include "solver/insertion.h"
+#include "solver/time_step_check.h"
+
+namespace sdfdem {
+
+namespace {
+
+Vec3 toVec(const Vec3Spec& v) { return Vec3(v[0], v[1], v[2]); }
+
+std::uint32_t blockCountOf(std::size_t n) {
+    return static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
+}
+
+/// Runs body(b) for every block b in parallel; each block is independent work.
+template <typename Body>
+void forEachBlock(std::uint32_t blocks, const Body& body) {
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::uint32_t b = r.begin(); b != r.end(); ++b) body(b);
+    });
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& scenario, std::function<void(const std::string&)> warn)
+    : scenario_(scenario), warn_(std::move(warn)), table_(scenario) {
+    const SimulationSpec& sim = scenario_.simulation;
+    dt_ = sim.timeStep;
+    gravity_ = toVec(sim.gravity);
+    domainMin_ = toVec(scenario_.domain.min);
+    domainMax_ = toVec(scenario_.domain.max);
+    arena_ = sim.threads > 0 ? std::make_unique<tbb::task_arena>(sim.threads)
+                             : std::make_unique<tbb::task_arena>();
+
+    double dMax = 0.0;
+    for (const InsertionSpec& ins : scenario_.insertions) {
+        insertionMaterial_.push_back(table_.materialIndex(ins.material, ins.where));
+        dMax = std::max(dMax, largestDiameter(ins.diameter));
+        if ((toVec(ins.regionMin).array() < domainMin_.array()).any() ||
+            (toVec(ins.regionMax).array() > domainMax_.array()).any()) {
+            if (ins.pattern != InsertionSpec::Pattern::List)
+                throw UsageError(fmt::format("{}: the insertion region is not inside the domain "
+                                             "{}",
+                                             ins.where, scenario_.domain.where),
+                                 "enlarge [domain] or move the region into it");
+        }
+        for (const Vec3Spec& p : ins.positions)
+            if ((toVec(p).array() < domainMin_.array()).any() ||
+                (toVec(p).array() > domainMax_.array()).any())
+                throw UsageError(fmt::format("{}: position [{}, {}, {}] is outside the domain",
+                                             ins.where, p[0], p[1], p[2]),
+                                 "enlarge [domain] or move the particle into it");
+    }
+    skin_ = sim.skin >= 0.0 ? sim.skin : 0.1 * dMax;
+    if (!(skin_ > 0.0)) skin_ = 1e-5;  // no particles yet: any positive skin works
+
+    const TimeStepReport ts = checkTimeStep(scenario_, table_, warn_);
+    contactTime_ = ts.contactTime;
+
+    for (const WallSpec& spec : scenario_.walls) {
+        Wall wall;
+        wall.name = spec.name;
+        wall.material = table_.materialIndex(spec.material, spec.where);
+        wall.motion = WallMotion(spec.pose, spec.motion);
+        if (spec.kind == WallSpec::Kind::Plane) {
+            const Vec3 normal = toVec(spec.planeNormal);
+            wall.shape = WallShape::plane(toVec(spec.planePoint), normal);
+        } else {
+            WallGridRequirements need;
+            need.minExteriorBandM = 0.5 * dMax + skin_;
+            need.purpose = fmt::format("particles of radius {:.4g} mm plus the skin {:.4g} mm",
+                                       0.5 * dMax * 1e3, skin_ * 1e3);
+            try {
+                WallGrid grid = loadWallGrid(spec.gridFile, spec.gridName, need);
+                for (const std::string& w : grid.warnings)
+                    if (warn_) warn_(fmt::format("wall '{}': {}", spec.name, w));
+                wall.shape = WallShape::fromGrid(grid);
+            } catch (const InputError& e) {
+                throw UsageError(fmt::format("{}: {}", spec.whereGrid, e.what()), e.hint());
+            }
+        }
+        walls_.push_back(std::move(wall));
+    }
+    wallNow_.resize(walls_.size());
+    wallAtRebuild_.resize(walls_.size());
+    insertionDone_.assign(scenario_.insertions.size(), 0);
+}
+
+Simulation::~Simulation() = default;
+
+WallKinematics Simulation::wallKinematics(std::size_t w) const { return walls_[w].motion.at(time_); }
+
+void Simulation::initialize() {
+    arena_->execute([&] {
+        for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(0.0);
+        insertDue(0.5 * dt_);
+        rebuildNow(true);
+        computeForces();
+    });
+}
+
+void Simulation::insertDue(double upToTime) {
+    for (std::size_t k = 0; k < scenario_.insertions.size(); ++k) {
+        const InsertionSpec& ins = scenario_.insertions[k];
+        if (insertionDone_[k] || ins.time > upToTime) continue;
+        const MaterialSpec& mat = scenario_.materials[insertionMaterial_[k]];
+        InsertionObstacles obstacles;
+        obstacles.positions = &particles_.position;
+        obstacles.radii = &particles_.radius;
+        if (!walls_.empty())
+            obstacles.wallDistance = [&](const Vec3& x) {
+                double phi = std::numeric_limits<double>::infinity();
+                for (std::size_t w = 0; w < walls_.size(); ++w) {
+                    WallSample s;
+                    if (walls_[w].shape.sample(wallNow_[w].pose.toWall(x), s))
+                        phi = std::min(phi, s.phi);
+                }
+                return phi;
+            };
+        const auto placed =
+            placeInsertion(ins, scenario_.simulation.seed, k, mat.density, obstacles);
+        for (const NewParticle& p : placed)
+            particles_.add(nextId_++, p.position, toVec(ins.velocity), toVec(ins.angularVelocity),
+                           p.radius, mat.density, insertionMaterial_[k]);
+        insertionDone_[k] = 1;
+    }
+}
+
+void Simulation::takeHistory() {
+    if (historyTaken_) return;
+    pendingPairHistory_ = pairs_.history(particles_.id);
+    pendingWallHistory_ = wallContacts_.history(particles_.id);
+    historyTaken_ = true;
+}
+
+void Simulation::rebuild(bool reorder, const std::vector<Vec3>* listPositions) {
+    // Springs are carried by particle ids, so reordering and list changes keep them. They are
+    // taken while the old lists still match the slots.
+    takeHistory();
+    if (reorder && particles_.size() > 1)
+        particles_.permute(NeighborList::cellOrder(particles_.position, particles_.radius, skin_));
+    const std::vector<Vec3>& x = listPositions ? *listPositions : particles_.position;
+    pairs_.build(x, particles_.radius, particles_.id, skin_, pendingPairHistory_);
+    wallContacts_.build(x, particles_.radius, particles_.id, skin_, walls_, wallAtRebuild_,
+                        pendingWallHistory_);
+    pendingPairHistory_.clear();
+    pendingWallHistory_.clear();
+    historyTaken_ = false;
+    referencePositions_ = x;
+    crossForces_.resize(pairs_.cross.size());
+    blockStats_.resize(pairs_.blockCount());
+}
+
+void Simulation::rebuildNow(bool reorder) {
+    wallAtRebuild_ = wallNow_;
+    rebuildTime_ = time_;
+    ++rebuilds_;
+    rebuild(reorder, nullptr);
+}
+
+double Simulation::wallDisplacementSinceRebuild() const {
+    double d = 0.0;
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+        d = std::max(d, walls_[w].displacementBetween(wallNow_[w], wallAtRebuild_[w]));
+    return d;
+}
+
+void Simulation::computeForces() {
+    const std::uint32_t blocks = blockCountOf(particles_.size());
+    blockStats_.assign(blocks, BlockStats{0, 0, 0, 0.0});
+    Particles& P = particles_;
+    const double dt = dt_;
+    const Vec3 g = gravity_;
+
+    // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
+    // contacts, and the cross pairs it owns (into the buffer).
+    forEachBlock(blocks, [&](std::uint32_t b) {
+        BlockStats st{0, 0, 0, 0.0};
+        const std::uint32_t first = b * kBlockSize;
+        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+        for (std::uint32_t k = first; k < last; ++k) {
+            P.force[k] = P.mass[k] * g;
+            P.torque[k].setZero();
+        }
+        auto pairForce = [&](PairContact& c, Vec3& fi, Vec3& ti, Vec3& tj) -> bool {
+            const std::uint32_t i = c.i, j = c.j;
+            const Vec3 d = P.position[i] - P.position[j];
+            const double reach = P.radius[i] + P.radius[j];
+            const double dist2 = d.squaredNorm();
+            if (dist2 >= reach * reach) {
+                // Apart: the contact and its history end (written only when there was one,
+                // to keep the cache lines of distant pairs clean).
+                if (c.spring.x() != 0.0 || c.spring.y() != 0.0 || c.spring.z() != 0.0)
+                    c.spring.setZero();
+                return false;
+            }
+            const double dist = std::sqrt(dist2);
+            const Vec3 n = d / dist;
+            const double overlap = reach - dist;
+            // Lever arms to the contact point, the middle of the overlap.
+            const double ai = P.radius[i] - 0.5 * overlap, aj = P.radius[j] - 0.5 * overlap;
+            const Vec3 vRel = P.velocity[i] - P.velocity[j] -
+                              (ai * P.angularVelocity[i] + aj * P.angularVelocity[j]).cross(n);
+            const double mEff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+            const double rEff = P.radius[i] * P.radius[j] / reach;
+            const ContactForce cf = springDashpot(
+                table_.law(P.material[i], P.material[j]), mEff, n, overlap, vRel,
+                P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, c.spring);
+            fi = cf.force;
+            const Vec3 nxft = n.cross(cf.tangential);
+            ti = -ai * nxft + cf.rollTorque;  // (c − x_i) × F_t with c − x_i = −a_i n
+            tj = -aj * nxft - cf.rollTorque;  // (c − x_j) × (−F_t) with c − x_j = a_j n
+            ++st.pairContacts;
+            st.maxOverlap = std::max(st.maxOverlap, overlap / std::min(P.radius[i], P.radius[j]));
+            return true;
+        };
+        for (std::uint32_t p = pairs_.withinStart[b]; p < pairs_.withinStart[b + 1]; ++p) {
+            PairContact& c = pairs_.within[p];
+            Vec3 f, ti, tj;
+            if (!pairForce(c, f, ti, tj)) continue;
+            P.force[c.i] += f;
+            P.force[c.j] -= f;
+            P.torque[c.i] += ti;
+            P.torque[c.j] += tj;
+        }
+        std::uint32_t lastInside = ~0u;
+        for (std::uint32_t w = wallContacts_.blockStart[b]; w < wallContacts_.blockStart[b + 1];
+             ++w) {
+            WallContact& c = wallContacts_.contacts[w];
+            const std::uint32_t i = c.particle;
+            const WallKinematics& kin = wallNow_[c.wall];
+            WallSample s;
+            const double r = P.radius[i];
+            if (!walls_[c.wall].shape.sample(kin.pose.toWall(P.position[i]), s) || s.phi >= r) {
+                c.spring.setZero();
+                continue;
+            }
+            if (s.phi < 0.0 && lastInside != i) {
+                ++st.inside;
+                lastInside = i;
+            }
+            const double gradNorm = s.gradient.norm();
+            if (!(gradNorm > 1e-6)) {
+                // Deep inside the wall's material, where the grid holds a constant: there is no
+                // direction to push. The particle is counted as inside and gets no force.
+                c.spring.setZero();
+                continue;
+            }
+            // Contact with the wall: δ = r − φ, n = R ∇φ/|∇φ| (out of the wall, into i).
+            const Vec3 n = kin.pose.rotation * (s.gradient / gradNorm);
+            const double overlap = r - s.phi;
+            const double a = r - 0.5 * overlap;
+            const Vec3 contactPoint = P.position[i] - a * n;
+            const Vec3 vRel = P.velocity[i] - (a * P.angularVelocity[i]).cross(n) -
+                              kin.velocityAt(contactPoint);
+            const ContactForce cf =
+                springDashpot(table_.law(P.material[i], walls_[c.wall].material), P.mass[i], n,
+                              overlap, vRel, P.angularVelocity[i], r, dt, c.spring);
+            P.force[i] += cf.force;
+            P.torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
+            ++st.wallContacts;
+            st.maxOverlap = std::max(st.maxOverlap, overlap / r);
+        }
+        for (std::uint32_t p = pairs_.crossStart[b]; p < pairs_.crossStart[b + 1]; ++p) {
+            CrossForce& out = crossForces_[p];
+            if (!pairForce(pairs_.cross[p], out.force, out.torqueI, out.torqueJ)) {
+                out.force.setZero();
+                out.torqueI.setZero();
+                out.torqueJ.setZero();
+            }
+        }
+        blockStats_[b] = st;
+    });
+
+    // Pass 2, per block: the cross pairs touching it, in ascending pair order.
+    forEachBlock(blocks, [&](std::uint32_t b) {
+        for (std::uint32_t e = pairs_.incidenceStart[b]; e < pairs_.incidenceStart[b + 1]; ++e) {
+            const std::uint32_t entry = pairs_.incidence[e];
+            const CrossForce& cf = crossForces_[entry >> 1];
+            const PairContact& c = pairs_.cross[entry >> 1];
+            if (entry & 1u) {
+                P.force[c.j] -= cf.force;
+                P.torque[c.j] += cf.torqueJ;
+            } else {
+                P.force[c.i] += cf.force;
+                P.torque[c.i] += cf.torqueI;
+            }
+        }
+    });
+
+    stats_ = StepStatistics{};
+    for (const BlockStats& st : blockStats_) {
+        stats_.pairContacts += st.pairContacts;
+        stats_.wallContacts += st.wallContacts;
+        stats_.insideWalls += st.inside;
+        stats_.maxOverlapRatio = std::max(stats_.maxOverlapRatio, st.maxOverlap);
+    }
+}
+
+void Simulation::kickAndDrift() {
+    Particles& P = particles_;
+    const double half = 0.5 * dt_, dt = dt_;
+    const std::uint32_t blocks = blockCountOf(P.size());
+    outside_.assign(P.size(), 0);
+    const bool haveReference = referencePositions_.size() == P.size();
+    // Max displacement since the last rebuild: a max is exact in any order, so the reduction
+    // is deterministic.
+    maxDisplacement_ = tbb::parallel_reduce(
+        tbb::blocked_range<std::uint32_t>(0, blocks, 1), 0.0,
+        [&](const auto& r, double m) {
+            for (std::uint32_t b = r.begin(); b != r.end(); ++b) {
+                const std::uint32_t first = b * kBlockSize;
+                const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+                for (std::uint32_t k = first; k < last; ++k) {
+                    P.velocity[k] += (half * P.invMass[k]) * P.force[k];
+                    P.angularVelocity[k] += (half * P.invInertia[k]) * P.torque[k];
+                    P.position[k] += dt * P.velocity[k];
+                    if ((P.position[k].array() < domainMin_.array()).any() ||
+                        (P.position[k].array() > domainMax_.array()).any())
+                        outside_[k] = 1;
+                    if (haveReference)
+                        m = std::max(m, (P.position[k] - referencePositions_[k]).squaredNorm());
+                }
+            }
+            return m;
+        },
+        [](double a, double b) { return std::max(a, b); });
+    maxDisplacement_ = std::sqrt(maxDisplacement_);
+    anyOutside_ = std::find(outside_.begin(), outside_.end(), 1) != outside_.end();
+}
+
+void Simulation::kick() {
+    Particles& P = particles_;
+    const double half = 0.5 * dt_;
+    forEachBlock(blockCountOf(P.size()), [&](std::uint32_t b) {
+        const std::uint32_t first = b * kBlockSize;
+        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+        for (std::uint32_t k = first; k < last; ++k) {
+            P.velocity[k] += (half * P.invMass[k]) * P.force[k];
+            P.angularVelocity[k] += (half * P.invInertia[k]) * P.torque[k];
+        }
+    });
+}
+
+void Simulation::removeLost() {
+    takeHistory();
+    std::vector<char> keep(particles_.size(), 1);
+    for (std::size_t k = 0; k < particles_.size(); ++k) {
+        if (!outside_[k]) continue;
+        keep[k] = 0;
+        lost_.push_back({particles_.id[k], time_, particles_.position[k]});
+    }
+    particles_.compact(keep);
+}
+
+void Simulation::step() {
+    arena_->execute([&] {
+        kickAndDrift();
+        ++step_;
+        time_ = static_cast<double>(step_) * dt_;
+        for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(time_);
+        bool mustRebuild = false;
+        if (anyOutside_) {
+            removeLost();
+            mustRebuild = true;
+        }
+        const std::size_t before = particles_.size();
+        insertDue(time_ + 0.5 * dt_);
+        if (particles_.size() != before) mustRebuild = true;
+        // Two particles approach by at most twice the largest displacement; a particle and a
+        // wall by the particle's displacement plus the wall's.
+        if (2.0 * maxDisplacement_ > skin_ ||
+            maxDisplacement_ + wallDisplacementSinceRebuild() > skin_)
+            mustRebuild = true;
+        if (mustRebuild) {
+            const int every = std::max(1, scenario_.simulation.reorderEvery);
+            rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
+        }
+        computeForces();
+        kick();
+    });
+}
+
+SimulationState Simulation::state() const {
+    SimulationState s;
+    s.time = time_;
+    s.step = step_;
+    s.nextId = nextId_;
+    s.rebuilds = rebuilds_;
+    s.rebuildTime = rebuildTime_;
+    s.particles = particles_;
+    s.referencePositions = referencePositions_;
+    s.pairHistory = pairs_.history(particles_.id);
+    s.wallHistory = wallContacts_.history(particles_.id);
+    s.insertionDone = insertionDone_;
+    s.lost = lost_;
+    return s;
+}
+
+void Simulation::restore(const SimulationState& s) {
+    arena_->execute([&] {
+        time_ = s.time;
+        step_ = s.step;
+        nextId_ = s.nextId;
+        rebuilds_ = s.rebuilds;
+        rebuildTime_ = s.rebuildTime;
+        particles_ = s.particles;
+        insertionDone_ = s.insertionDone;
+        lost_ = s.lost;
+        for (std::size_t w = 0; w < walls_.size(); ++w) {
+            wallNow_[w] = walls_[w].motion.at(time_);
+            wallAtRebuild_[w] = walls_[w].motion.at(rebuildTime_);
+        }
+        // The lists are rebuilt from the positions of the last rebuild, in the same slot order,
+        // so they are the lists the interrupted run had; the springs are the current ones.
+        pendingPairHistory_ = s.pairHistory;
+        pendingWallHistory_ = s.wallHistory;
+        historyTaken_ = true;
+        rebuild(false, &s.referencePositions);
+        // Statistics of the state's last force evaluation are not stored; recompute them
+        // without touching forces or springs is not possible cheaply, so they start at zero.
+        stats_ = StepStatistics{};
+    });
+}
+
+std::string Simulation::stateHash() const {
+    std::vector<std::uint32_t> order(particles_.size());
+    for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return particles_.id[a] < particles_.id[b]; });
+    std::string bytes;
+    auto put = [&](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
+    put(&time_, sizeof time_);
+    for (std::uint32_t k : order) {
+        put(&particles_.id[k], sizeof(std::uint64_t));
+        put(particles_.position[k].data(), 3 * sizeof(double));
+        put(particles_.velocity[k].data(), 3 * sizeof(double));
+        put(particles_.angularVelocity[k].data(), 3 * sizeof(double));
+    }
+    for (const PairHistory& h : pairs_.history(particles_.id)) {
+        put(&h.idLow, sizeof h.idLow);
+        put(&h.idHigh, sizeof h.idHigh);
+        put(h.spring.data(), 3 * sizeof(double));
+    }
+    for (const WallHistory& h : wallContacts_.history(particles_.id)) {
+        put(&h.id, sizeof h.id);
+        put(&h.wall, sizeof h.wall);
+        put(h.spring.data(), 3 * sizeof(double));
+    }
+    return sha256Hex(bytes);
+}
+
+}  // namespace sdfdem

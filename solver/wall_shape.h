@@ -1,0 +1,59 @@
+// The geometry of one wall in its own frame: a signed distance φ (negative inside the wall
+// material, positive in free space) and its gradient, either from a level-set grid or from an
+// analytic plane (the reference the grids are tested against).
+//
+// Grid walls are sampled trilinearly in double precision from the eight voxel values around the
+// point, and the gradient is the exact derivative of that same trilinear interpolant, so φ and
+// ∇φ are consistent (the force −∂U/∂x of U = ½ k (r − φ)² is what the contact applies). The
+// lookups go through a read-only NanoVDB copy of the OpenVDB grid.
+//
+// Example:
+//   WallShape shape = WallShape::fromGrid(loadWallGrid("plate.vdb", "plate", need));
+//   WallSample s;
+//   if (shape.sample(pointInWallFrame, s) && s.phi < radius) { ... }
+#pragma once
+
+#include <memory>
+
+#include <Eigen/Core>
+
+namespace sdfdem {
+
+using Vec3 = Eigen::Vector3d;
+struct WallGrid;
+
+struct WallSample {
+    double phi = 0.0;             ///< signed distance, m
+    Vec3 gradient = Vec3::Zero();  ///< ∇φ in the wall frame (|∇φ| ≈ 1 in the band)
+};
+
+class WallShape {
+public:
+    static WallShape plane(const Vec3& point, const Vec3& normal);
+    static WallShape fromGrid(const WallGrid& grid);
+
+    /// φ and ∇φ at a wall-frame point. Returns false when the point is outside the grid's
+    /// bounding box, where φ ≥ the exterior band (no contact is possible there).
+    bool sample(const Vec3& wallPoint, WallSample& out) const;
+
+    /// True when `wallPoint` is farther than `margin` outside the grid's bounding box.
+    bool farOutside(const Vec3& wallPoint, double margin) const;
+
+    bool isPlane() const { return isPlane_; }
+    double voxelSize() const { return voxel_; }
+    /// Wall-frame bounding box of the active voxels (a plane has none: ±infinity).
+    const Vec3& boundsMin() const { return boundsMin_; }
+    const Vec3& boundsMax() const { return boundsMax_; }
+
+private:
+    struct Grid;
+    bool isPlane_ = true;
+    Vec3 planePoint_ = Vec3::Zero();
+    Vec3 planeNormal_ = Vec3::UnitZ();
+    double voxel_ = 0.0;
+    Vec3 origin_ = Vec3::Zero();  ///< world position of index (0,0,0)
+    Vec3 boundsMin_, boundsMax_;
+    std::shared_ptr<const Grid> grid_;
+};
+
+}  // namespace sdfdem

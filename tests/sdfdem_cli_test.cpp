@@ -1,0 +1,231 @@
+// `sdfdem run` as users run it: determinism across thread counts and across a checkpoint and
+// restart (issue 5, "Must show" 7), and bad input (8): each a clear message naming the file,
+// line and key, exit code 2, and no output directory left behind.
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <openvdb/openvdb.h>
+
+#include "tests/solver_test_support.h"
+#include "tests/test_meshes.h"
+#include "tests/tool_run.h"
+
+namespace sdfdem {
+namespace {
+
+using test::runTool;
+using test::slurp;
+using test::ToolRun;
+
+/// A granular scenario with every kind of contact: ~3000 frictional, rolling-resistant spheres
+/// of a normal size distribution poured into the SDF box, with a plane wall moving on keyframes.
+std::string granularScenario(const std::filesystem::path& grid) {
+    return R"([simulation]
+name = "determinism"
+time_step = 2e-6
+end_time = 0.006
+seed = 7
+
+[domain]
+min = [-0.005, -0.005, -0.005]
+max = [0.025, 0.025, 0.025]
+
+[contact]
+normal_stiffness = 1000.0
+
+[[material]]
+name = "glass"
+density = 2500.0
+restitution = 0.6
+friction = 0.4
+rolling_friction = 0.05
+
+[[material]]
+name = "steel"
+density = 7800.0
+restitution = 0.7
+friction = 0.3
+
+[[wall]]
+name = "box"
+grid = ")" + grid.string() + R"("
+material = "steel"
+
+[[wall]]
+name = "lid"
+plane = { point = [0.0, 0.0, 0.018], normal = [0.0, 0.0, -1.0] }
+material = "steel"
+[wall.motion]
+type = "keyframes"
+times = [0.0, 0.006]
+positions = [[0.0, 0.0, 0.0], [0.0, 0.0, -0.004]]
+
+[[insertion]]
+material = "glass"
+diameter = { distribution = "normal", mean = 1e-3, std = 5e-5, min = 0.9e-3, max = 1.1e-3 }
+region = { min = [0.0005, 0.0005, 0.0005], max = [0.0195, 0.0195, 0.0175] }
+count = 3000
+velocity = [0.05, -0.02, -0.1]
+
+[output]
+snapshot_interval = 0.002
+checkpoint_interval = 0.002
+)";
+}
+
+std::filesystem::path writeFile(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string finalHash(const std::filesystem::path& dir) {
+    const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
+    return j["final"]["state_sha256"].get<std::string>();
+}
+
+TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
+    const auto dir = test::freshDirectory("sdfdem_determinism");
+    const auto scenario =
+        writeFile(dir / "granular.toml", granularScenario(test::boxCavityGrid(20)));
+    std::vector<std::string> hashes;
+    for (int threads : {1, 2, 3}) {
+        const auto out = dir / ("t" + std::to_string(threads));
+        const ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q --threads " +
+                                                std::to_string(threads) + " -o " + out.string(),
+                                  dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        hashes.push_back(finalHash(out));
+        const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+        EXPECT_EQ(j["final"]["particles"].get<int>(), 3000);
+        EXPECT_EQ(j["final"]["inside_walls"].get<int>(), 0);
+        EXPECT_GT(j["final"]["pair_contacts"].get<int>(), 100);
+    }
+    EXPECT_EQ(hashes[0], hashes[1]);
+    EXPECT_EQ(hashes[0], hashes[2]);
+
+    // 0 → T/2, stop; restart from its checkpoint → T: the same state as straight through.
+    const auto half = dir / "half";
+    ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q --threads 2 --end-time 0.003 -o " +
+                                      half.string(),
+                        dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(finalHash(half), hashes[0]);
+    r = runTool("sdfdem",
+                "run -q --threads 1 --restart " + (half / "checkpoint.h5").string() +
+                    " --end-time 0.006",
+                dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(finalHash(half), hashes[0]);
+    // The restarted run's series reads as one run: one row per 100 steps, no repeats.
+    std::ifstream series(half / "series.csv");
+    std::string line;
+    std::getline(series, line);
+    std::vector<long> steps;
+    while (std::getline(series, line)) steps.push_back(std::stol(line.substr(line.find(',') + 1)));
+    ASSERT_FALSE(steps.empty());
+    for (std::size_t k = 1; k < steps.size(); ++k) EXPECT_EQ(steps[k] - steps[k - 1], 100);
+    EXPECT_EQ(steps.back(), 3000);
+}
+
+/// A small valid scenario; `edit` replaces one line of it for the bad-input tests.
+std::string dropScenario(const std::filesystem::path& grid) {
+    return R"([simulation]
+name = "drop"
+time_step = 1e-6
+end_time = 0.001
+
+[domain]
+min = [-0.01, -0.01, -0.005]
+max = [0.01, 0.01, 0.02]
+
+[contact]
+normal_stiffness = 1000.0
+
+[[material]]
+name = "glass"
+density = 2500.0
+
+[[wall]]
+name = "plate"
+grid = ")" + grid.string() + R"("
+material = "glass"
+
+[[insertion]]
+material = "glass"
+diameter = 1e-3
+region = { min = [-0.005, -0.005, 0.001], max = [0.005, 0.005, 0.005] }
+count = 20
+)";
+}
+
+struct BadCase {
+    const char* name;
+    const char* find;      ///< text of the valid scenario to replace
+    const char* replace;   ///< with this
+    const char* expected;  ///< regular expression the message must match
+};
+
+class SdfdemBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(SdfdemBadInput, ClearErrorExitTwoNoOutput) {
+    const BadCase& c = GetParam();
+    const auto dir = test::freshDirectory(std::string("sdfdem_bad_") + c.name);
+    if (std::string(c.name) == "not_a_level_set") {
+        // A fog volume: a valid .vdb, but not a signed distance.
+        openvdb::initialize();
+        auto fog = openvdb::FloatGrid::create(0.0f);
+        fog->setGridClass(openvdb::GRID_FOG_VOLUME);
+        fog->setName("fog");
+        fog->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
+        openvdb::io::File((dir / "fog.vdb").string()).write({fog});
+    }
+    if (std::string(c.name) == "band_too_thin") {
+        // 0.3 mm of exterior band: particles of radius 0.5 mm plus the skin need 0.6 mm.
+        test::writeObj(dir / "thin.obj", test::makeBox({-20, -20, -2}, {20, 20, 0}));
+        const ToolRun m = runTool("mesh2sdf", (dir / "thin.obj").string() + " -o " +
+                                                  (dir / "thin.vdb").string() +
+                                                  " --unit mm --voxel 0.1mm --band 0.3mm --quiet",
+                                  dir);
+        ASSERT_EQ(m.code, 0) << m.err;
+    }
+    std::string text = dropScenario(test::plateGrid());
+    const std::string find = c.find;
+    std::string replace = c.replace;
+    if (replace.find("@DIR@") != std::string::npos)
+        replace.replace(replace.find("@DIR@"), 5, dir.string());
+    ASSERT_NE(text.find(find), std::string::npos) << find;
+    text.replace(text.find(find), find.size(), replace);
+    const auto scenario = writeFile(dir / "scenario.toml", text);
+    const auto out = dir / "out";
+    const ToolRun r =
+        runTool("sdfdem", "run " + scenario.string() + " -q -o " + out.string(), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(std::regex_search(r.err, std::regex(c.expected))) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "a failed run left " << out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SdfdemBadInput,
+    ::testing::Values(
+        BadCase{"unknown_key", "time_step = 1e-6", "time_stp = 1e-6",
+                R"(scenario\.toml:3:.*time_stp.*did you mean 'time_step')"},
+        BadCase{"wrong_type", "end_time = 0.001", "end_time = \"soon\"",
+                R"(scenario\.toml:4:.*end_time.*expected a number)"},
+        BadCase{"missing_grid", "grid = \"", "grid = \"nowhere/",
+                R"(scenario\.toml:19:.*grid.*no such file)"},
+        BadCase{"not_a_level_set", "grid = \"", "grid = \"@DIR@/fog.vdb\" #",
+                R"(scenario\.toml:19.*fog\.vdb.*level set)"},
+        BadCase{"band_too_thin", "grid = \"", "grid = \"@DIR@/thin.vdb\" #",
+                R"(scenario\.toml:19.*exterior band[\s\S]*mesh2sdf --band)"},
+        BadCase{"time_step_too_large", "time_step = 1e-6", "time_step = 1e-4",
+                R"(scenario\.toml:3.*time_step.*t_c/5)"},
+        BadCase{"insertion_impossible", "count = 20", "count = 20000",
+                R"(scenario\.toml:2[2-9].*insertion.*only \d+ fit)"},
+        BadCase{"negative_density", "density = 2500.0", "density = -2500.0",
+                R"(scenario\.toml:15:.*density.*> 0)"}),
+    [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
+
+}  // namespace
+}  // namespace sdfdem

@@ -1,0 +1,361 @@
+// The solver against analytic answers (issue 5, "Must show" 1–6): restitution and contact
+// time, static overlap under load, rolling and sliding on an incline, energy and momentum
+// conservation, SDF wall against analytic plane, walls in motion. Every SDF wall here is a grid
+// that mesh2sdf made from a mesh, as users make them.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "solver/contact_law.h"
+#include "solver/particles.h"
+#include "solver/simulation.h"
+#include "tests/solver_test_support.h"
+
+namespace sdfdem {
+namespace {
+
+using test::baseScenario;
+using test::gridWall;
+using test::listInsertion;
+using test::planeWall;
+using test::plateGrid;
+
+constexpr double kD = 1e-3;  // particle diameter, m
+constexpr double kR = 0.5 * kD;
+const double kMass = 2500.0 * M_PI / 6.0 * kD * kD * kD;
+
+/// Independent of the solver's own helper: t_c of the damped linear oscillator.
+double expectedContactTime(double k, double m, double e) {
+    const double l = std::log(e);
+    const double eta = -2.0 * l * std::sqrt(m * k) / std::sqrt(M_PI * M_PI + l * l);
+    return M_PI / std::sqrt(k / m - std::pow(eta / (2.0 * m), 2));
+}
+
+struct Bounce {
+    double impactSpeed = 0, reboundSpeed = 0, contactTime = 0;
+};
+
+/// A sphere thrown at the floor (no gravity) at `speed`; the normal speeds before and after
+/// and the time the wall contact lasted.
+Bounce bounceOn(const WallSpec& floor, double e, double speed) {
+    const double k = 1e4;
+    const double dt = expectedContactTime(k, kMass, e) / 400.0;
+    Scenario s = baseScenario(dt, 1.0, k);
+    s.simulation.gravity = {0, 0, 0};
+    s.materials[0].restitution = e;
+    s.materials[1].restitution = e;
+    s.walls = {floor};
+    s.insertions = {listInsertion({{0.0, 0.0, kR + 2e-5}}, kD, {0.0, 0.0, -speed})};
+    Simulation sim(s);
+    sim.initialize();
+    Bounce b;
+    b.impactSpeed = speed;
+    double start = -1.0;
+    for (int n = 0; n < 100000; ++n) {
+        const bool before = sim.statistics().wallContacts > 0;
+        sim.step();
+        const bool now = sim.statistics().wallContacts > 0;
+        if (!before && now) start = sim.time() - 0.5 * dt;
+        if (before && !now) {
+            b.contactTime = sim.time() - 0.5 * dt - start;
+            b.reboundSpeed = sim.particles().velocity[0].z();
+            break;
+        }
+    }
+    return b;
+}
+
+class DropOnPlate : public ::testing::TestWithParam<double> {};
+
+TEST_P(DropOnPlate, ReboundIsRestitutionAndContactLastsTc) {
+    const double e = GetParam();
+    const Bounce b = bounceOn(gridWall("plate", plateGrid()), e, 0.5);
+    EXPECT_NEAR(b.reboundSpeed / b.impactSpeed, e, 0.01 * e);
+    const double tc = expectedContactTime(1e4, kMass, e);
+    EXPECT_NEAR(b.contactTime, tc, 0.02 * tc);
+}
+
+INSTANTIATE_TEST_SUITE_P(Restitution, DropOnPlate, ::testing::Values(0.5, 0.9));
+
+/// Settles spheres of the list on the plate under gravity and returns the simulation.
+std::unique_ptr<Simulation> settle(std::vector<Vec3Spec> positions, double endTime) {
+    const double k = 1e3;
+    Scenario s = baseScenario(expectedContactTime(k, 0.5 * kMass, 0.5) / 50.0, endTime, k);
+    s.materials[0].restitution = 0.5;
+    s.materials[1].restitution = 0.5;
+    s.walls = {gridWall("plate", plateGrid())};
+    s.insertions = {listInsertion(positions, kD)};
+    auto sim = std::make_unique<Simulation>(s);
+    sim->initialize();
+    while (sim->time() < endTime) sim->step();
+    return sim;
+}
+
+TEST(RestOnPlate, OverlapIsWeightOverStiffness) {
+    auto sim = settle({{0.0, 0.0, kR}}, 0.05);
+    const double overlap = kR - sim->particles().position[0].z();
+    const double expected = kMass * 9.81 / 1e3;
+    EXPECT_NEAR(overlap, expected, 0.01 * expected);
+}
+
+TEST(RestOnPlate, ColumnOfTenLoadsTheBottomContactWithTenWeights) {
+    std::vector<Vec3Spec> column;
+    for (int k = 0; k < 10; ++k) column.push_back({0.0, 0.0, kR + k * kD});
+    auto sim = settle(column, 0.2);
+    double lowest = 1.0;
+    for (const Vec3& x : sim->particles().position) lowest = std::min(lowest, x.z());
+    const double overlap = kR - lowest;
+    const double expected = 10.0 * kMass * 9.81 / 1e3;
+    EXPECT_NEAR(overlap, expected, 0.01 * expected);
+    // Each contact above carries the weight of the spheres on it: δ_k = (10 − k) m g / k_n.
+    std::vector<double> z;
+    for (const Vec3& x : sim->particles().position) z.push_back(x.z());
+    std::sort(z.begin(), z.end());
+    for (int k = 1; k < 10; ++k) {
+        const double pairOverlap = kD - (z[k] - z[k - 1]);
+        const double want = (10 - k) * kMass * 9.81 / 1e3;
+        EXPECT_NEAR(pairOverlap, want, 0.01 * want) << "contact " << k;
+    }
+}
+
+/// Acceleration along the slope of a sphere released on the plate tilted by θ about y.
+double slopeAcceleration(double thetaDeg, double mu) {
+    const double k = 1e4;
+    Scenario s = baseScenario(expectedContactTime(k, kMass, 0.5) / 50.0, 0.08, k);
+    for (auto& m : s.materials) {
+        m.restitution = 0.5;
+        m.friction = mu;
+    }
+    WallSpec plate = gridWall("incline", plateGrid());
+    plate.pose.rotationAxis = {0, 1, 0};
+    plate.pose.rotationAngleDeg = thetaDeg;
+    s.walls = {plate};
+    // Rotating about +y by θ turns the plate's normal (0,0,1) into (sin θ, 0, cos θ): the slope
+    // descends towards +x.
+    const double t = thetaDeg * M_PI / 180.0;
+    const Vec3 normal(std::sin(t), 0.0, std::cos(t));
+    const Vec3 downhill(std::cos(t), 0.0, -std::sin(t));
+    const double weightOverlap = kMass * 9.81 * std::cos(t) / k;
+    const Vec3 start = (kR - weightOverlap) * normal - 0.02 * downhill;
+    s.insertions = {listInsertion({{start.x(), start.y(), start.z()}}, kD)};
+    Simulation sim(s);
+    sim.initialize();
+    double v1 = 0, t1 = 0;
+    while (sim.time() < 0.08) {
+        sim.step();
+        if (t1 == 0 && sim.time() >= 0.02) {
+            t1 = sim.time();
+            v1 = sim.particles().velocity[0].dot(downhill);
+        }
+    }
+    const double v2 = sim.particles().velocity[0].dot(downhill);
+    return (v2 - v1) / (sim.time() - t1);
+}
+
+TEST(Incline, RollsWithoutSlipBelowTheCriticalFriction) {
+    const double theta = 20.0, mu = 0.3;
+    ASSERT_LT(std::tan(theta * M_PI / 180), 3.5 * mu);
+    const double expected = 5.0 / 7.0 * 9.81 * std::sin(theta * M_PI / 180);
+    EXPECT_NEAR(slopeAcceleration(theta, mu), expected, 0.01 * expected);
+}
+
+TEST(Incline, SlipsAboveIt) {
+    const double theta = 20.0, mu = 0.05;
+    ASSERT_GT(std::tan(theta * M_PI / 180), 3.5 * mu);
+    const double t = theta * M_PI / 180;
+    const double expected = 9.81 * (std::sin(t) - mu * std::cos(t));
+    EXPECT_NEAR(slopeAcceleration(theta, mu), expected, 0.01 * expected);
+}
+
+/// Total energy: kinetic plus the elastic energy ½ k δ² of every particle and wall contact,
+/// computed here from positions (not from the solver's forces).
+double totalEnergy(const Simulation& sim, double k) {
+    const Particles& p = sim.particles();
+    double e = p.kineticEnergy();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            const double overlap = p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
+            if (overlap > 0) e += 0.5 * k * overlap * overlap;
+        }
+        for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+            WallSample s;
+            const Vec3 q = sim.wallKinematics(w).pose.toWall(p.position[i]);
+            if (sim.walls()[w].shape.sample(q, s) && s.phi < p.radius[i])
+                e += 0.5 * k * std::pow(p.radius[i] - s.phi, 2);
+        }
+    }
+    return e;
+}
+
+TEST(Energy, ElasticFrictionlessSpheresInAnSdfBoxConserveEnergy) {
+    const double k = 1e3;
+    Scenario s = baseScenario(expectedContactTime(k, 0.5 * kMass, 1.0) / 50.0, 1.0, k);
+    s.simulation.gravity = {0, 0, 0};
+    for (auto& m : s.materials) {
+        m.restitution = 1.0;
+        m.friction = 0.0;
+    }
+    s.walls = {gridWall("box", test::boxCavityGrid(20))};
+    InsertionSpec ins;
+    ins.name = "gas";
+    ins.material = "glass";
+    ins.diameter.value = kD;
+    ins.regionMin = {0.001, 0.001, 0.001};
+    ins.regionMax = {0.019, 0.019, 0.019};
+    ins.count = 1000;
+    ins.where = "test [[insertion]] 'gas'";
+    s.insertions = {ins};
+    Simulation sim(s);
+    sim.initialize();
+    // Random velocities, deterministic: 0.1 m/s in directions from a fixed sequence.
+    Particles& p = const_cast<Particles&>(sim.particles());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double a = 2.399963 * static_cast<double>(i);
+        const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(p.size());
+        const double r = std::sqrt(1.0 - z * z);
+        p.velocity[i] = 0.1 * Vec3(r * std::cos(a), r * std::sin(a), z);
+    }
+    const double e0 = totalEnergy(sim, k);
+    double worst = 0.0;
+    for (int n = 1; n <= 100000; ++n) {
+        sim.step();
+        if (n % 10000 == 0) worst = std::max(worst, std::abs(totalEnergy(sim, k) - e0) / e0);
+    }
+    EXPECT_LT(worst, 0.005);
+    EXPECT_EQ(sim.particles().size(), 1000u);
+    EXPECT_EQ(sim.statistics().insideWalls, 0u);
+    std::printf("energy drift over 1e5 steps: %.3g %%, %llu neighbour rebuilds\n", 100 * worst,
+                static_cast<unsigned long long>(sim.rebuildCount()));
+}
+
+TEST(Momentum, FrictionalBinaryCollisionConservesMomentumAndAngularMomentum) {
+    const double k = 1e3;
+    Scenario s = baseScenario(expectedContactTime(k, 0.5 * kMass, 0.7) / 100.0, 0.004, k);
+    s.simulation.gravity = {0, 0, 0};
+    s.materials[0].restitution = 0.7;
+    s.materials[0].friction = 0.5;
+    s.materials[0].rollingFriction = 0.1;
+    // Two spheres of different size on an oblique course, one spinning.
+    s.insertions = {listInsertion({{0.0, 0.0, 0.01}}, kD, {0.2, 0.03, 0.01}),
+                    listInsertion({{0.002, 0.0003, 0.0101}}, 1.5 * kD, {-0.15, 0.0, 0.0})};
+    s.insertions[1].name = "second";
+    s.insertions[0].angularVelocity = {0.0, 50.0, 20.0};
+    Simulation sim(s);
+    sim.initialize();
+    auto momentum = [&] {
+        const Particles& p = sim.particles();
+        Vec3 P = Vec3::Zero(), L = Vec3::Zero();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            P += p.mass[i] * p.velocity[i];
+            L += p.mass[i] * p.position[i].cross(p.velocity[i]) +
+                 p.angularVelocity[i] / p.invInertia[i];
+        }
+        return std::make_pair(P, L);
+    };
+    const auto [p0, l0] = momentum();
+    bool touched = false;
+    while (sim.time() < 0.004) {
+        sim.step();
+        touched = touched || sim.statistics().pairContacts > 0;
+    }
+    const auto [p1, l1] = momentum();
+    ASSERT_TRUE(touched);
+    EXPECT_LT((p1 - p0).norm(), 1e-13 * p0.norm());
+    EXPECT_LT((l1 - l0).norm(), 1e-11 * l0.norm());
+}
+
+/// Runs the same scenario with a grid wall and with an analytic plane and returns the largest
+/// distance between the two trajectories: the fall, one bounce (about 100 steps in contact)
+/// and 5 ms of flight after it. The grid stores φ in float (relative error ~5e-8), which leaves
+/// a rebound velocity different by ~1e-7 m/s, so in a long flight the distance grows by
+/// about 1e-10 m per millisecond.
+double trajectoryDifference(double height, const Vec3Spec& velocity, const Vec3Spec& spin) {
+    const double k = 1e4;
+    auto make = [&](const WallSpec& wall) {
+        Scenario s = baseScenario(expectedContactTime(k, kMass, 0.9) / 50.0, 0.008, k);
+        s.walls = {wall};
+        s.insertions = {listInsertion({{0.0, 0.0, height}}, kD, velocity)};
+        s.insertions[0].angularVelocity = spin;
+        auto sim = std::make_unique<Simulation>(s);
+        sim->initialize();
+        return sim;
+    };
+    auto grid = make(gridWall("plate", plateGrid()));
+    auto plane = make(planeWall("plane", {0, 0, 0}, {0, 0, 1}));
+    double worst = 0.0;
+    std::uint64_t contacts = 0;
+    while (grid->time() < 0.008) {
+        grid->step();
+        plane->step();
+        contacts += grid->statistics().wallContacts;
+        worst = std::max(worst,
+                         (grid->particles().position[0] - plane->particles().position[0]).norm());
+    }
+    EXPECT_GT(contacts, 40u);
+    return worst;
+}
+
+TEST(SdfAgainstPlane, DropGivesTheSameTrajectory) {
+    EXPECT_LT(trajectoryDifference(kR + 1e-3, {0, 0, -0.3}, {0, 0, 0}), 1e-9);
+}
+
+TEST(SdfAgainstPlane, SlideGivesTheSameTrajectory) {
+    // Resting on the plate, thrown sideways with spin: it slides for 2v/(7μg) ≈ 19 ms.
+    EXPECT_LT(trajectoryDifference(kR - kMass * 9.81 / 1e4, {0.2, 0.05, 0}, {30, -10, 5}), 1e-9);
+}
+
+TEST(MovingWall, ABeltCarriesASphereToTwoSeventhsOfItsSpeed) {
+    // A plate that starts moving at V under a resting sphere: friction accelerates it and spins
+    // it up until it rolls, v + ω r = V with m v = I ω / r → v = 2/7 V.
+    const double k = 1e4, speed = 0.05, mu = 0.3;
+    Scenario s = baseScenario(expectedContactTime(k, kMass, 0.5) / 50.0, 0.06, k);
+    for (auto& m : s.materials) {
+        m.restitution = 0.5;
+        m.friction = mu;
+    }
+    WallSpec belt = gridWall("belt", plateGrid());
+    belt.motion.type = MotionSpec::Type::Velocity;
+    belt.motion.velocity = {speed, 0, 0};
+    belt.motion.start = 0.01;
+    s.walls = {belt};
+    s.insertions = {listInsertion({{0.0, 0.0, kR - kMass * 9.81 / k}}, kD)};
+    Simulation sim(s);
+    sim.initialize();
+    while (sim.time() < 0.06) sim.step();
+    // Rolling is reached after t* = 2V/(7 μ g) = 4.9 ms; the run goes 50 ms past the start.
+    EXPECT_NEAR(sim.particles().velocity[0].x(), 2.0 / 7.0 * speed, 0.01 * 2.0 / 7.0 * speed);
+    // Friction at the bottom pushes +x, so the spin is about −y: ω_y r = −5/7 V.
+    EXPECT_NEAR(sim.particles().angularVelocity[0].y() * kR, -5.0 / 7.0 * speed,
+                0.01 * 5.0 / 7.0 * speed);
+}
+
+TEST(MovingWall, ReboundFromAnApproachingWallHasTheWallFrameRestitution) {
+    // Wall moving up at V, sphere coming down at u: in the wall's frame it arrives at u + V and
+    // leaves at e (u + V), so in the world it leaves at V + e (u + V).
+    const double e = 0.8, u = 0.3, speed = 0.2;
+    const double k = 1e4;
+    const double dt = expectedContactTime(k, kMass, e) / 400.0;
+    Scenario s = baseScenario(dt, 0.02, k);
+    s.simulation.gravity = {0, 0, 0};
+    s.materials[0].restitution = e;
+    s.materials[1].restitution = e;
+    WallSpec wall = gridWall("piston", plateGrid());
+    wall.motion.type = MotionSpec::Type::Velocity;
+    wall.motion.velocity = {0, 0, speed};
+    s.walls = {wall};
+    s.insertions = {listInsertion({{0.0, 0.0, kR + 2e-3}}, kD, {0, 0, -u})};
+    Simulation sim(s);
+    sim.initialize();
+    bool contact = false;
+    while (sim.time() < 0.02) {
+        sim.step();
+        if (sim.statistics().wallContacts > 0) contact = true;
+        else if (contact) break;
+    }
+    ASSERT_TRUE(contact);
+    const double expected = speed + e * (u + speed);
+    EXPECT_NEAR(sim.particles().velocity[0].z(), expected, 0.01 * expected);
+}
+
+}  // namespace
+}  // namespace sdfdem

@@ -1,0 +1,109 @@
+#include "tests/solver_test_support.h"
+
+#include <map>
+#include <mutex>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_meshes.h"
+#include "tests/tool_run.h"
+
+namespace sdfdem::test {
+
+Scenario baseScenario(double dt, double endTime, double kn) {
+    Scenario s;
+    s.simulation.name = "test";
+    s.simulation.timeStep = dt;
+    s.simulation.endTime = endTime;
+    s.simulation.whereTimeStep = "test [simulation] time_step";
+    s.domain.min = {-0.06, -0.06, -0.03};
+    s.domain.max = {0.06, 0.06, 0.08};
+    s.domain.where = "test [domain]";
+    s.contact.normalStiffness = kn;
+    MaterialSpec glass;
+    glass.name = "glass";
+    glass.density = 2500.0;
+    glass.restitution = 0.9;
+    glass.friction = 0.3;
+    MaterialSpec steel = glass;
+    steel.name = "steel";
+    steel.density = 7800.0;
+    s.materials = {glass, steel};
+    return s;
+}
+
+namespace {
+
+std::filesystem::path makeGrid(const std::string& name, const TriangleMesh& mesh,
+                               const std::string& flags) {
+    static std::mutex mutex;
+    static std::map<std::string, std::filesystem::path> made;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = made.find(name); it != made.end()) return it->second;
+    // One folder per process: ctest -j runs test processes side by side.
+    const auto dir = freshDirectory("solver_grid_" + name + "_" + std::to_string(::getpid()));
+    writeObj(dir / (name + ".obj"), mesh);
+    const auto vdb = dir / (name + ".vdb");
+    const ToolRun r = runTool("mesh2sdf",
+                              (dir / (name + ".obj")).string() + " -o " + vdb.string() +
+                                  " --unit mm --name " + name + " --quiet " + flags,
+                              dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    made[name] = vdb;
+    return vdb;
+}
+
+}  // namespace
+
+std::filesystem::path plateGrid() {
+    return makeGrid("plate", makeBox({-50, -50, -5}, {50, 50, 0}), "--voxel 0.5mm --band 2mm");
+}
+
+std::filesystem::path boxCavityGrid(double side) {
+    TriangleMesh inner = makeBox({0, 0, 0}, {side, side, side});
+    flipOrientation(inner);  // the cavity's faces point into it, away from the solid
+    return makeGrid("box" + std::to_string(static_cast<int>(side)),
+                    merged(makeBox({-2, -2, -2}, {side + 2, side + 2, side + 2}), inner),
+                    "--voxel 0.25mm --band 1.5mm --interior-band 1mm");
+}
+
+WallSpec gridWall(const std::string& name, const std::filesystem::path& grid) {
+    WallSpec w;
+    w.name = name;
+    w.kind = WallSpec::Kind::Grid;
+    w.gridFile = grid;
+    w.material = "steel";
+    w.where = "test [[wall]] '" + name + "'";
+    w.whereGrid = w.where + " key grid";
+    return w;
+}
+
+WallSpec planeWall(const std::string& name, const Vec3Spec& point, const Vec3Spec& normal) {
+    WallSpec w;
+    w.name = name;
+    w.kind = WallSpec::Kind::Plane;
+    w.planePoint = point;
+    w.planeNormal = normal;
+    w.material = "steel";
+    w.where = "test [[wall]] '" + name + "'";
+    return w;
+}
+
+InsertionSpec listInsertion(const std::vector<Vec3Spec>& positions, double d,
+                            const Vec3Spec& velocity) {
+    InsertionSpec ins;
+    ins.name = "list";
+    ins.material = "glass";
+    ins.pattern = InsertionSpec::Pattern::List;
+    ins.positions = positions;
+    ins.diameter.value = d;
+    ins.velocity = velocity;
+    ins.regionMin = {-0.01, -0.01, -0.01};
+    ins.regionMax = {0.01, 0.01, 0.01};
+    ins.where = "test [[insertion]] 'list'";
+    return ins;
+}
+
+}  // namespace sdfdem::test

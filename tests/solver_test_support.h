@@ -1,0 +1,32 @@
+// Scenarios built in code for the solver tests, and the wall grids they use, made by running
+// mesh2sdf on meshes with known geometry (the SDF walls are tested as users make them).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "solver/scenario.h"
+
+namespace sdfdem::test {
+
+/// A scenario without walls or particles: one material "glass" (2500 kg/m³) and one "steel",
+/// linear spring–dashpot with k_n = kn, restitution damping, the given step and end.
+Scenario baseScenario(double dt, double endTime, double kn);
+
+/// A plate [−50, 50]² mm × [−5, 0] mm, top face z = 0, as a grid (mesh2sdf, voxel 0.5 mm,
+/// band 2 mm). Made once per test run; the path of the .vdb.
+std::filesystem::path plateGrid();
+
+/// A closed box cavity [0, L]³ mm (free space inside) in a 2 mm thick shell, as a grid
+/// (voxel 0.25 mm, band 1.5 mm). Made once per test run.
+std::filesystem::path boxCavityGrid(double sideMm);
+
+/// A wall from a grid file, of material steel.
+WallSpec gridWall(const std::string& name, const std::filesystem::path& grid);
+/// An analytic plane wall through `point` with `normal`, of material steel.
+WallSpec planeWall(const std::string& name, const Vec3Spec& point, const Vec3Spec& normal);
+/// An insertion of explicit spheres of diameter d (m), glass.
+InsertionSpec listInsertion(const std::vector<Vec3Spec>& positions, double d,
+                            const Vec3Spec& velocity = {0, 0, 0});
+
+}  // namespace sdfdem::test
