@@ -138,11 +138,15 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     std::vector<std::int64_t> cellOf;
     sortByCell(grid, x, cellStart, cellItems, cellOf);
 
-    std::vector<std::vector<PairContact>> blockWithin(blocks_), blockCross(blocks_);
+    struct Found {
+        std::vector<PairContact> pairs;
+        std::vector<Vec3> springs;
+    };
+    std::vector<Found> blockWithin(blocks_), blockCross(blocks_);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks_, 1), [&](const auto& range) {
         for (std::uint32_t b = range.begin(); b != range.end(); ++b) {
-            auto& in = blockWithin[b];
-            auto& out = blockCross[b];
+            Found& in = blockWithin[b];
+            Found& out = blockCross[b];
             const std::uint32_t first = b * kBlockSize;
             const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
             for (std::uint32_t i = first; i < last; ++i) {
@@ -157,17 +161,21 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
                         for (std::int64_t di = -1; di <= 1; ++di) {
                             const std::int64_t ii = ci + di;
                             if (ii < 0 || ii >= grid.nx) continue;
-                            const std::size_t c = static_cast<std::size_t>((k * grid.ny + j) * grid.nx + ii);
+                            const std::size_t c =
+                                static_cast<std::size_t>((k * grid.ny + j) * grid.nx + ii);
                             for (std::uint32_t s = cellStart[c]; s < cellStart[c + 1]; ++s) {
                                 const std::uint32_t q = cellItems[s];
                                 if (q <= i) continue;
                                 const double reach = r[i] + r[q] + skin;
                                 if ((x[i] - x[q]).squaredNorm() >= reach * reach) continue;
+                                // History is stored as seen from the lower id; flip it when
+                                // that is slot q.
                                 const Vec3* h = findPairHistory(history, ids[i], ids[q]);
-                                // History is stored as seen from the lower id; flip it when that is slot q.
-                                PairContact pc{i, q, h ? (ids[i] < ids[q] ? *h : Vec3(-*h)) : Vec3::Zero()};
-                                if (q / kBlockSize == b) in.push_back(pc);
-                                else out.push_back(pc);
+                                const Vec3 spring =
+                                    h ? (ids[i] < ids[q] ? *h : Vec3(-*h)) : Vec3::Zero();
+                                Found& f = q / kBlockSize == b ? in : out;
+                                f.pairs.push_back({i, q});
+                                f.springs.push_back(spring);
                             }
                         }
                     }
@@ -176,18 +184,25 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
         }
     });
 
-    within.clear();
-    cross.clear();
-    withinStart.assign(blocks_ + 1, 0);
-    crossStart.assign(blocks_ + 1, 0);
-    for (std::uint32_t b = 0; b < blocks_; ++b) {
-        withinStart[b] = static_cast<std::uint32_t>(within.size());
-        crossStart[b] = static_cast<std::uint32_t>(cross.size());
-        within.insert(within.end(), blockWithin[b].begin(), blockWithin[b].end());
-        cross.insert(cross.end(), blockCross[b].begin(), blockCross[b].end());
-    }
-    withinStart[blocks_] = static_cast<std::uint32_t>(within.size());
-    crossStart[blocks_] = static_cast<std::uint32_t>(cross.size());
+    auto gather = [&](std::vector<Found>& found, std::vector<PairContact>& pairs,
+                      std::vector<Vec3>& springs, std::vector<std::uint8_t>& touching,
+                      std::vector<std::uint32_t>& start) {
+        pairs.clear();
+        springs.clear();
+        start.assign(blocks_ + 1, 0);
+        for (std::uint32_t b = 0; b < blocks_; ++b) {
+            start[b] = static_cast<std::uint32_t>(pairs.size());
+            pairs.insert(pairs.end(), found[b].pairs.begin(), found[b].pairs.end());
+            springs.insert(springs.end(), found[b].springs.begin(), found[b].springs.end());
+        }
+        start[blocks_] = static_cast<std::uint32_t>(pairs.size());
+        // A carried spring means the pair was touching; the force pass keeps the flag current.
+        touching.resize(springs.size());
+        for (std::size_t p = 0; p < springs.size(); ++p)
+            touching[p] = springs[p].squaredNorm() != 0.0;
+    };
+    gather(blockWithin, within, withinSpring, withinTouching, withinStart);
+    gather(blockCross, cross, crossSpring, crossTouching, crossStart);
 
     // Incidence of cross pairs per block, ascending by pair (two passes: count, fill).
     incidenceStart.assign(blocks_ + 1, 0);
@@ -206,15 +221,15 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
 
 std::vector<PairHistory> NeighborList::history(const std::vector<std::uint64_t>& ids) const {
     std::vector<PairHistory> h;
-    auto collect = [&](const std::vector<PairContact>& list) {
-        for (const PairContact& p : list) {
-            if (p.spring.squaredNorm() == 0.0) continue;
-            const std::uint64_t a = ids[p.i], b = ids[p.j];
-            h.push_back({std::min(a, b), std::max(a, b), a < b ? p.spring : Vec3(-p.spring)});
+    auto collect = [&](const std::vector<PairContact>& list, const std::vector<Vec3>& springs) {
+        for (std::size_t p = 0; p < list.size(); ++p) {
+            if (springs[p].squaredNorm() == 0.0) continue;
+            const std::uint64_t a = ids[list[p].i], b = ids[list[p].j];
+            h.push_back({std::min(a, b), std::max(a, b), a < b ? springs[p] : Vec3(-springs[p])});
         }
     };
-    collect(within);
-    collect(cross);
+    collect(within, withinSpring);
+    collect(cross, crossSpring);
     std::sort(h.begin(), h.end(), [](const PairHistory& u, const PairHistory& v) {
         return u.idLow < v.idLow || (u.idLow == v.idLow && u.idHigh < v.idHigh);
     });

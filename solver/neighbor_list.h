@@ -26,9 +26,10 @@ using Vec3 = Eigen::Vector3d;
 
 constexpr std::uint32_t kBlockSize = 512;
 
+/// A candidate pair: two slots, i < j. Its spring and contact flag live in parallel arrays,
+/// so the distance test of the many pairs that do not touch reads 8 bytes, not 32.
 struct PairContact {
-    std::uint32_t i, j;  ///< slots, i < j
-    Vec3 spring;         ///< tangential history ξ, m
+    std::uint32_t i, j;
 };
 
 /// A tangential spring keyed by the ids of its two particles (idLow < idHigh), for carrying
@@ -59,9 +60,13 @@ public:
     std::uint32_t blockCount() const { return blocks_; }
     // Within pairs of block b: within[withinStart[b] .. withinStart[b+1]).
     std::vector<PairContact> within;
+    std::vector<Vec3> withinSpring;             ///< tangential history ξ per within pair, m
+    std::vector<std::uint8_t> withinTouching;   ///< 1 while the pair is in contact
     std::vector<std::uint32_t> withinStart;
     // Cross pairs whose lower slot is in block b: cross[crossStart[b] .. crossStart[b+1]).
     std::vector<PairContact> cross;
+    std::vector<Vec3> crossSpring;
+    std::vector<std::uint8_t> crossTouching;
     std::vector<std::uint32_t> crossStart;
     // Cross pairs touching block b, ascending: incidence[incidenceStart[b] .. [b+1]),
     // each entry 2·crossIndex + (0 if the block holds i, 1 if it holds j).

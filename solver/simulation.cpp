@@ -195,18 +195,22 @@ void Simulation::computeForces() {
             P.force[k] = P.mass[k] * g;
             P.torque[k].setZero();
         }
-        auto pairForce = [&](PairContact& c, Vec3& fi, Vec3& ti, Vec3& tj) -> bool {
+        auto pairForce = [&](const PairContact& c, Vec3& spring, std::uint8_t& touching,
+                             Vec3& fi, Vec3& ti, Vec3& tj) -> bool {
             const std::uint32_t i = c.i, j = c.j;
             const Vec3 d = P.position[i] - P.position[j];
             const double reach = P.radius[i] + P.radius[j];
             const double dist2 = d.squaredNorm();
             if (dist2 >= reach * reach) {
-                // Apart: the contact and its history end (written only when there was one,
-                // to keep the cache lines of distant pairs clean).
-                if (c.spring.x() != 0.0 || c.spring.y() != 0.0 || c.spring.z() != 0.0)
-                    c.spring.setZero();
+                // Apart: the contact and its history end. The flag keeps the springs of the
+                // many distant pairs out of the cache.
+                if (touching) {
+                    spring.setZero();
+                    touching = 0;
+                }
                 return false;
             }
+            touching = 1;
             const double dist = std::sqrt(dist2);
             const Vec3 n = d / dist;
             const double overlap = reach - dist;
@@ -218,7 +222,7 @@ void Simulation::computeForces() {
             const double rEff = P.radius[i] * P.radius[j] / reach;
             const ContactForce cf = springDashpot(
                 table_.law(P.material[i], P.material[j]), mEff, n, overlap, vRel,
-                P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, c.spring);
+                P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, spring);
             fi = cf.force;
             const Vec3 nxft = n.cross(cf.tangential);
             ti = -ai * nxft + cf.rollTorque;  // (c − x_i) × F_t with c − x_i = −a_i n
@@ -228,9 +232,10 @@ void Simulation::computeForces() {
             return true;
         };
         for (std::uint32_t p = pairs_.withinStart[b]; p < pairs_.withinStart[b + 1]; ++p) {
-            PairContact& c = pairs_.within[p];
+            const PairContact& c = pairs_.within[p];
             Vec3 f, ti, tj;
-            if (!pairForce(c, f, ti, tj)) continue;
+            if (!pairForce(c, pairs_.withinSpring[p], pairs_.withinTouching[p], f, ti, tj))
+                continue;
             P.force[c.i] += f;
             P.force[c.j] -= f;
             P.torque[c.i] += ti;
@@ -276,7 +281,8 @@ void Simulation::computeForces() {
         }
         for (std::uint32_t p = pairs_.crossStart[b]; p < pairs_.crossStart[b + 1]; ++p) {
             CrossForce& out = crossForces_[p];
-            if (!pairForce(pairs_.cross[p], out.force, out.torqueI, out.torqueJ)) {
+            if (!pairForce(pairs_.cross[p], pairs_.crossSpring[p], pairs_.crossTouching[p],
+                           out.force, out.torqueI, out.torqueJ)) {
                 out.force.setZero();
                 out.torqueI.setZero();
                 out.torqueJ.setZero();
@@ -316,6 +322,8 @@ void Simulation::kickAndDrift() {
     const std::uint32_t blocks = blockCountOf(P.size());
     outside_.assign(P.size(), 0);
     const bool haveReference = referencePositions_.size() == P.size();
+    const bool pending = kickPending_;
+    kickPending_ = false;
     // Max displacement since the last rebuild: a max is exact in any order, so the reduction
     // is deterministic.
     maxDisplacement_ = tbb::parallel_reduce(
@@ -325,8 +333,13 @@ void Simulation::kickAndDrift() {
                 const std::uint32_t first = b * kBlockSize;
                 const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
                 for (std::uint32_t k = first; k < last; ++k) {
-                    P.velocity[k] += (half * P.invMass[k]) * P.force[k];
-                    P.angularVelocity[k] += (half * P.invInertia[k]) * P.torque[k];
+                    const double a = half * P.invMass[k], alpha = half * P.invInertia[k];
+                    if (pending) {  // the last step's second half-kick
+                        P.velocity[k] += a * P.force[k];
+                        P.angularVelocity[k] += alpha * P.torque[k];
+                    }
+                    P.velocity[k] += a * P.force[k];
+                    P.angularVelocity[k] += alpha * P.torque[k];
                     P.position[k] += dt * P.velocity[k];
                     if ((P.position[k].array() < domainMin_.array()).any() ||
                         (P.position[k].array() > domainMax_.array()).any())
@@ -342,17 +355,21 @@ void Simulation::kickAndDrift() {
     anyOutside_ = std::find(outside_.begin(), outside_.end(), 1) != outside_.end();
 }
 
-void Simulation::kick() {
+void Simulation::finishKick() const {
+    if (!kickPending_) return;
     Particles& P = particles_;
     const double half = 0.5 * dt_;
-    forEachBlock(blockCountOf(P.size()), [&](std::uint32_t b) {
-        const std::uint32_t first = b * kBlockSize;
-        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
-        for (std::uint32_t k = first; k < last; ++k) {
-            P.velocity[k] += (half * P.invMass[k]) * P.force[k];
-            P.angularVelocity[k] += (half * P.invInertia[k]) * P.torque[k];
-        }
+    arena_->execute([&] {
+        forEachBlock(blockCountOf(P.size()), [&](std::uint32_t b) {
+            const std::uint32_t first = b * kBlockSize;
+            const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+            for (std::uint32_t k = first; k < last; ++k) {
+                P.velocity[k] += (half * P.invMass[k]) * P.force[k];
+                P.angularVelocity[k] += (half * P.invInertia[k]) * P.torque[k];
+            }
+        });
     });
+    kickPending_ = false;
 }
 
 void Simulation::removeLost() {
@@ -390,11 +407,12 @@ void Simulation::step() {
             rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
         }
         computeForces();
-        kick();
+        kickPending_ = true;
     });
 }
 
 SimulationState Simulation::state() const {
+    finishKick();
     SimulationState s;
     s.time = time_;
     s.step = step_;
@@ -418,6 +436,7 @@ void Simulation::restore(const SimulationState& s) {
         rebuilds_ = s.rebuilds;
         rebuildTime_ = s.rebuildTime;
         particles_ = s.particles;
+        kickPending_ = false;
         insertionDone_ = s.insertionDone;
         lost_ = s.lost;
         for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -437,6 +456,7 @@ void Simulation::restore(const SimulationState& s) {
 }
 
 std::string Simulation::stateHash() const {
+    finishKick();
     std::vector<std::uint32_t> order(particles_.size());
     for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
     std::sort(order.begin(), order.end(),

@@ -81,7 +81,11 @@ public:
     double contactTime() const { return contactTime_; }
     double skin() const { return skin_; }
     std::uint64_t rebuildCount() const { return rebuilds_; }
-    const Particles& particles() const { return particles_; }
+    /// The particles at the end of the last step (velocities at full step).
+    const Particles& particles() const {
+        finishKick();
+        return particles_;
+    }
     const std::vector<Wall>& walls() const { return walls_; }
     WallKinematics wallKinematics(std::size_t wall) const;
     const ContactTable& contactTable() const { return table_; }
@@ -103,7 +107,7 @@ private:
     void rebuildNow(bool reorder);
     void computeForces();
     void kickAndDrift();
-    void kick();
+    void finishKick() const;
     void removeLost();
     double wallDisplacementSinceRebuild() const;
 
@@ -113,7 +117,12 @@ private:
     std::vector<Wall> walls_;
     std::vector<WallKinematics> wallNow_, wallAtRebuild_;
     std::vector<std::uint32_t> insertionMaterial_;
-    Particles particles_;
+    // The second half-kick of a step is deferred and fused with the next step's first
+    // half-kick and drift (one pass over the particles instead of two). Anything that looks at
+    // velocities applies it first (finishKick); the arithmetic is the same either way, so the
+    // results are bit-identical whether or not someone looked.
+    mutable Particles particles_;
+    mutable bool kickPending_ = false;
     NeighborList pairs_;
     WallContactList wallContacts_;
     std::vector<Vec3> referencePositions_;

@@ -1,7 +1,9 @@
 #include "solver/wall_shape.h"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nanovdb/NanoVDB.h>
@@ -17,7 +19,14 @@ namespace sdfdem {
 struct WallShape::Grid {
     nanovdb::GridHandle<nanovdb::HostBuffer> handle;
     const nanovdb::NanoGrid<float>* grid = nullptr;
+    /// Unique for the process's lifetime, unlike the address (a freed grid's memory can hold
+    /// the next one), so per-thread accessor caches can tell grids apart.
+    std::uint64_t serial = 0;
 };
+
+namespace {
+std::atomic<std::uint64_t> gNextGridSerial{1};
+}
 
 WallShape WallShape::plane(const Vec3& point, const Vec3& normal) {
     WallShape s;
@@ -55,6 +64,7 @@ WallShape WallShape::fromGrid(const WallGrid& wall) {
     auto data = std::make_shared<Grid>();
     data->handle = nanovdb::openToNanoVDB(g);
     data->grid = data->handle.grid<float>();
+    data->serial = gNextGridSerial++;
     SDFDEM_ASSERT(data->grid != nullptr, "openToNanoVDB of a FloatGrid gives a float grid");
 
     WallShape s;
@@ -87,7 +97,17 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
     const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
     const double x = u.x() - fx, y = u.y() - fy, z = u.z() - fz;
     nanovdb::Coord ijk(static_cast<int>(fx), static_cast<int>(fy), static_cast<int>(fz));
-    auto acc = grid_->grid->getAccessor();
+    // One accessor per thread and grid, kept between calls: its cached path to the last leaf
+    // makes the next particle's lookup (usually in the same leaf, particles being in Morton
+    // order) nearly free. It is a pure cache; the values read do not depend on it.
+    using Accessor = nanovdb::DefaultReadAccessor<float>;
+    thread_local std::uint64_t cachedSerial = 0;
+    thread_local std::optional<Accessor> cachedAccessor;
+    if (cachedSerial != grid_->serial) {
+        cachedAccessor.emplace(grid_->grid->getAccessor());
+        cachedSerial = grid_->serial;
+    }
+    Accessor& acc = *cachedAccessor;
     double v[2][2][2];
     // Most stencils lie inside one 8³ leaf: read them from it directly, without eight trips
     // through the tree.

@@ -127,6 +127,24 @@ TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
     ASSERT_FALSE(steps.empty());
     for (std::size_t k = 1; k < steps.size(); ++k) EXPECT_EQ(steps[k] - steps[k - 1], 100);
     EXPECT_EQ(steps.back(), 3000);
+
+    // Ctrl-C mid-run: a checkpoint, exit 130, and a restart (which remembers where the run was
+    // heading) ends in the same state as the uninterrupted run.
+    const auto stopped = dir / "stopped";
+    const std::string cmd = std::string(SDFDEM_BIN_DIR) + "/sdfdem run " + scenario.string() +
+                            " -q --threads 1 -o " + stopped.string() + " & pid=$!; sleep 1.5; " +
+                            "kill -INT $pid; wait $pid; echo $? > " + (dir / "rc.txt").string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_EQ(std::stoi(slurp(dir / "rc.txt")), 130);
+    const auto interrupted = nlohmann::json::parse(slurp(stopped / "summary.json"));
+    EXPECT_TRUE(interrupted["interrupted"].get<bool>());
+    const int stoppedAt = interrupted["final"]["step"].get<int>();
+    EXPECT_GT(stoppedAt, 0);
+    EXPECT_LT(stoppedAt, 3000) << "the run ended before Ctrl-C arrived";
+    r = runTool("sdfdem", "run -q --threads 2 --restart " + (stopped / "checkpoint.h5").string(),
+                dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(finalHash(stopped), hashes[0]);
 }
 
 /// A small valid scenario; `edit` replaces one line of it for the bad-input tests.
