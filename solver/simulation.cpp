@@ -211,15 +211,16 @@ void Simulation::computeForces() {
                 return false;
             }
             touching = 1;
+            // Divisions and square roots dominate a contact's cost: one of each here.
             const double dist = std::sqrt(dist2);
-            const Vec3 n = d / dist;
+            const Vec3 n = d * (1.0 / dist);
             const double overlap = reach - dist;
             // Lever arms to the contact point, the middle of the overlap.
             const double ai = P.radius[i] - 0.5 * overlap, aj = P.radius[j] - 0.5 * overlap;
             const Vec3 vRel = P.velocity[i] - P.velocity[j] -
                               (ai * P.angularVelocity[i] + aj * P.angularVelocity[j]).cross(n);
-            const double mEff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-            const double rEff = P.radius[i] * P.radius[j] / reach;
+            const double mEff = 1.0 / (P.invMass[i] + P.invMass[j]);
+            const double rEff = P.radius[i] * P.radius[j] / reach;  // used only with μ_r > 0
             const ContactForce cf = springDashpot(
                 table_.law(P.material[i], P.material[j]), mEff, n, overlap, vRel,
                 P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, spring);
@@ -265,7 +266,7 @@ void Simulation::computeForces() {
                 continue;
             }
             // Contact with the wall: δ = r − φ, n = R ∇φ/|∇φ| (out of the wall, into i).
-            const Vec3 n = kin.pose.rotation * (s.gradient / gradNorm);
+            const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
             const double overlap = r - s.phi;
             const double a = r - 0.5 * overlap;
             const Vec3 contactPoint = P.position[i] - a * n;

@@ -70,6 +70,7 @@ WallShape WallShape::fromGrid(const WallGrid& wall) {
     WallShape s;
     s.isPlane_ = false;
     s.voxel_ = h;
+    s.invVoxel_ = 1.0 / h;
     s.origin_ = Vec3(o[0], o[1], o[2]);
     const openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
     // One voxel of margin: trilinear stencils at the box's edge still see active values.
@@ -93,7 +94,7 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
         return true;
     }
     if (farOutside(p, 0.0)) return false;
-    const Vec3 u = (p - origin_) / voxel_;
+    const Vec3 u = (p - origin_) * invVoxel_;
     const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
     const double x = u.x() - fx, y = u.y() - fy, z = u.z() - fz;
     nanovdb::Coord ijk(static_cast<int>(fx), static_cast<int>(fy), static_cast<int>(fz));
@@ -132,7 +133,7 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
     const double d00 = v[0][0][1] - v[0][0][0], d01 = v[0][1][1] - v[0][1][0];
     const double d10 = v[1][0][1] - v[1][0][0], d11 = v[1][1][1] - v[1][1][0];
     const double dz = (d00 * y0 + d01 * y) * x0 + (d10 * y0 + d11 * y) * x;
-    out.gradient = Vec3(dx, dy, dz) / voxel_;
+    out.gradient = Vec3(dx, dy, dz) * invVoxel_;
     return true;
 }
 

@@ -51,6 +51,7 @@ private:
     Vec3 planePoint_ = Vec3::Zero();
     Vec3 planeNormal_ = Vec3::UnitZ();
     double voxel_ = 0.0;
+    double invVoxel_ = 0.0;
     Vec3 origin_ = Vec3::Zero();  ///< world position of index (0,0,0)
     Vec3 boundsMin_, boundsMax_;
     std::shared_ptr<const Grid> grid_;
