@@ -17,23 +17,30 @@ target_include_directories(sdfdem_solver_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sdfdem_solver_io PUBLIC sdfdem_core OpenVDB::openvdb ${HDF5_C_LIBRARIES}
                                        PRIVATE TBB::tbb sdfdem_warnings)
 
+# The critical-velocity law of die filling fitted to a sweep of runs: v_c, n and their errors.
+add_library(sdfdem_fit STATIC critical_velocity_fit.cpp)
+target_link_libraries(sdfdem_fit PUBLIC sdfdem_core Eigen3::Eigen PRIVATE sdfdem_warnings)
+
 add_library(sdfdem_solver STATIC
   checkpoint.cpp
   contact_table.cpp
+  die_fill.cpp
   insertion.cpp
   neighbor_list.cpp
   particles.cpp
   run_job.cpp
   series_file.cpp
   simulation.cpp
+  sweep_job.cpp
   time_step_check.cpp
   wall.cpp
   wall_contact_list.cpp
   wall_motion.cpp
   wall_shape.cpp)
-target_link_libraries(sdfdem_solver PUBLIC sdfdem_scenario sdfdem_solver_io sdfdem_sdfgrid
+target_link_libraries(sdfdem_solver PUBLIC sdfdem_scenario sdfdem_solver_io sdfdem_sdfgrid sdfdem_fit
                                     Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json
                                     PRIVATE OpenVDB::openvdb sdfdem_warnings)
 
 add_executable(sdfdem main.cpp)
 target_link_libraries(sdfdem PRIVATE sdfdem_solver CLI11::CLI11 sdfdem_warnings)
+

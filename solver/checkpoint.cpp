@@ -44,6 +44,11 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
         f.writeAttribute("/", "rebuilds", s.rebuilds);
         f.writeAttribute("/", "rebuild_time", s.rebuildTime);
         f.writeAttribute("/", "end_time", c.endTime);
+        f.writeAttribute("/", "diefill_phase", static_cast<std::int64_t>(c.dieFill.phase));
+        f.writeAttribute("/", "diefill_stroke_start", c.dieFill.strokeStart);
+        f.writeAttribute("/", "diefill_bulk_density", c.dieFill.bulkDensity);
+        f.writeAttribute("/", "diefill_settled_time", c.dieFill.settledTime);
+        f.writeAttribute("/", "diefill_rest_time", c.dieFill.restTime);
         f.writeAttribute("/", "next_snapshot", c.counters.nextSnapshot);
         f.writeAttribute("/", "next_series", c.counters.nextSeries);
         f.writeAttribute("/", "next_checkpoint", c.counters.nextCheckpoint);
@@ -119,6 +124,11 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     s.rebuilds = static_cast<std::uint64_t>(f.readAttributeInt("/", "rebuilds"));
     s.rebuildTime = f.readAttributeDouble("/", "rebuild_time");
     c.endTime = f.readAttributeDouble("/", "end_time");
+    c.dieFill.phase = static_cast<int>(f.readAttributeInt("/", "diefill_phase"));
+    c.dieFill.strokeStart = f.readAttributeDouble("/", "diefill_stroke_start");
+    c.dieFill.bulkDensity = f.readAttributeDouble("/", "diefill_bulk_density");
+    c.dieFill.settledTime = f.readAttributeDouble("/", "diefill_settled_time");
+    c.dieFill.restTime = f.readAttributeDouble("/", "diefill_rest_time");
     c.counters.nextSnapshot = static_cast<std::uint64_t>(f.readAttributeInt("/", "next_snapshot"));
     c.counters.nextSeries = static_cast<std::uint64_t>(f.readAttributeInt("/", "next_series"));
     c.counters.nextCheckpoint =

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 
+#include "solver/die_fill.h"
 #include "solver/simulation.h"
 
 namespace sdfdem {
@@ -30,6 +31,7 @@ struct Checkpoint {
     SimulationState state;
     OutputCounters counters;
     double endTime = 0.0;                ///< the run's end time (with --end-time applied)
+    DieFillState dieFill;                ///< the die-filling job's phase (when it has one)
     std::filesystem::path scenarioFile;  ///< absolute
     std::string scenarioText;
 };

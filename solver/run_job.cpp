@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "sdfgrid/grid_validation.h"
 #include "solver/checkpoint.h"
+#include "solver/die_fill.h"
 #include "solver/series_file.h"
 #include "solver/simulation.h"
 #include "solver/snapshot_file.h"
@@ -105,6 +106,14 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             throw UsageError(fmt::format("--end-time {} must be > 0", *options.endTime));
         scenario.simulation.endTime = *options.endTime;
     }
+    if (options.shoeSpeed) {
+        if (!scenario.dieFill.enabled)
+            throw UsageError(fmt::format("--shoe-speed: {} has no [die_fill] section",
+                                         scenario.file.string()));
+        if (!(*options.shoeSpeed > 0.0))
+            throw UsageError(fmt::format("--shoe-speed {} must be > 0 (m/s)", *options.shoeSpeed));
+        scenario.dieFill.shoeSpeed = *options.shoeSpeed;
+    }
     std::filesystem::path dir = options.outputDir;
     if (dir.empty())
         dir = checkpoint ? options.restart.parent_path()
@@ -123,6 +132,20 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         sim.initialize();
         progress.endStage();
     }
+    std::optional<DieFill> dieFill;
+    if (scenario.dieFill.enabled) {
+        progress.beginStage("cavity volume", 1);
+        dieFill.emplace(scenario, sim);
+        progress.endStage();
+        if (checkpoint) dieFill->restore(checkpoint->dieFill, sim);
+        progress.message(fmt::format("die fill: cavity of wall '{}' holds {:.1f} mm³ of free "
+                                     "space (from its grid); shoe '{}' at {:.3g} m/s over {:.1f} mm",
+                                     scenario.dieFill.dieWall, dieFill->cavityVolume() * 1e9,
+                                     scenario.dieFill.shoeWall, scenario.dieFill.shoeSpeed,
+                                     scenario.dieFill.stroke * 1e3));
+    }
+    const std::string extraHeader = dieFill ? DieFill::seriesHeader() : "";
+    auto extraValues = [&] { return dieFill ? dieFill->seriesValues(sim) : std::string(); };
     progress.message(fmt::format(
         "{}: {} particles, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} s",
         scenario.simulation.name, sim.particles().size(), sim.walls().size(), sim.timeStep(),
@@ -138,13 +161,14 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     if (checkpoint) {
         snapshots.emplace(SnapshotWriter::resume(dir, sim.time(), sim.stepCount(), surfaces,
                                                  sim.contactTable().names()));
-        series.emplace(SeriesFile::resume(dir / "series.csv", sim.stepCount()));
+        series.emplace(SeriesFile::resume(dir / "series.csv", sim.stepCount(), extraHeader));
     } else {
         clearPreviousRun(dir);
         snapshots.emplace(dir, surfaces, sim.contactTable().names());
-        series.emplace(SeriesFile::create(dir / "series.csv"));
+        series.emplace(SeriesFile::create(dir / "series.csv", extraHeader));
     }
-    const OutputSpec& out = scenario.output;
+    OutputSpec out = scenario.output;
+    if (dieFill && out.seriesInterval <= 0.0) out.seriesInterval = scenario.dieFill.measureInterval;
     const double dt = sim.timeStep();
     // Output times are k · interval, reached by the first step at or past them.
     auto due = [&](double interval, std::uint64_t k) {
@@ -157,10 +181,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     auto saveCheckpoint = [&] {
         writeCheckpoint(dir / "checkpoint.h5",
                         {sim.state(), counters, scenario.simulation.endTime,
+                         dieFill ? dieFill->state() : DieFillState{},
                          std::filesystem::absolute(scenario.file), scenario.text});
     };
     if (!checkpoint) {
-        series->append(sim);
+        series->append(sim, extraValues());
         counters.nextSeries = 1;
         writeSnapshot();
         counters.nextSnapshot = 1;
@@ -175,13 +200,14 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     progress.beginStage("simulate", endStep > firstStep ? endStep - firstStep : 0);
     const auto loopStart = std::chrono::steady_clock::now();
     auto lastLog = loopStart;
-    while (sim.stepCount() < endStep) {
+    while (sim.stepCount() < endStep && !(dieFill && dieFill->done())) {
         sim.step();
+        if (dieFill) dieFill->afterStep(sim);
         const bool seriesDue = out.seriesInterval > 0.0
                                    ? due(out.seriesInterval, counters.nextSeries)
                                    : sim.stepCount() % seriesEvery == 0;
         if (seriesDue) {
-            series->append(sim);
+            series->append(sim, extraValues());
             counters.nextSeries = out.seriesInterval > 0.0
                                       ? static_cast<std::uint64_t>(std::floor(
                                             (sim.time() + 0.5 * dt) / out.seriesInterval)) + 1
@@ -271,6 +297,46 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
                         {"wall_contacts", st.wallContacts},
                         {"max_overlap_over_r", st.maxOverlapRatio},
                         {"state_sha256", sim.stateHash()}};
+    bool leak = false;
+    if (dieFill) {
+        const MassBalance b = dieFill->massBalance(sim);
+        const DieFillState& ds = dieFill->state();
+        leak = !b.exact() || st.insideWalls > 0;
+        const double fill = dieFill->fillRatio(sim);
+        summary["die_fill"] = {
+            {"phase", phaseName(dieFill->phase())},
+            {"shoe_speed", scenario.dieFill.shoeSpeed},
+            {"cavity_volume_m3", dieFill->cavityVolume()},
+            {"settled_time", ds.settledTime},
+            {"stroke_start", ds.strokeStart},
+            {"stroke_end", ds.strokeStart >= 0.0 ? ds.strokeStart + scenario.dieFill.stroke /
+                                                                     scenario.dieFill.shoeSpeed
+                                                 : -1.0},
+            {"rest_time", ds.restTime},
+            {"bulk_density", ds.bulkDensity},
+            {"die_mass_kg", b.dieMass},
+            {"fill_ratio", fill},
+            {"mass_balance",
+             {{"inserted", b.inserted},
+              {"in_die", b.inDie},
+              {"in_shoe", b.inShoe},
+              {"on_table", b.onTable},
+              {"lost", b.lost},
+              {"elsewhere", b.elsewhere},
+              {"inside_walls", st.insideWalls},
+              {"exact", b.exact() && st.insideWalls == 0}}}};
+        progress.message(fmt::format(
+            "die fill: δ = {:.3f} (die {:.4g} g, cavity {:.1f} mm³, bulk density {:.0f} kg/m³); "
+            "phase {}",
+            fill, b.dieMass * 1e3, dieFill->cavityVolume() * 1e9, ds.bulkDensity,
+            phaseName(dieFill->phase())));
+        progress.message(fmt::format(
+            "mass balance: inserted {} = shoe {} + table {} + die {} + lost {}{}; inside walls "
+            "{}{}",
+            b.inserted, b.inShoe, b.onTable, b.inDie, b.lost,
+            b.elsewhere ? fmt::format(" + elsewhere {}", b.elsewhere) : "", st.insideWalls,
+            leak ? "  — LEAK: the run failed" : "  (exact)"));
+    }
     {
         AtomicFile file(dir / "summary.json");
         std::ofstream o(file.tempPath());
@@ -289,6 +355,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     r.steps = steps;
     r.wallClockSeconds = loopSeconds;
     r.stateHash = sim.stateHash();
+    r.leak = leak;
+    if (dieFill) r.fillRatio = dieFill->fillRatio(sim);
     return r;
 }
 

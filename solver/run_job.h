@@ -27,6 +27,7 @@ struct RunOptions {
     std::filesystem::path outputDir;      ///< empty: out/<name> (restart: the checkpoint's folder)
     int threads = -1;                     ///< < 0: the scenario's setting
     std::optional<double> endTime;        ///< overrides [simulation] end_time
+    std::optional<double> shoeSpeed;      ///< overrides [die_fill] shoe_speed
 };
 
 struct RunResult {
@@ -35,6 +36,8 @@ struct RunResult {
     std::uint64_t steps = 0;
     double wallClockSeconds = 0.0;
     std::string stateHash;
+    bool leak = false;          ///< die fill: the mass balance failed or particles entered walls
+    double fillRatio = 0.0;     ///< die fill: δ at the end
 };
 
 RunResult runScenario(const RunOptions& options, Progress& progress);

@@ -144,6 +144,23 @@ struct OutputSpec {
     bool wallSurfaces = true;            ///< extract wall iso-surfaces for ParaView
 };
 
+/// The die-filling job (DESIGN.md, "Die-filling scenario"): pour into the shoe, settle, move
+/// the shoe across the die, stop, wait until the die's powder is at rest; measure as it goes.
+struct DieFillSpec {
+    bool enabled = false;
+    std::string dieWall;              ///< the [[wall]] holding the cavity
+    std::string shoeWall;             ///< the [[wall]] of the shoe; this section moves it
+    Vec3Spec cavityMin{}, cavityMax{};  ///< a box around the cavity; its top is the table top
+    Vec3Spec shoeInnerMin{}, shoeInnerMax{};  ///< the shoe's interior, in the shoe's frame
+    double shoeSpeed = 0.1;           ///< m/s along +x
+    double stroke = 0.0;              ///< m the shoe travels
+    double settledKineticEnergy = 1e-3;  ///< settled when KE/N < this × m̄ g d̄
+    double restKineticEnergy = 1e-3;     ///< the die at rest when its KE/N < this × m̄ g d̄
+    double minSettleTime = 0.02;      ///< s before the settling test applies
+    double measureInterval = 0.01;    ///< s
+    std::string where;
+};
+
 struct Scenario {
     std::filesystem::path file;          ///< the scenario file (empty when built in code)
     std::string text;                    ///< its full text (embedded in checkpoints)
@@ -155,6 +172,7 @@ struct Scenario {
     std::vector<WallSpec> walls;
     std::vector<InsertionSpec> insertions;
     OutputSpec output;
+    DieFillSpec dieFill;
 };
 
 /// Reads and checks a scenario file. Throws UsageError naming file, line and key for unknown

@@ -867,9 +867,51 @@ OutputSpec readOutput(const Section& s) {
     return o;
 }
 
+DieFillSpec readDieFill(const Section& s, const std::vector<WallSpec>& walls) {
+    DieFillSpec d;
+    d.enabled = true;
+    d.where = s.where();
+    auto wallRef = [&](std::string_view key) {
+        const std::string name = s.requiredString(key);
+        for (const WallSpec& w : walls)
+            if (w.name == name) return name;
+        std::vector<std::string> names;
+        for (const WallSpec& w : walls) names.push_back("'" + w.name + "'");
+        s.fail(key, fmt::format("no [[wall]] named '{}'", name),
+               fmt::format("walls: {}", fmt::join(names, ", ")));
+        return name;
+    };
+    d.dieWall = wallRef("die");
+    d.shoeWall = wallRef("shoe");
+    for (const WallSpec& w : walls)
+        if (w.name == d.shoeWall && w.motion.type != MotionSpec::Type::Fixed)
+            s.fail("shoe", fmt::format("wall '{}' has its own [wall.motion]; [die_fill] moves the "
+                                       "shoe itself",
+                                       d.shoeWall),
+                   "remove the shoe's motion table");
+    const auto cavity = s.table("cavity", {"min", "max"});
+    if (!cavity) s.missing("cavity", "a box around the die cavity whose top is the table top");
+    d.cavityMin = cavity->requiredVec3("min");
+    d.cavityMax = cavity->requiredVec3("max");
+    checkBox(*cavity, d.cavityMin, d.cavityMax);
+    const auto inner = s.table("shoe_inner", {"min", "max"});
+    if (!inner) s.missing("shoe_inner", "the shoe's interior as a box in the shoe's own frame");
+    d.shoeInnerMin = inner->requiredVec3("min");
+    d.shoeInnerMax = inner->requiredVec3("max");
+    checkBox(*inner, d.shoeInnerMin, d.shoeInnerMax);
+    d.shoeSpeed = s.number("shoe_speed", d.shoeSpeed, Range::Positive);
+    d.stroke = s.requiredNumber("stroke", Range::Positive);
+    d.settledKineticEnergy =
+        s.number("settled_kinetic_energy", d.settledKineticEnergy, Range::Positive);
+    d.restKineticEnergy = s.number("rest_kinetic_energy", d.restKineticEnergy, Range::Positive);
+    d.minSettleTime = s.number("min_settle_time", d.minSettleTime, Range::NonNegative);
+    d.measureInterval = s.number("measure_interval", d.measureInterval, Range::Positive);
+    return d;
+}
+
 // ---- the top level ----------------------------------------------------------------------------
 
-const Keys kTables = {"simulation", "domain", "contact", "output"};
+const Keys kTables = {"simulation", "domain", "contact", "output", "die_fill"};
 const Keys kArrays = {"material", "pair", "wall", "insertion"};
 
 std::string headerOf(std::string_view name) {
@@ -895,7 +937,7 @@ void checkTopLevel(const File& file, const toml::table& root) {
                     "unknown section {}{}", what,
                     suggestion ? fmt::format("; did you mean {}?", headerOf(*suggestion)) : ""),
                 "sections: [simulation], [domain], [contact], [[material]], [[pair]], "
-                "[[wall]], [[insertion]], [output]");
+                "[[wall]], [[insertion]], [output], [die_fill]");
         }
         const bool isArray = std::find(kArrays.begin(), kArrays.end(), name) != kArrays.end();
         if (isArray && !node.is_array_of_tables()) {
@@ -1004,6 +1046,14 @@ Scenario parseScenario(const std::string& text, const std::filesystem::path& fil
         s.output = readOutput(Section(
             f, *output, "[output]", "",
             {"snapshot_interval", "series_interval", "checkpoint_interval", "wall_surfaces"}));
+    }
+    if (const auto* dieFill = root.get_as<toml::table>("die_fill")) {
+        s.dieFill = readDieFill(
+            Section(f, *dieFill, "[die_fill]", "",
+                    {"die", "shoe", "cavity", "shoe_inner", "shoe_speed", "stroke",
+                     "settled_kinetic_energy", "rest_kinetic_energy", "min_settle_time",
+                     "measure_interval"}),
+            s.walls);
     }
     return s;
 }

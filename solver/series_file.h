@@ -13,10 +13,11 @@ namespace sdfdem {
 
 class SeriesFile {
 public:
-    /// Starts a new file with its header.
-    static SeriesFile create(const std::filesystem::path& path);
+    /// Starts a new file with its header; `extraHeader` names columns a job adds (may be empty).
+    static SeriesFile create(const std::filesystem::path& path, const std::string& extraHeader);
     /// Keeps the rows with step ≤ `step`, then appends.
-    static SeriesFile resume(const std::filesystem::path& path, std::uint64_t step);
+    static SeriesFile resume(const std::filesystem::path& path, std::uint64_t step,
+                             const std::string& extraHeader);
     ~SeriesFile();
     SeriesFile(SeriesFile&& o) noexcept : path_(std::move(o.path_)), file_(o.file_) {
         o.file_ = nullptr;
@@ -24,9 +25,10 @@ public:
     SeriesFile(const SeriesFile&) = delete;
     SeriesFile& operator=(const SeriesFile&) = delete;
 
-    void append(const Simulation& sim);
+    /// One row; `extraValues` are the job's columns, comma-separated (may be empty).
+    void append(const Simulation& sim, const std::string& extraValues = {});
 
-    static const char* header();
+    static std::string header(const std::string& extraHeader);
 
 private:
     SeriesFile(std::filesystem::path path, std::FILE* file) : path_(std::move(path)), file_(file) {}

@@ -412,6 +412,11 @@ void Simulation::step() {
     });
 }
 
+void Simulation::setWallMotion(std::size_t w, const MotionSpec& motion) {
+    walls_[w].motion = WallMotion(scenario_.walls[w].pose, motion);
+    wallNow_[w] = walls_[w].motion.at(time_);
+}
+
 SimulationState Simulation::state() const {
     finishKick();
     SimulationState s;

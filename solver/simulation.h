@@ -96,6 +96,11 @@ public:
 
     SimulationState state() const;
 
+    /// Replaces a wall's prescribed motion (relative to its initial pose), e.g. to start the
+    /// shoe when the powder has settled. The pose must not jump: the new motion should give
+    /// the current pose at the current time.
+    void setWallMotion(std::size_t wall, const MotionSpec& motion);
+
     /// SHA-256 of the state (ids, positions, velocities, angular velocities, springs) in id
     /// order: equal hashes mean bit-identical runs.
     std::string stateHash() const;

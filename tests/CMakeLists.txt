@@ -42,6 +42,7 @@ add_executable(solver_tests
   solver_test_support.cpp
   test_meshes.cpp
   simulation_test.cpp
+  die_fill_test.cpp
   sdfdem_cli_test.cpp)
 target_link_libraries(solver_tests PRIVATE sdfdem_solver sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
 target_compile_definitions(solver_tests PRIVATE
@@ -49,3 +50,8 @@ target_compile_definitions(solver_tests PRIVATE
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(solver_tests mesh2sdf sdfdem)
 gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
+
+# The critical-velocity fit against synthetic sweeps (exact, noisy, Monte Carlo, degenerate).
+add_executable(critical_velocity_fit_tests critical_velocity_fit_test.cpp)
+target_link_libraries(critical_velocity_fit_tests PRIVATE sdfdem_fit GTest::gtest_main sdfdem_warnings)
+gtest_discover_tests(critical_velocity_fit_tests DISCOVERY_TIMEOUT 60)

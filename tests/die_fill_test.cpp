@@ -1,0 +1,232 @@
+// The die-filling measurements against answers known independently (issue 6, "Must show" 3):
+// counting the mass in the die against particles placed by hand, the cavity volume integrated
+// from the grid against the cavity's analytic volume, and the bulk density against lattice
+// packings of known fraction.
+#include <cmath>
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "solver/die_fill.h"
+#include "solver/simulation.h"
+#include "tests/solver_test_support.h"
+#include "tests/test_meshes.h"
+#include "tests/tool_run.h"
+
+namespace sdfdem {
+namespace {
+
+using test::baseScenario;
+using test::gridWall;
+using test::listInsertion;
+
+constexpr double kD = 1e-3;
+
+/// A small die table: plate [−30, 30] × [−15, 15] × [−6, 0] mm with a box cavity 8 × 6 × 4 mm
+/// at the centre, and a shoe: an open box, interior [−6, 6]² mm, walls 1 mm, z from 0.2 to 8 mm.
+struct SmallDie {
+    std::filesystem::path die, shoe;
+};
+
+const SmallDie& smallDie() {
+    static const SmallDie grids = [] {
+        const auto dir = test::freshDirectory("die_fill_grids_" + std::to_string(::getpid()));
+        test::writeObj(dir / "die.obj", test::makeBoxDie(30, 15, 6, 4, 3, 4));
+        TriangleMesh inner = test::makeBox({-6, -6, -1}, {6, 6, 9});
+        flipOrientation(inner);
+        // The shoe as outer box minus an inner box that pokes through top and bottom is not a
+        // closed solid: build its four walls as boxes instead.
+        TriangleMesh walls = test::makeBox({-7, -7, 0.2}, {-6, 7, 8});
+        walls = test::merged(walls, test::makeBox({6, -7, 0.2}, {7, 7, 8}));
+        walls = test::merged(walls, test::makeBox({-6, -7, 0.2}, {6, -6, 8}));
+        walls = test::merged(walls, test::makeBox({-6, 6, 0.2}, {6, 7, 8}));
+        test::writeObj(dir / "shoe.obj", walls);
+        for (const char* name : {"die", "shoe"}) {
+            const auto r = test::runTool(
+                "mesh2sdf",
+                (dir / (std::string(name) + ".obj")).string() + " -o " +
+                    (dir / (std::string(name) + ".vdb")).string() +
+                    " --unit mm --voxel 0.1mm --band 1mm --quiet --name " + name,
+                dir);
+            EXPECT_EQ(r.code, 0) << r.err;
+        }
+        return SmallDie{dir / "die.vdb", dir / "shoe.vdb"};
+    }();
+    return grids;
+}
+
+Scenario dieScenario(const std::vector<Vec3Spec>& positions) {
+    Scenario s = baseScenario(1e-6, 0.01, 1e3);
+    s.domain.min = {-0.032, -0.017, -0.01};
+    s.domain.max = {0.032, 0.017, 0.02};
+    s.walls = {gridWall("table", smallDie().die), gridWall("shoe", smallDie().shoe)};
+    s.insertions = {listInsertion(positions, kD)};
+    s.dieFill.enabled = true;
+    s.dieFill.dieWall = "table";
+    s.dieFill.shoeWall = "shoe";
+    s.dieFill.cavityMin = {-0.006, -0.005, -0.005};
+    s.dieFill.cavityMax = {0.006, 0.005, 0.0};
+    s.dieFill.shoeInnerMin = {-0.006, -0.006, 0.0};
+    s.dieFill.shoeInnerMax = {0.006, 0.006, 0.008};
+    s.dieFill.stroke = 0.01;
+    s.dieFill.where = "test [die_fill]";
+    return s;
+}
+
+TEST(DieFill, CavityVolumeFromTheGridIsTheCavitysVolume) {
+    Scenario s = dieScenario({{0, 0, 0.002}});
+    Simulation sim(s);
+    sim.initialize();
+    DieFill fill(s, sim);
+    const double analytic = 8e-3 * 6e-3 * 4e-3;
+    // The smoothed step integrates a box exactly up to its edges and corners: O(h²) relative.
+    EXPECT_NEAR(fill.cavityVolume(), analytic, 2e-3 * analytic);
+}
+
+TEST(DieFill, CountsEachHandPlacedParticleWhereItIs) {
+    // 3 in the cavity (one touching its floor, one just below the table top), 2 in the shoe,
+    // 2 on the table outside the shoe; the die's opening is under the shoe here.
+    const std::vector<Vec3Spec> positions = {
+        {0.0, 0.0, -0.0035},  {0.002, 0.001, -0.002}, {-0.003, 0.0, -0.0005},  // die
+        {0.004, 0.004, 0.003}, {-0.004, -0.004, 0.0006},                    // shoe
+        {0.010, 0.0, 0.0006},  {0.0, -0.012, 0.0006}};                      // table
+    Scenario s = dieScenario(positions);
+    Simulation sim(s);
+    sim.initialize();
+    DieFill fill(s, sim);
+    const MassBalance b = fill.massBalance(sim);
+    EXPECT_EQ(b.inDie, 3u);
+    EXPECT_EQ(b.inShoe, 2u);
+    EXPECT_EQ(b.onTable, 2u);
+    EXPECT_EQ(b.elsewhere, 0u);
+    EXPECT_EQ(b.inserted, 7u);
+    EXPECT_TRUE(b.exact());
+    const double m = 2500.0 * M_PI / 6.0 * kD * kD * kD;
+    EXPECT_NEAR(b.dieMass, 3 * m, 1e-12 * m);
+}
+
+TEST(DieFill, AParticleInsideTheTableBreaksTheMassBalance) {
+    Scenario s = dieScenario({{0.0, 0.0, -0.002}, {0.010, 0.010, -0.003}});
+    Simulation sim(s);
+    sim.initialize();
+    DieFill fill(s, sim);
+    const MassBalance b = fill.massBalance(sim);
+    EXPECT_EQ(b.inDie, 1u);
+    EXPECT_EQ(b.elsewhere, 1u);
+    EXPECT_FALSE(b.exact());
+    EXPECT_EQ(sim.statistics().insideWalls, 1u);
+}
+
+/// Bulk density of a lattice of spacing a in z and 4/3 mm in x and y in the shoe:
+/// ρ π d³ / (6 a (4/3 mm)²). A lattice's density varies periodically along each axis, so a
+/// measuring window is exact only over whole periods: the lattice is placed so that the window
+/// (2 d from the shoe's walls and floor, 2 d below the top layer's tops) spans whole periods —
+/// 8 mm = 6 × 4/3 mm across, m × a in height.
+class LatticeDensity : public ::testing::TestWithParam<double> {};
+
+TEST_P(LatticeDensity, BulkDensityIsTheLatticesPackingFractionTimesDensity) {
+    const double a = GetParam(), r = 0.5 * kD;
+    const int layers = 6;
+    // Window height: (z0 + (layers − 1) a + r − 2d) − 2d = m a with z0 ≥ r.
+    double z0 = 0.0;
+    for (int m = 1; z0 < r; ++m) z0 = m * a - ((layers - 1) * a + r - 4.0 * kD);
+    std::vector<Vec3Spec> lattice;
+    for (int k = 0; k < layers; ++k)
+        for (int j = 0; j < 9; ++j)
+            for (int i = 0; i < 9; ++i)
+                lattice.push_back({-0.006 + (i + 0.5) * 12e-3 / 9, -0.006 + (j + 0.5) * 12e-3 / 9,
+                                   z0 + k * a});
+    Scenario s = dieScenario(lattice);
+    Simulation sim(s);
+    sim.initialize();
+    DieFill fill(s, sim);
+    const double expected = 2500.0 * M_PI * kD * kD * kD / (6.0 * a * std::pow(12e-3 / 9, 2));
+    EXPECT_NEAR(fill.measureBulkDensity(sim), expected, 0.01 * expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Spacings, LatticeDensity, ::testing::Values(1.0e-3, 1.1e-3, 1.37e-3));
+
+TEST(SphereFractionInBox, MatchesCapVolumesAndIsOneInside) {
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+    EXPECT_DOUBLE_EQ(sphereFractionInBox(Vec3(0.5, 0.5, 0.5), 0.2, lo, hi), 1.0);
+    EXPECT_DOUBLE_EQ(sphereFractionInBox(Vec3(0.5, 0.5, 1.0), 0.2, lo, hi), 0.5);
+    EXPECT_DOUBLE_EQ(sphereFractionInBox(Vec3(0.5, 0.5, 2.0), 0.2, lo, hi), 0.0);
+    // Only a cap of height h = r/2 is inside: V = π h² (3r − h)/3 = 5π r³/24, of 4/3 π r³: 5/32.
+    EXPECT_NEAR(sphereFractionInBox(Vec3(0.5, 0.5, 1.1), 0.2, lo, hi), 5.0 / 32.0, 1e-15);
+}
+
+/// A whole die fill, small: ~600 spheres poured into the shoe left of the die, settled, carried
+/// across at 0.2 m/s; the run must reach its end on its own with an exact mass balance, some
+/// powder in the die, and nothing inside a wall.
+TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
+    const auto dir = test::freshDirectory("die_fill_run");
+    const std::string text = R"([simulation]
+name = "small_fill"
+time_step = 1e-6
+end_time = 1.0
+seed = 3
+
+[domain]
+min = [-0.032, -0.017, -0.007]
+max = [0.032, 0.017, 0.02]
+
+[contact]
+normal_stiffness = 2000.0
+
+[[material]]
+name = "glass"
+density = 2500.0
+restitution = 0.6
+friction = 0.3
+
+[[wall]]
+name = "table"
+grid = ")" + smallDie().die.string() + R"("
+material = "glass"
+
+[[wall]]
+name = "shoe"
+grid = ")" + smallDie().shoe.string() + R"("
+material = "glass"
+position = [-0.012, 0.0, 0.0]
+
+[[insertion]]
+material = "glass"
+diameter = { distribution = "normal", mean = 1e-3, std = 5e-5, min = 0.9e-3, max = 1.1e-3 }
+region = { min = [-0.0175, -0.0055, 0.0006], max = [-0.0065, 0.0055, 0.0075] }
+volume_fraction = 0.25
+
+[die_fill]
+die = "table"
+shoe = "shoe"
+cavity = { min = [-0.005, -0.004, -0.0045], max = [0.005, 0.004, 0.0] }
+shoe_inner = { min = [-0.006, -0.006, 0.0], max = [0.006, 0.006, 0.008] }
+shoe_speed = 0.2
+stroke = 0.024
+min_settle_time = 0.02
+measure_interval = 0.005
+)";
+    std::ofstream(dir / "fill.toml") << text;
+    const auto r = test::runTool("sdfdem", "run " + (dir / "fill.toml").string() + " -q -o " +
+                                               (dir / "out").string(),
+                                 dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
+    const auto& fill = j["die_fill"];
+    EXPECT_EQ(fill["phase"].get<std::string>(), "done");
+    EXPECT_TRUE(fill["mass_balance"]["exact"].get<bool>());
+    EXPECT_EQ(fill["mass_balance"]["inside_walls"].get<int>(), 0);
+    EXPECT_GT(fill["mass_balance"]["in_die"].get<int>(), 20);
+    EXPECT_GT(fill["fill_ratio"].get<double>(), 0.1);
+    EXPECT_LT(fill["fill_ratio"].get<double>(), 1.2);
+    EXPECT_GT(fill["settled_time"].get<double>(), 0.02);
+    EXPECT_NEAR(fill["stroke_end"].get<double>() - fill["stroke_start"].get<double>(), 0.12,
+                1e-12);
+    EXPECT_GT(fill["rest_time"].get<double>(), fill["stroke_end"].get<double>());
+    EXPECT_LT(j["final"]["max_overlap_over_r"].get<double>(), 0.1);
+}
+
+}  // namespace
+}  // namespace sdfdem
