@@ -25,6 +25,8 @@ add_library(sdfdem_solver STATIC
   checkpoint.cpp
   contact_table.cpp
   die_fill.cpp
+  die_fill_fields.cpp
+  die_fill_record.cpp
   insertion.cpp
   neighbor_list.cpp
   particles.cpp

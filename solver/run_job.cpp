@@ -12,6 +12,7 @@
 #include "sdfgrid/grid_validation.h"
 #include "solver/checkpoint.h"
 #include "solver/die_fill.h"
+#include "solver/die_fill_record.h"
 #include "solver/series_file.h"
 #include "solver/simulation.h"
 #include "solver/snapshot_file.h"
@@ -145,7 +146,20 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
                                      scenario.dieFill.stroke * 1e3));
     }
     const std::string extraHeader = dieFill ? DieFill::seriesHeader() : "";
-    auto extraValues = [&] { return dieFill ? dieFill->seriesValues(sim) : std::string(); };
+    DieFillRecord record;
+    if (dieFill && checkpoint) record = DieFillRecord::read(dir / "diefill.h5", sim.time());
+    // A series row of a die fill also records its fields (diefill.h5).
+    auto extraValues = [&] {
+        if (!dieFill) return std::string();
+        DieFillSample sample;
+        sample.time = sim.time();
+        sample.fillRatio = dieFill->fillRatio(sim);
+        sample.dieMass = dieFill->massBalance(sim).dieMass;
+        sample.shoeX = sim.wallKinematics(dieFill->shoeWall()).pose.translation.x();
+        sample.velocity = frontVelocityField(*dieFill, sim, meanDiameter(sim.particles()));
+        record.add(std::move(sample));
+        return dieFill->seriesValues(sim);
+    };
     progress.message(fmt::format(
         "{}: {} particles, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} s",
         scenario.simulation.name, sim.particles().size(), sim.walls().size(), sim.timeStep(),
@@ -179,6 +193,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         counters.lastSnapshotStep = sim.stepCount();
     };
     auto saveCheckpoint = [&] {
+        if (dieFill) record.write(dir / "diefill.h5");
         writeCheckpoint(dir / "checkpoint.h5",
                         {sim.state(), counters, scenario.simulation.endTime,
                          dieFill ? dieFill->state() : DieFillState{},
@@ -255,6 +270,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
 
     // 4. The end (or the interruption): last snapshot, checkpoint, summary.
     if (counters.lastSnapshotStep != sim.stepCount()) writeSnapshot();
+    if (dieFill && !interrupted) {
+        progress.beginStage("fill maps", 1);
+        record.setFillMaps(computeFillMaps(*dieFill, sim, 0.5 * meanDiameter(sim.particles())));
+        progress.endStage();
+    }
     saveCheckpoint();
     const std::uint64_t steps = sim.stepCount() - firstStep;
     const StepStatistics& st = sim.statistics();
