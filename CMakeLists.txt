@@ -41,6 +41,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(sdfgrid)
+add_subdirectory(imaging)
 add_subdirectory(tools/mesh2sdf)
 add_subdirectory(tools/sdfcheck)
 add_subdirectory(solver)

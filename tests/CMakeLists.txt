@@ -55,3 +55,10 @@ gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 add_executable(critical_velocity_fit_tests critical_velocity_fit_test.cpp)
 target_link_libraries(critical_velocity_fit_tests PRIVATE sdfdem_fit GTest::gtest_main sdfdem_warnings)
 gtest_discover_tests(critical_velocity_fit_tests DISCOVERY_TIMEOUT 60)
+
+# The pictures library: silhouette area and surface profile against known answers, the
+# z-buffer, ticks, and PNGs re-read with stb_image.
+add_executable(imaging_tests imaging_test.cpp)
+target_link_libraries(imaging_tests PRIVATE sdfdem_imaging ${STB_LIBRARY} GTest::gtest_main sdfdem_warnings)
+target_include_directories(imaging_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+gtest_discover_tests(imaging_tests DISCOVERY_TIMEOUT 60)

@@ -1,17 +1,14 @@
 # sdfcheck: the checks (library) and a thin CLI. Mesh import and exact distances come from the
-# mesh2sdf library; pictures use stb (stb_truetype, stb_image_write) with DejaVu Sans.
-find_library(STB_LIBRARY stb REQUIRED)
-find_path(STB_INCLUDE_DIR stb_truetype.h PATH_SUFFIXES stb REQUIRED)
+# mesh2sdf library; pictures from sdfdem_imaging (canvas, text, colour bar, axes, PNG).
 add_library(sdfdem_sdfcheck STATIC
   level_set_checks.cpp
   thin_features.cpp
   mesh_comparison.cpp
   slice_image.cpp
   sdfcheck_job.cpp)
-target_include_directories(sdfdem_sdfcheck SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(sdfdem_sdfcheck
   PUBLIC sdfdem_mesh2sdf sdfdem_sdfgrid nlohmann_json::nlohmann_json
-  PRIVATE ${STB_LIBRARY} TBB::tbb sdfdem_warnings)
+  PRIVATE sdfdem_imaging TBB::tbb sdfdem_warnings)
 
 add_executable(sdfcheck main.cpp)
 target_link_libraries(sdfcheck PRIVATE sdfdem_sdfcheck CLI11::CLI11 TBB::tbb sdfdem_warnings)

@@ -1,114 +1,23 @@
 #include "tools/sdfcheck/slice_image.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <fstream>
-#include <unordered_map>
 #include <vector>
 
 #include <fmt/format.h>
 #include <openvdb/tools/Interpolation.h>
-#include <stb_image_write.h>
-#include <stb_truetype.h>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/length_spec.h"
+#include "imaging/canvas.h"
+#include "imaging/colormap.h"
+#include "imaging/figure.h"
+#include "imaging/png_file.h"
 #include "tools/sdfcheck/mesh_comparison.h"
 
 namespace sdfdem {
 
 namespace {
-
-using Rgb = std::array<unsigned char, 3>;
-
-struct Image {
-    int width, height;
-    std::vector<unsigned char> pixels;
-    Image(int w, int h) : width(w), height(h), pixels(std::size_t(w) * h * 3, 255) {}
-    void set(int x, int y, const Rgb& c, double alpha = 1.0) {
-        if (x < 0 || y < 0 || x >= width || y >= height) return;
-        unsigned char* p = &pixels[(std::size_t(y) * width + x) * 3];
-        for (int k = 0; k < 3; ++k) p[k] = static_cast<unsigned char>(p[k] * (1 - alpha) + c[k] * alpha);
-    }
-    void rect(int x0, int y0, int x1, int y1, const Rgb& c, double alpha = 1.0) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) set(x, y, c, alpha);
-    }
-};
-
-// Diverging map (ColorBrewer RdBu, reversed): t = −1 dark blue, 0 near white, +1 dark red.
-Rgb diverging(double t) {
-    static const double stops[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
-    static const Rgb colours[5] = {{{5, 48, 97}}, {{67, 147, 195}}, {{247, 247, 247}},
-                                   {{214, 96, 77}}, {{103, 0, 31}}};
-    t = std::clamp(t, -1.0, 1.0);
-    int k = 0;
-    while (k < 3 && t > stops[k + 1]) ++k;
-    const double f = (t - stops[k]) / (stops[k + 1] - stops[k]);
-    Rgb c;
-    for (int i = 0; i < 3; ++i)
-        c[i] = static_cast<unsigned char>(colours[k][i] + f * (colours[k + 1][i] - colours[k][i]));
-    return c;
-}
-
-// Text in DejaVu Sans (Debian fonts-dejavu-core); without the font the picture has no text.
-class Font {
-public:
-    Font() {
-        for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-                                 "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
-            std::ifstream in(path, std::ios::binary);
-            if (!in) continue;
-            data_.assign(std::istreambuf_iterator<char>(in), {});
-            if (stbtt_InitFont(&info_, reinterpret_cast<unsigned char*>(data_.data()), 0)) {
-                ok_ = true;
-                break;
-            }
-        }
-    }
-    bool ok() const { return ok_; }
-
-    /// Draws UTF-8 text with its baseline at y; returns the width in pixels.
-    int draw(Image& img, int x, int y, const std::string& text, float size, bool measureOnly = false) {
-        if (!ok_) return 0;
-        const float scale = stbtt_ScaleForPixelHeight(&info_, size);
-        int pen = x;
-        for (std::size_t i = 0; i < text.size();) {
-            const int cp = decode(text, i);
-            int advance, lsb, x0, y0, x1, y1;
-            stbtt_GetCodepointHMetrics(&info_, cp, &advance, &lsb);
-            stbtt_GetCodepointBitmapBox(&info_, cp, scale, scale, &x0, &y0, &x1, &y1);
-            if (!measureOnly && x1 > x0 && y1 > y0) {
-                std::vector<unsigned char> glyph(std::size_t(x1 - x0) * (y1 - y0));
-                stbtt_MakeCodepointBitmap(&info_, glyph.data(), x1 - x0, y1 - y0, x1 - x0, scale,
-                                          scale, cp);
-                for (int gy = 0; gy < y1 - y0; ++gy)
-                    for (int gx = 0; gx < x1 - x0; ++gx)
-                        img.set(pen + x0 + gx, y + y0 + gy, {{0, 0, 0}},
-                                glyph[std::size_t(gy) * (x1 - x0) + gx] / 255.0);
-            }
-            pen += static_cast<int>(advance * scale + 0.5f);
-        }
-        return pen - x;
-    }
-
-private:
-    static int decode(const std::string& s, std::size_t& i) {
-        const auto c = static_cast<unsigned char>(s[i]);
-        int cp = c, extra = 0;
-        if (c >= 0xF0) cp = c & 0x07, extra = 3;
-        else if (c >= 0xE0) cp = c & 0x0F, extra = 2;
-        else if (c >= 0xC0) cp = c & 0x1F, extra = 1;
-        ++i;
-        for (int k = 0; k < extra && i < s.size(); ++k, ++i) cp = (cp << 6) | (s[i] & 0x3F);
-        return cp;
-    }
-    std::vector<char> data_;
-    stbtt_fontinfo info_{};
-    bool ok_ = false;
-};
 
 const char* kAxisNames = "xyz";
 
@@ -131,7 +40,8 @@ std::string sliceFileName(const std::string& gridName, const SliceSpec& slice) {
     std::string pos = fmt::format("{:.3f}", slice.positionM * 1e3);
     for (char& c : pos)
         if (c == '-') c = 'm';
-    return fmt::format("{}_{}{}mm.png", gridName.empty() ? "grid" : gridName, kAxisNames[slice.axis], pos);
+    return fmt::format("{}_{}{}mm.png", gridName.empty() ? "grid" : gridName,
+                       kAxisNames[slice.axis], pos);
 }
 
 void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshComparison* comparison,
@@ -155,10 +65,11 @@ void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshCompa
     const double pixel = std::max(h / 2.0, std::max(u1 - u0, v1 - v0) / 1200.0);
     const int pw = std::max(1, static_cast<int>(std::ceil((u1 - u0) / pixel)));
     const int ph = std::max(1, static_cast<int>(std::ceil((v1 - v0) / pixel)));
-    const int left = 90, right = 130, top = 50, bottom = 60;
-    Image img(left + pw + right, top + ph + bottom);
+    Canvas picture(pw, ph);
+    const ColourMap map = ColourMap::rdBu();
 
-    const double range = std::max(std::abs(static_cast<double>(grid.background())), wall.interiorBandM);
+    const double range =
+        std::max(std::abs(static_cast<double>(grid.background())), wall.interiorBandM);
     std::vector<float> field(std::size_t(pw) * ph);
     openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sampler(grid);
     for (int y = 0; y < ph; ++y)
@@ -169,14 +80,15 @@ void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshCompa
             w[second] = v1 - (y + 0.5) * pixel;  // image rows run downwards
             const float value = sampler.wsSample(w);
             field[std::size_t(y) * pw + x] = value;
-            img.set(left + x, top + y, std::isfinite(value) ? diverging(value / range) : Rgb{{0, 255, 0}});
+            picture.set(x, y,
+                        std::isfinite(value) ? map.at(0.5 + 0.5 * value / range) : Rgb{0, 255, 0});
         }
     for (int y = 0; y < ph; ++y)
         for (int x = 0; x < pw; ++x) {
             const float f = field[std::size_t(y) * pw + x];
             const bool edge = (x + 1 < pw && (f < 0) != (field[std::size_t(y) * pw + x + 1] < 0)) ||
                               (y + 1 < ph && (f < 0) != (field[std::size_t(y + 1) * pw + x] < 0));
-            if (edge) img.set(left + x, top + y, {{0, 0, 0}});
+            if (edge) picture.set(x, y, kBlack);
         }
 
     std::size_t overlaid = 0;
@@ -190,55 +102,33 @@ void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshCompa
             const double exact = value - error;
             const bool signError = (value < 0) != (exact < 0);
             const openvdb::Vec3d w = grid.indexToWorld(ijk);
-            const int cx = left + static_cast<int>((w[first] - u0) / pixel);
-            const int cy = top + static_cast<int>((v1 - w[second]) / pixel);
+            const int cx = static_cast<int>((w[first] - u0) / pixel);
+            const int cy = static_cast<int>((v1 - w[second]) / pixel);
             const int r = std::max(1, static_cast<int>(0.5 * h / pixel));
-            img.rect(cx - r, cy - r, cx + r + 1, cy + r + 1,
-                     signError ? Rgb{{255, 0, 255}} : Rgb{{0, 200, 0}}, 0.85);
+            picture.fillRect(cx - r, cy - r, cx + r + 1, cy + r + 1,
+                             signError ? Rgb{255, 0, 255} : Rgb{0, 200, 0}, 0.85);
             ++overlaid;
         }
     }
 
-    // Frame, colour bar and text.
-    for (int x = left - 1; x <= left + pw; ++x) img.set(x, top - 1, {{0, 0, 0}}), img.set(x, top + ph, {{0, 0, 0}});
-    for (int y = top - 1; y <= top + ph; ++y) img.set(left - 1, y, {{0, 0, 0}}), img.set(left + pw, y, {{0, 0, 0}});
-    const int barX = left + pw + 25, barW = 20, barTop = top, barH = std::max(60, std::min(ph, 400));
-    for (int y = 0; y < barH; ++y)
-        img.rect(barX, barTop + y, barX + barW, barTop + y + 1, diverging(1.0 - 2.0 * y / (barH - 1)));
-    Font font;
-    const float small = 14, large = 17;
-    for (int k = 0; k <= 4; ++k) {
-        const double value = range * (1.0 - k / 2.0);
-        const int y = barTop + static_cast<int>(k / 4.0 * (barH - 1));
-        img.rect(barX + barW, y, barX + barW + 5, y + 1, {{0, 0, 0}});
-        font.draw(img, barX + barW + 8, y + 5, fmt::format("{:+.3g}", value * 1e3), small);
-    }
-    font.draw(img, barX - 5, barTop + barH + 20, "φ (mm)", small);
-    font.draw(img, 10, 30,
-              fmt::format("grid '{}'   {} = {:.4g} mm   voxel {:.4g} mm", wall.name, kAxisNames[a],
-                          slice.positionM * 1e3, h * 1e3),
-              large);
-    const std::string uLabel = fmt::format("{} (mm)", kAxisNames[first]);
-    const std::string vLabel = fmt::format("{} (mm)", kAxisNames[second]);
-    font.draw(img, left, top + ph + 20, fmt::format("{:.4g}", u0 * 1e3), small);
-    const std::string uMax = fmt::format("{:.4g}", u1 * 1e3);
-    font.draw(img, left + pw - font.draw(img, 0, 0, uMax, small, true), top + ph + 20, uMax, small);
-    font.draw(img, left + pw / 2 - 20, top + ph + 42, uLabel, small);
-    font.draw(img, 8, top + 12, fmt::format("{:.4g}", v1 * 1e3), small);
-    font.draw(img, 8, top + ph, fmt::format("{:.4g}", v0 * 1e3), small);
-    font.draw(img, 8, top + ph / 2, vLabel, small);
+    // The picture's edges are at u0 + pw·pixel and v1 − ph·pixel, a fraction of a pixel past
+    // u1 and v0; the axes say exactly where the pixels are.
+    ImageFigureSpec spec;
+    spec.title = fmt::format("grid '{}'   {} = {:.4g} mm   voxel {:.4g} mm", wall.name,
+                             kAxisNames[a], slice.positionM * 1e3, h * 1e3);
+    spec.u = AxisSpec{fmt::format("{} (mm)", kAxisNames[first]), u0, u0 + pw * pixel, false, 1e3};
+    spec.v = AxisSpec{fmt::format("{} (mm)", kAxisNames[second]), v1 - ph * pixel, v1, false, 1e3};
+    ColourBarSpec bar;
+    bar.map = map;
+    bar.min = -range * 1e3;
+    bar.max = range * 1e3;
+    bar.label = "φ (mm)";
+    spec.colourBar = bar;
     if (comparison)
-        font.draw(img, left, img.height - 6,
-                  fmt::format("black: φ = 0   green: |error| > {:.2g} mm   magenta: sign error   "
-                              "({} voxels marked)",
-                              toleranceM * 1e3, overlaid),
-                  small);
-
-    AtomicFile out(path);
-    if (!stbi_write_png(out.tempPath().c_str(), img.width, img.height, 3, img.pixels.data(),
-                        img.width * 3))
-        throw InputError(fmt::format("cannot write the picture '{}'", path.string()));
-    out.commit();
+        spec.notes.push_back(fmt::format(
+            "black: φ = 0   green: |error| > {:.2g} mm   magenta: sign error   ({} voxels marked)",
+            toleranceM * 1e3, overlaid));
+    writePng(composeImageFigure(picture, spec).canvas, path);
 }
 
 }  // namespace sdfdem

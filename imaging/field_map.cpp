@@ -1,0 +1,143 @@
+#include "imaging/field_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "imaging/figure.h"
+#include "imaging/png_file.h"
+#include "imaging/text.h"
+#include "imaging/ticks.h"
+
+namespace sdfdem {
+
+namespace {
+
+// The largest 1, 2 or 5 × 10^k not above v: a round length for the arrow key.
+double roundDown125(double v) {
+    const double p = std::pow(10.0, std::floor(std::log10(v)));
+    for (double m : {5.0, 2.0, 1.0})
+        if (m * p <= v * (1 + 1e-9)) return m * p;
+    return p;
+}
+
+void drawOutlinedArrow(Canvas& c, double x0, double y0, double x1, double y1, const Rgb& colour) {
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    if (len < 0.5) return;
+    const double head = std::clamp(0.35 * len, 3.0, 9.0);
+    // A dark edge one pixel wider than the arrow keeps a white arrow readable on yellow.
+    if (colour != kBlack) c.arrow(x0, y0, x1, y1, 3.2, head + 1.5, Rgb{20, 20, 20});
+    c.arrow(x0, y0, x1, y1, 1.4, head, colour);
+}
+
+}  // namespace
+
+Canvas renderFieldMap(const FieldMapSpec& spec, const ScalarField2D& f,
+                      const std::vector<Arrow>& arrows) {
+    SDFDEM_ASSERT(f.nu > 0 && f.nv > 0 && f.values.size() == std::size_t(f.nu) * f.nv,
+                  "a field map needs nu × nv values");
+    SDFDEM_ASSERT(f.u1 > f.u0 && f.v1 > f.v0, "a field map needs a positive extent");
+
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    bool missing = false;
+    for (double v : f.values) {
+        if (std::isfinite(v)) {
+            lo = std::min(lo, v), hi = std::max(hi, v);
+        } else {
+            missing = true;
+        }
+    }
+    if (!(lo <= hi)) lo = 0, hi = 1;
+    double vmin = spec.valueMin.value_or(lo), vmax = spec.valueMax.value_or(hi);
+    if (!(vmax > vmin)) std::tie(vmin, vmax) = paddedRange(vmin, vmin, false);
+
+    // Same scale on both axes, as large as the limits allow.
+    const double scale = std::min(spec.maxWidth / (f.u1 - f.u0), spec.maxHeight / (f.v1 - f.v0));
+    const int pw = std::max(1, static_cast<int>(std::lround(scale * (f.u1 - f.u0))));
+    const int ph = std::max(1, static_cast<int>(std::lround(scale * (f.v1 - f.v0))));
+    Canvas picture(pw, ph);
+    for (int y = 0; y < ph; ++y) {
+        const int j = std::clamp(static_cast<int>((1.0 - (y + 0.5) / ph) * f.nv), 0, f.nv - 1);
+        for (int x = 0; x < pw; ++x) {
+            const int i = std::clamp(static_cast<int>((x + 0.5) / pw * f.nu), 0, f.nu - 1);
+            const double value = f.values[std::size_t(j) * f.nu + i];
+            picture.set(x, y,
+                        std::isfinite(value) ? spec.map.at(ColourMap::normalise(value, vmin, vmax))
+                                             : kNoDataColour);
+        }
+    }
+
+    ImageFigureSpec fs;
+    fs.title = spec.title;
+    fs.u = AxisSpec{spec.uLabel, f.u0, f.u1, false, spec.labelScale};
+    fs.v = AxisSpec{spec.vLabel, f.v0, f.v1, false, spec.labelScale};
+    ColourBarSpec bar;
+    bar.map = spec.map;
+    bar.min = vmin;
+    bar.max = vmax;
+    bar.label = spec.valueLabel;
+    fs.colourBar = bar;
+    fs.notes = spec.notes;
+    if (missing) fs.notes.push_back("grey: no data");
+
+    // Arrow lengths: given, or the longest spans 0.9 of the mean spacing of the arrows (one
+    // cell when there is an arrow per cell), so that neighbours do not run into each other.
+    double longest = 0;
+    std::size_t shown = 0;
+    for (const Arrow& a : arrows)
+        if (std::isfinite(a.du) && std::isfinite(a.dv)) {
+            longest = std::max(longest, std::hypot(a.du, a.dv));
+            ++shown;
+        }
+    const double spacing =
+        shown ? std::sqrt((f.u1 - f.u0) * (f.v1 - f.v0) / static_cast<double>(shown)) : 0.0;
+    const double arrowScale =
+        spec.arrowScale > 0 ? spec.arrowScale : (longest > 0 ? 0.9 * spacing / longest : 0.0);
+    double keyValue = 0, keyPixels = 0;
+    std::string keyText;
+    if (longest > 0 && arrowScale > 0) {
+        keyValue = roundDown125(longest);
+        keyPixels = keyValue * arrowScale * scale;
+        keyText = withMinusSign(fmt::format("{:g} {}", keyValue, spec.arrowUnit));
+        fs.notes.push_back("arrow scale:");
+        fs.noteExtraWidth =
+            12 + static_cast<int>(std::ceil(keyPixels)) + 8 +
+            static_cast<int>(std::ceil(Font::regular().width(keyText, fs.noteFontSize)));
+    }
+
+    ImageFigure fig = composeImageFigure(picture, fs);
+    if (keyPixels > 0) {
+        Canvas& c = fig.canvas;
+        c.setClip(fig.frame.left, fig.frame.top, fig.frame.left + fig.frame.width,
+                  fig.frame.top + fig.frame.height);
+        for (const Arrow& a : arrows) {
+            if (!std::isfinite(a.du) || !std::isfinite(a.dv) || !std::isfinite(a.u) ||
+                !std::isfinite(a.v))
+                continue;
+            const double hu = 0.5 * a.du * arrowScale, hv = 0.5 * a.dv * arrowScale;
+            drawOutlinedArrow(c, fig.frame.toPixelX(a.u - hu), fig.frame.toPixelY(a.v - hv),
+                              fig.frame.toPixelX(a.u + hu), fig.frame.toPixelY(a.v + hv),
+                              spec.arrowColour);
+        }
+        c.resetClip();
+        const double y =
+            fig.noteBaselines.back() - 0.5 * Font::regular().digitHeight(fs.noteFontSize);
+        const double x = fig.noteEnds.back() + 12;
+        drawOutlinedArrow(c, x, y, x + keyPixels, y, kBlack);
+        TextStyle t;
+        t.size = fs.noteFontSize;
+        Font::regular().draw(c, x + keyPixels + 8, fig.noteBaselines.back(), keyText, t);
+    }
+    return std::move(fig.canvas);
+}
+
+void writeFieldMapPng(const FieldMapSpec& spec, const ScalarField2D& field,
+                      const std::vector<Arrow>& arrows, const std::filesystem::path& path) {
+    writePng(renderFieldMap(spec, field, arrows), path);
+}
+
+}  // namespace sdfdem
