@@ -26,6 +26,7 @@ add_library(sdfdem_solver STATIC
   contact_table.cpp
   die_fill.cpp
   die_fill_fields.cpp
+  die_fill_pictures.cpp
   die_fill_record.cpp
   insertion.cpp
   neighbor_list.cpp
@@ -40,6 +41,7 @@ add_library(sdfdem_solver STATIC
   wall_motion.cpp
   wall_shape.cpp)
 target_link_libraries(sdfdem_solver PUBLIC sdfdem_scenario sdfdem_solver_io sdfdem_sdfgrid sdfdem_fit
+                                    sdfdem_imaging
                                     Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json
                                     PRIVATE OpenVDB::openvdb sdfdem_warnings)
 

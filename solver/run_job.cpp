@@ -12,6 +12,7 @@
 #include "sdfgrid/grid_validation.h"
 #include "solver/checkpoint.h"
 #include "solver/die_fill.h"
+#include "solver/die_fill_pictures.h"
 #include "solver/die_fill_record.h"
 #include "solver/series_file.h"
 #include "solver/simulation.h"
@@ -157,6 +158,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         sample.dieMass = dieFill->massBalance(sim).dieMass;
         sample.shoeX = sim.wallKinematics(dieFill->shoeWall()).pose.translation.x();
         sample.velocity = frontVelocityField(*dieFill, sim, meanDiameter(sim.particles()));
+        sample.projectedArea = frontProjectedArea(*dieFill, sim, &sample.profile);
         record.add(std::move(sample));
         return dieFill->seriesValues(sim);
     };
@@ -215,9 +217,37 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     progress.beginStage("simulate", endStep > firstStep ? endStep - firstStep : 0);
     const auto loopStart = std::chrono::steady_clock::now();
     auto lastLog = loopStart;
+    // Front views at the moments an experimenter films: the settled powder, mid-stroke (the
+    // shoe over the die), the end of the stroke, and the end.
+    const std::filesystem::path images = dir / "images";
+    auto frontView = [&](const std::string& label) {
+        std::filesystem::create_directories(images);
+        writeFrontView(*dieFill, sim,
+                       fmt::format("{}: {} (t = {:.3f} s)", scenario.simulation.name, label,
+                                   sim.time()),
+                       images / fmt::format("front_{:.3f}s.png", sim.time()));
+    };
+    bool midStrokeShown = dieFill && dieFill->state().strokeStart >= 0.0 &&
+                          sim.time() > dieFill->state().strokeStart +
+                                           0.5 * scenario.dieFill.stroke / scenario.dieFill.shoeSpeed;
     while (sim.stepCount() < endStep && !(dieFill && dieFill->done())) {
         sim.step();
-        if (dieFill) dieFill->afterStep(sim);
+        if (dieFill) {
+            const DieFillPhase before = dieFill->phase();
+            dieFill->afterStep(sim);
+            const DieFillPhase now = dieFill->phase();
+            const DieFillState& ds = dieFill->state();
+            if (before == DieFillPhase::Settle && now == DieFillPhase::Stroke)
+                frontView("settled, the stroke starts");
+            if (!midStrokeShown && now == DieFillPhase::Stroke &&
+                sim.time() >= ds.strokeStart + 0.5 * scenario.dieFill.stroke /
+                                                   scenario.dieFill.shoeSpeed) {
+                frontView("mid-stroke");
+                midStrokeShown = true;
+            }
+            if (before == DieFillPhase::Stroke && now == DieFillPhase::Rest)
+                frontView("the stroke ends");
+        }
         const bool seriesDue = out.seriesInterval > 0.0
                                    ? due(out.seriesInterval, counters.nextSeries)
                                    : sim.stepCount() % seriesEvery == 0;
@@ -271,8 +301,13 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     // 4. The end (or the interruption): last snapshot, checkpoint, summary.
     if (counters.lastSnapshotStep != sim.stepCount()) writeSnapshot();
     if (dieFill && !interrupted) {
-        progress.beginStage("fill maps", 1);
-        record.setFillMaps(computeFillMaps(*dieFill, sim, 0.5 * meanDiameter(sim.particles())));
+        progress.beginStage("fill maps, pictures", 1);
+        FillMaps maps = computeFillMaps(*dieFill, sim, 0.5 * meanDiameter(sim.particles()));
+        std::filesystem::create_directories(images);
+        writeFillMapPictures(maps, scenario.simulation.name, images);
+        record.setFillMaps(std::move(maps));
+        writeDieFillPlots(record, *dieFill, scenario.simulation.name, images);
+        frontView(dieFill->done() ? "the die's powder at rest" : "the end");
         progress.endStage();
     }
     saveCheckpoint();

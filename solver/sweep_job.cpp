@@ -19,6 +19,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "solver/die_fill_pictures.h"
 #include "solver/scenario.h"
 
 extern char** environ;
@@ -181,6 +182,7 @@ SweepResult runSweep(const SweepOptions& o, Progress& progress) {
         }
     }
     csv.commit();
+    writeSweepPlot(result, scenario.simulation.name, result.outputDir / "sweep.png");
     return result;
 }
 
