@@ -157,12 +157,10 @@ TEST(SphereFractionInBox, MatchesCapVolumesAndIsOneInside) {
     EXPECT_NEAR(sphereFractionInBox(Vec3(0.5, 0.5, 1.1), 0.2, lo, hi), 5.0 / 32.0, 1e-15);
 }
 
-/// A whole die fill, small: ~600 spheres poured into the shoe left of the die, settled, carried
-/// across at 0.2 m/s; the run must reach its end on its own with an exact mass balance, some
-/// powder in the die, and nothing inside a wall.
-TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
-    const auto dir = test::freshDirectory("die_fill_run");
-    const std::string text = R"([simulation]
+/// A whole die fill, small: ~400 spheres poured into the shoe left of the die, settled,
+/// carried across; used by the run and sweep tests.
+std::string smallFillScenario() {
+    return R"([simulation]
 name = "small_fill"
 time_step = 1e-6
 end_time = 1.0
@@ -208,6 +206,13 @@ stroke = 0.024
 min_settle_time = 0.02
 measure_interval = 0.005
 )";
+}
+
+/// The small fill at 0.2 m/s must reach its end on its own with an exact mass balance, some
+/// powder in the die, and nothing inside a wall; and it draws its pictures.
+TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
+    const auto dir = test::freshDirectory("die_fill_run");
+    const std::string text = smallFillScenario();
     std::ofstream(dir / "fill.toml") << text;
     const auto r = test::runTool("sdfdem", "run " + (dir / "fill.toml").string() + " -q -o " +
                                                (dir / "out").string(),
@@ -226,6 +231,33 @@ measure_interval = 0.005
                 1e-12);
     EXPECT_GT(fill["rest_time"].get<double>(), fill["stroke_end"].get<double>());
     EXPECT_LT(j["final"]["max_overlap_over_r"].get<double>(), 0.1);
+    for (const char* png : {"fill_ratio.png", "projected_area.png", "fill_map_top.png",
+                            "fill_map_cut.png"})
+        EXPECT_TRUE(std::filesystem::exists(dir / "out" / "images" / png)) << png;
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "diefill.h5"));
+}
+
+TEST(DieFillSweep, RunsEachSpeedWritesSweepCsvAndPlotAndFits) {
+    const auto dir = test::freshDirectory("die_fill_sweep");
+    std::ofstream(dir / "fill.toml") << smallFillScenario();
+    const auto r = test::runTool("sdfdem", "sweep " + (dir / "fill.toml").string() +
+                                               " -q --shoe-speed 0.4,0.1,0.2 -o " +
+                                               (dir / "sweep").string(),
+                                 dir);
+    ASSERT_EQ(r.code, 0) << r.err << r.out;
+    std::ifstream csv(dir / "sweep" / "sweep.csv");
+    std::string line;
+    std::getline(csv, line);
+    std::vector<double> speeds;
+    while (std::getline(csv, line)) {
+        speeds.push_back(std::stod(line.substr(0, line.find(','))));
+        EXPECT_NE(line.find(",1,"), std::string::npos) << "a run failed: " << line;
+    }
+    EXPECT_EQ(speeds, (std::vector<double>{0.1, 0.2, 0.4}));
+    EXPECT_TRUE(std::filesystem::exists(dir / "sweep" / "sweep.png"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "sweep" / "v_0.2" / "summary.json"));
+    // Three points: the fit reports v_c and n, or says why it cannot.
+    EXPECT_FALSE(r.out.find("fill ratio") == std::string::npos) << r.out;
 }
 
 }  // namespace
