@@ -230,8 +230,12 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     bool midStrokeShown = dieFill && dieFill->state().strokeStart >= 0.0 &&
                           sim.time() > dieFill->state().strokeStart +
                                            0.5 * scenario.dieFill.stroke / scenario.dieFill.shoeSpeed;
+    // The largest overlap of the whole run (since this process started), against the ≤ 1 % of
+    // the diameter a stiffness choice should keep.
+    double maxOverlap = sim.statistics().maxOverlapRatio;
     while (sim.stepCount() < endStep && !(dieFill && dieFill->done())) {
         sim.step();
+        maxOverlap = std::max(maxOverlap, sim.statistics().maxOverlapRatio);
         if (dieFill) {
             const DieFillPhase before = dieFill->phase();
             dieFill->afterStep(sim);
@@ -351,6 +355,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
                         {"pair_contacts", st.pairContacts},
                         {"wall_contacts", st.wallContacts},
                         {"max_overlap_over_r", st.maxOverlapRatio},
+                        {"max_overlap_over_r_during_run", maxOverlap},
                         {"state_sha256", sim.stateHash()}};
     bool leak = false;
     if (dieFill) {
@@ -391,6 +396,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             b.inserted, b.inShoe, b.onTable, b.inDie, b.lost,
             b.elsewhere ? fmt::format(" + elsewhere {}", b.elsewhere) : "", st.insideWalls,
             leak ? "  — LEAK: the run failed" : "  (exact)"));
+        progress.message(fmt::format("largest overlap during the run: {:.2f} % of the diameter",
+                                     50.0 * maxOverlap));
     }
     {
         AtomicFile file(dir / "summary.json");
