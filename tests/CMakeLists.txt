@@ -51,6 +51,26 @@ target_compile_definitions(solver_tests PRIVATE
 add_dependencies(solver_tests mesh2sdf sdfdem)
 gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 
+# STEP and IGES through OpenCASCADE (issue 7): solids built with the OpenCASCADE API, written
+# with its STEP/IGES writers, converted by mesh2sdf and compared with their analytic distance;
+# the gear die's STEP (geometries/make_step.cpp) against its STL. Only in builds that read CAD.
+if(SDFDEM_HAVE_OPENCASCADE)
+  add_executable(make_step ${PROJECT_SOURCE_DIR}/geometries/make_step.cpp)
+  target_link_libraries(make_step PRIVATE sdfdem_opencascade
+    TKPrim TKBO TKXDESTEP TKXCAF TKLCAF TKCAF TKCDF sdfdem_warnings)
+
+  add_executable(cad_tests cad_import_test.cpp test_meshes.cpp)
+  target_link_libraries(cad_tests PRIVATE sdfdem_mesh2sdf sdfdem_opencascade
+    TKPrim TKBO TKBool TKXDESTEP TKXCAF TKLCAF TKCAF TKCDF
+    OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
+  target_compile_definitions(cad_tests PRIVATE
+    SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(cad_tests mesh2sdf sdfcheck make_step)
+  gtest_discover_tests(cad_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${_sdfdem_test_env}")
+endif()
+
 # The critical-velocity fit against synthetic sweeps (exact, noisy, Monte Carlo, degenerate).
 add_executable(critical_velocity_fit_tests critical_velocity_fit_test.cpp)
 target_link_libraries(critical_velocity_fit_tests PRIVATE sdfdem_fit GTest::gtest_main sdfdem_warnings)

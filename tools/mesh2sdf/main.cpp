@@ -1,4 +1,5 @@
-// mesh2sdf: a CAD mesh in, an exact narrow-band signed distance grid (.vdb) out.
+// mesh2sdf: a CAD mesh (or a STEP/IGES part) in, an exact narrow-band signed distance grid
+// (.vdb) out.
 // Parses flags, runs the library, maps errors to exit codes: 0 ok, 1 bad input data,
 // 2 bad usage, 130 interrupted.
 #include <tbb/global_control.h>
@@ -18,7 +19,9 @@ int main(int argc, char** argv) {
     int threads = 0;
     CLI::App app{"mesh2sdf: exact narrow-band signed distance grids (.vdb) from CAD meshes.\n"
                  "Negative inside the solid, positive in free space, metres."};
-    app.add_option("input", input, "mesh file (STL, OBJ, PLY, OFF, glTF, 3MF, ...)")->required();
+    app.add_option("input", input,
+                   "mesh or CAD file (STL, OBJ, PLY, OFF, glTF, 3MF, ...; STEP, IGES)")
+        ->required();
     app.add_option("-o,--output", output, "output .vdb file")->required();
     app.add_option("--voxel", o.voxel, "voxel size with unit (0.05mm), or auto (extent/200)")
         ->capture_default_str();
@@ -26,8 +29,20 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--interior-band", o.interiorBand, "interior band, as --band")
         ->capture_default_str();
-    app.add_option("--unit", o.unit, "unit of the mesh coordinates: mm, cm, m, in (default mm)");
+    app.add_option("--unit", o.unit,
+                   "unit of the mesh coordinates: mm, cm, m, in (default mm; STEP/IGES: the "
+                   "file's unit, which --unit overrides)");
     app.add_option("--mesh", o.meshName, "use only the mesh (or node) of this name");
+    app.add_option("--solid", o.solid, "STEP/IGES: use only this body (number from 1, or name)");
+    app.add_option("--deflection", o.deflection,
+                   "STEP/IGES: chord error allowed in the tessellation, length or voxels "
+                   "(default 0.1vox)");
+    app.add_option("--angular-deflection", o.angularDeflection,
+                   "STEP/IGES: angle between adjacent facets allowed (deg or rad)")
+        ->capture_default_str();
+    app.add_option("--max-chord-error", o.maxChordError,
+                   "STEP/IGES: warn when the achieved chord error exceeds this")
+        ->capture_default_str();
     app.add_option("--name", o.gridName, "grid name in the file (default: input file stem)");
     app.add_option("--sign", o.sign, "sign method: auto, pseudonormal, winding")
         ->capture_default_str();

@@ -17,6 +17,7 @@
 #include "core/sha256.h"
 #include "sdfgrid/grid_contract.h"
 #include "sdfgrid/grid_io.h"
+#include "tools/mesh2sdf/angle_spec.h"
 #include "tools/mesh2sdf/mesh_import.h"
 #include "tools/mesh2sdf/mesh_preparation.h"
 #include "tools/mesh2sdf/pseudonormal_sign.h"
@@ -119,35 +120,42 @@ struct ResolvedLengths {
     double voxel, exterior, interior;
 };
 
-ResolvedLengths resolveLengths(const Mesh2SdfOptions& o, const BoundingBox& box,
-                               std::ostream& out, bool quiet) {
-    ResolvedLengths r{};
+// The voxel size in metres: --voxel, or auto from the extent of `box`.
+double resolveVoxel(const Mesh2SdfOptions& o, const BoundingBox& box) {
+    double voxel = 0;
     if (o.voxel == "auto") {
-        r.voxel = box.extent().maxCoeff() / 200.0;
-        if (!quiet)
-            out << fmt::format("  voxel              {:.6g} m (auto: longest extent / 200; set "
-                               "--voxel to choose)\n",
-                               r.voxel);
+        voxel = box.extent().maxCoeff() / 200.0;
     } else {
         const LengthSpec v = parseLength(o.voxel, "--voxel");
         if (v.inVoxels)
             throw UsageError(fmt::format("--voxel '{}': the voxel size cannot be given in voxels",
                                          o.voxel),
                              "give a length, e.g. --voxel 0.05mm");
-        r.voxel = v.value;
+        voxel = v.value;
     }
-    if (!(r.voxel > 0) || !std::isfinite(r.voxel)) {
+    if (!(voxel > 0) || !std::isfinite(voxel)) {
         throw UsageError(fmt::format("--voxel '{}': the voxel size must be positive", o.voxel),
                          "give a positive length, e.g. --voxel 0.05mm");
     }
     // OpenVDB refuses a linear transform whose determinant is below 3e-15 (ScaleMap), so
     // grids in metres cannot have voxels finer than about 14.4 µm.
-    if (r.voxel * r.voxel * r.voxel < 3.0e-15) {
+    if (voxel * voxel * voxel < 3.0e-15) {
         throw UsageError(fmt::format("--voxel {:.4g} m is finer than the 14.4 µm OpenVDB can "
                                      "represent in a grid of metres",
-                                     r.voxel),
+                                     voxel),
                          "choose --voxel 0.015mm or coarser");
     }
+    return voxel;
+}
+
+ResolvedLengths resolveLengths(const Mesh2SdfOptions& o, const BoundingBox& box,
+                               std::ostream& out, bool quiet) {
+    ResolvedLengths r{};
+    r.voxel = resolveVoxel(o, box);
+    if (o.voxel == "auto" && !quiet)
+        out << fmt::format("  voxel              {:.6g} m (auto: longest extent / 200; set "
+                           "--voxel to choose)\n",
+                           r.voxel);
     const LengthSpec ext = parseLength(o.band, "--band");
     const LengthSpec in = parseLength(o.interiorBand, "--interior-band");
     r.exterior = ext.resolve(r.voxel);
@@ -162,6 +170,64 @@ ResolvedLengths resolveLengths(const Mesh2SdfOptions& o, const BoundingBox& box,
         }
     }
     return r;
+}
+
+json cadJson(const CadReport& c, double voxel, double maxChordError) {
+    json bodies = json::array();
+    for (const auto& b : c.bodies) {
+        bodies.push_back({{"number", b.number},
+                          {"kind", b.kind},
+                          {"name", b.name},
+                          {"item_name", b.itemName},
+                          {"faces", b.faces},
+                          {"free_edges", b.freeEdges},
+                          {"used", b.used}});
+    }
+    return {{"format", c.format},
+            {"schema", c.schema},
+            {"originating_system", c.originatingSystem},
+            {"file_unit", c.fileUnit},
+            {"file_unit_to_m", c.fileUnitToM},
+            {"unit_overridden", c.unitOverridden},
+            {"bodies", bodies},
+            {"curves_ignored", c.curves},
+            {"faces", c.faces},
+            {"failed_faces", c.failedFaces},
+            {"collapsed_triangles", c.collapsedTriangles},
+            {"linear_deflection_m", c.linearDeflectionM},
+            {"angular_deflection_rad", c.angularDeflectionRad},
+            {"chord_error_m", c.chordErrorM},
+            {"chord_error_voxels", c.chordErrorM / voxel},
+            {"max_chord_error_m", maxChordError},
+            {"exact_bbox_m", boxJson(c.exactBoxM, 1.0)},
+            {"seconds", {{"read", c.readSeconds}, {"tessellate", c.tessellateSeconds}}}};
+}
+
+void printCad(std::ostream& out, const CadReport& c, const std::string& unit, double scaleToM,
+              double voxel, double maxChordError) {
+    std::size_t shown = 0;
+    for (const auto& b : c.bodies) {
+        if (shown == 8) {
+            out << fmt::format("                     ... and {} more bodies\n",
+                               c.bodies.size() - shown);
+            break;
+        }
+        out << fmt::format("  {:<18} {}: {} faces, {}{}\n", shown ? "" : "bodies", b.label(),
+                           b.faces,
+                           b.freeEdges ? fmt::format("open ({} free edges)", b.freeEdges)
+                                       : std::string("closed"),
+                           b.used ? "" : "  (not used: --solid)");
+        ++shown;
+    }
+    out << fmt::format("  tessellation       deflection {:.4g} {} ({:.3g} voxel), angular "
+                       "{:.3g}°, {:.2f} s\n",
+                       c.linearDeflectionM / scaleToM, unit, c.linearDeflectionM / voxel,
+                       c.angularDeflectionRad * 180.0 / M_PI, c.tessellateSeconds);
+    out << fmt::format("  chord error        {:.4g} {} ({:.3g} voxel), allowed {:.4g} {} ({:.3g} "
+                       "voxel){}\n",
+                       c.chordErrorM / scaleToM, unit, c.chordErrorM / voxel,
+                       maxChordError / scaleToM, unit, maxChordError / voxel,
+                       c.chordErrorM > maxChordError ? "  (exceeded)" : "");
 }
 
 }  // namespace
@@ -189,6 +255,10 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     if (o.voxel != "auto") parseLength(o.voxel, "--voxel");
     parseLength(o.band, "--band");
     parseLength(o.interiorBand, "--interior-band");
+    const LengthSpec deflection =
+        parseLength(o.deflection.empty() ? std::string("0.1vox") : o.deflection, "--deflection");
+    const LengthSpec maxChordError = parseLength(o.maxChordError, "--max-chord-error");
+    const double angularDeflection = parseAngle(o.angularDeflection, "--angular-deflection");
     const std::size_t memoryLimit =
         o.maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(o.maxMemory, "--max-memory");
 
@@ -196,17 +266,62 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     MeshImportOptions importOptions;
     importOptions.unit = o.unit;
     importOptions.meshName = o.meshName;
+    // STEP/IGES: the chord error allowed is a length or a fraction of the voxel, which auto
+    // sizes from the exact extent of the CAD surfaces.
+    importOptions.cad.solid = o.solid;
+    importOptions.cad.angularDeflectionRad = angularDeflection;
+    importOptions.cad.linearDeflection = [&](const BoundingBox& box) {
+        return deflection.resolve(resolveVoxel(o, box));
+    };
     ImportedMesh imported = importMesh(o.input, importOptions);
     progress.endStage();
     for (const auto& note : imported.notes) progress.message("mesh2sdf: " + note);
+    for (const auto& w : imported.warnings) warn(w);
+    if (!imported.cad && (!o.deflection.empty() || o.angularDeflection != "0.5rad" ||
+                          o.maxChordError != "0.1vox"))
+        warn("--deflection, --angular-deflection and --max-chord-error apply to STEP and IGES "
+             "input only; this mesh is used as it is");
     TriangleMesh& mesh = imported.mesh;
+    // The grid is sized from the CAD surfaces themselves when there are any.
+    const BoundingBox sizingBox = imported.cad ? imported.cad->exactBoxM : boundingBox(mesh);
 
     MeshPreparation prep = prepareMesh(mesh, o.invert);
-    if (!quiet) {
+    double maxChordErrorM = 0;
+    if (imported.cad) {
+        const CadReport& cad = *imported.cad;
+        const double voxel = resolveVoxel(o, sizingBox);
+        maxChordErrorM = maxChordError.resolve(voxel);
+        if (!quiet) {
+            out << fmt::format("mesh {} ({} {}{}, unit {})\n", o.input.string(), imported.format,
+                               cad.schema,
+                               cad.originatingSystem.empty()
+                                   ? std::string()
+                                   : " from '" + cad.originatingSystem + "'",
+                               imported.unit);
+            printCad(out, cad, imported.unit, imported.scaleToM, voxel, maxChordErrorM);
+        }
+        // 1e-9: the default deflection and the default limit are the same number.
+        if (cad.chordErrorM > maxChordErrorM * (1 + 1e-9)) {
+            const double u = imported.scaleToM;
+            warn(fmt::format(
+                "the tessellation's chord error is {:.4g} {} ({:.3g} voxel), more than the {:.4g} "
+                "{} ({:.3g} voxel) --max-chord-error allows: the grid is exact for the "
+                "triangles, but they miss the CAD surfaces by up to that; lower --deflection "
+                "(now {}) to {:.3g}vox or less{}",
+                cad.chordErrorM / u, imported.unit, cad.chordErrorM / voxel, maxChordErrorM / u,
+                imported.unit, maxChordErrorM / voxel,
+                o.deflection.empty() ? std::string("0.1vox") : o.deflection,
+                maxChordErrorM / voxel,
+                cad.chordErrorM > cad.linearDeflectionM * 1.5
+                    ? " (BRepMesh did not reach the deflection asked for: check the part for "
+                      "tiny or broken faces)"
+                    : ", or accept it with a larger --max-chord-error"));
+        }
+    } else if (!quiet) {
         out << fmt::format("mesh {} ({}, unit {})\n", o.input.string(), imported.format,
                            imported.unit);
-        printDiagnosis(out, prep.original, imported.unit, imported.scaleToM);
     }
+    if (!quiet) printDiagnosis(out, prep.original, imported.unit, imported.scaleToM);
     for (const auto& w : prep.warnings) warn(w);
     const MeshDiagnosis& diagnosis = prep.diagnosis;
     const bool flippedInverted = prep.flippedInverted;
@@ -257,7 +372,7 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     result.signMethod = method;
     if (!quiet) out << fmt::format("  sign               {}: {}\n", method, reason);
 
-    const ResolvedLengths lengths = resolveLengths(o, diagnosis.bbox, out, quiet);
+    const ResolvedLengths lengths = resolveLengths(o, sizingBox, out, quiet);
     result.voxelM = lengths.voxel;
     result.exteriorBandM = lengths.exterior;
     result.interiorBandM = lengths.interior;
@@ -317,6 +432,17 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     contract.meshClosed = diagnosis.closed();
     contract.inverted = o.invert;
     writeGridContract(*grid, contract);
+    if (imported.cad) {
+        // How the CAD surfaces were tessellated, so that sdfcheck --mesh can do it alike.
+        const CadReport& cad = *imported.cad;
+        grid->insertMeta("sdf_cad_format", openvdb::StringMetadata(cad.format));
+        grid->insertMeta("sdf_cad_solid", openvdb::StringMetadata(o.solid));
+        grid->insertMeta("sdf_cad_linear_deflection_m",
+                         openvdb::DoubleMetadata(cad.linearDeflectionM));
+        grid->insertMeta("sdf_cad_angular_deflection_rad",
+                         openvdb::DoubleMetadata(cad.angularDeflectionRad));
+        grid->insertMeta("sdf_cad_chord_error_m", openvdb::DoubleMetadata(cad.chordErrorM));
+    }
 
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -329,6 +455,8 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
                    {"meshes", imported.meshNames},
                    {"mesh", o.meshName},
                    {"sha256", contract.sourceSha256}}},
+        {"cad", imported.cad ? cadJson(*imported.cad, lengths.voxel, maxChordErrorM)
+                             : json(nullptr)},
         {"diagnosis", diagnosisJson(diagnosis, imported.scaleToM)},
         {"self_intersections", selfIntersectionJson},
         {"inverted_normals_fixed", flippedInverted},

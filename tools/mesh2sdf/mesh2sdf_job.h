@@ -2,6 +2,12 @@
 // method, estimate memory, build the exact narrow band, attach the contract metadata, write the
 // grid (and the JSON report) atomically. main.cpp only parses flags into Mesh2SdfOptions.
 //
+// STEP/IGES input is tessellated in the same run (cad_import.h) with the linear deflection
+// --deflection (default a tenth of the voxel) and the achieved chord error is checked against
+// --max-chord-error (default a tenth of the voxel too): the grid is exact for the triangles,
+// and the triangles are within the chord error of the CAD surfaces. The tessellation's
+// parameters go into the grid's metadata (sdf_cad_*) so that sdfcheck can tessellate alike.
+//
 // Example:
 //   Mesh2SdfOptions o;
 //   o.input = "die.stl";  o.output = "die.vdb";  o.voxel = "0.05mm";  o.band = "1mm";
@@ -31,6 +37,10 @@ struct Mesh2SdfOptions {
     std::string interiorBand = "3vox";  ///< interior band
     std::string unit;                   ///< empty: mm (m for glTF)
     std::string meshName;               ///< empty: merge all meshes
+    std::string solid;                  ///< STEP/IGES: body number or name; empty: all
+    std::string deflection;             ///< STEP/IGES: chord error allowed; empty: 0.1vox
+    std::string angularDeflection = "0.5rad";  ///< STEP/IGES: BRepMesh's angular deflection
+    std::string maxChordError = "0.1vox";      ///< STEP/IGES: warn when the tessellation exceeds it
     std::string gridName;               ///< empty: the input's stem
     std::string sign = "auto";          ///< auto, pseudonormal, winding
     std::string search = "leaf";        ///< leaf (candidates per leaf) or tree (seeded queries)

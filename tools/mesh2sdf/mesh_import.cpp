@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/length_spec.h"
+#include "tools/mesh2sdf/cad_format.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -94,6 +95,41 @@ std::string lowerExtension(const fs::path& path) {
     return ext;
 }
 
+// STEP and IGES go to OpenCASCADE; the result looks like any other imported mesh.
+ImportedMesh importCadMesh(const fs::path& path, const CadSniff& sniff,
+                           const MeshImportOptions& options) {
+    const char* format = cadFormatName(sniff.format);
+#ifdef SDFDEM_HAVE_OPENCASCADE
+    if (!options.meshName.empty()) {
+        throw UsageError(fmt::format("--mesh '{}': a {} file holds bodies, not meshes",
+                                     options.meshName, format),
+                         "choose a body with --solid N or --solid NAME, or omit it to merge all");
+    }
+    ImportedCad cad = importCad(path, sniff.format, options.unit, options.cad);
+    ImportedMesh result;
+    result.mesh = std::move(cad.mesh);
+    result.format = format;
+    result.unit = cad.unit;
+    result.scaleToM = cad.scaleToM;
+    for (const auto& b : cad.report.bodies) result.meshNames.push_back(b.name);
+    result.sourceVertices = result.mesh.vertices.size();
+    result.notes = std::move(cad.notes);
+    result.warnings = std::move(cad.warnings);
+    result.cad = std::move(cad.report);
+    return result;
+#else
+    (void)options;
+    throw UsageError(
+        fmt::format("'{}' is {} {} file, and this build cannot read {}: it was built without "
+                    "OpenCASCADE",
+                    path.string(), sniff.format == CadFormat::Iges ? "an" : "a", format, format),
+        "install OpenCASCADE (scripts/install-deps, or apt-get install libocct-data-exchange-dev "
+        "libocct-modeling-algorithms-dev libocct-modeling-data-dev libocct-foundation-dev), "
+        "then configure again with -DSDFDEM_WITH_OPENCASCADE=ON and rebuild; or tessellate the "
+        "part in its CAD tool and give mesh2sdf an STL");
+#endif
+}
+
 }  // namespace
 
 ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) {
@@ -108,6 +144,27 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
     if (fs::file_size(path, ec) == 0) {
         throw InputError(fmt::format("'{}' is empty (0 bytes)", path.string()),
                          "export the mesh again from its CAD tool");
+    }
+
+    // By content first: a STEP file named .txt is still STEP, an STL named .step is not.
+    const CadSniff sniff = sniffCadFormat(path);
+    if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
+    if (sniff.extensionClaims != CadFormat::None && sniff.schema.rfind("IFC", 0) != 0) {
+        const char* format = cadFormatName(sniff.extensionClaims);
+        throw InputError(
+            fmt::format("'{}' is named like a {} file but is not one: it does not begin {}",
+                        path.string(), format,
+                        sniff.extensionClaims == CadFormat::Step
+                            ? "with ISO-10303-21; (the STEP exchange-file header)"
+                            : "with an IGES start or global section record (column 73 S or G)"),
+            fmt::format("export the part again as {}, or rename the file after its real format",
+                        format));
+    }
+    if (!options.cad.solid.empty()) {
+        throw UsageError(fmt::format("--solid '{}': '{}' is a mesh file, and --solid chooses a "
+                                     "body of a STEP or IGES file",
+                                     options.cad.solid, path.string()),
+                         "use --mesh NAME to choose a mesh of a mesh file");
     }
 
     ImportedMesh result;

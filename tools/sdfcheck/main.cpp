@@ -18,8 +18,14 @@ int main(int argc, char** argv) {
     CLI::App app{"sdfcheck: accuracy, normals and fitness of a signed distance grid (.vdb)"};
     app.add_option("grid", grid, "level-set .vdb file (ours or any tool's)")->required();
     app.add_option("--grid", o.gridName, "grid name in the file (default: first float grid)");
-    app.add_option("--mesh", mesh, "the mesh the grid should match (any mesh2sdf input)");
+    app.add_option("--mesh", mesh,
+                   "the mesh the grid should match (any mesh2sdf input, STEP/IGES too)");
     app.add_option("--unit", o.unit, "mesh unit: mm, cm, m, in (default: the grid's source unit)");
+    app.add_option("--solid", o.solid, "STEP/IGES mesh: body (default: as mesh2sdf chose)");
+    app.add_option("--deflection", o.deflection,
+                   "STEP/IGES mesh: tessellation chord error (default: as mesh2sdf made the grid)");
+    app.add_option("--angular-deflection", o.angularDeflection,
+                   "STEP/IGES mesh: angular deflection, deg or rad (default: as mesh2sdf)");
     app.add_option("--particle-diameter", o.particleDiameter, "DEM particle diameter, e.g. 1mm");
     app.add_option("--band-margin", o.bandMargin, "exterior band must reach radius + margin")
         ->capture_default_str();

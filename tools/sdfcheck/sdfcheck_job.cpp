@@ -11,6 +11,7 @@
 #include "core/length_spec.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
+#include "tools/mesh2sdf/angle_spec.h"
 #include "tools/mesh2sdf/mesh_diagnosis.h"
 #include "tools/mesh2sdf/mesh_import.h"
 #include "tools/mesh2sdf/mesh_preparation.h"
@@ -35,13 +36,60 @@ json itemJson(const CheckItem& c) {
             {"measured", c.measured}, {"limit", c.limit}, {"details", c.details}};
 }
 
+// A grid's metadata value of type T, if the grid has it.
+template <typename T>
+bool gridMeta(const WallGrid& wall, const std::string& key, T& value) {
+    openvdb::Metadata::ConstPtr meta = (*wall.grid)[key];
+    if (!meta || meta->typeName() != openvdb::TypedMetadata<T>::staticTypeName()) return false;
+    value = wall.grid->metaValue<T>(key);
+    return true;
+}
+
+// A STEP/IGES mesh is tessellated as mesh2sdf did for this grid (the sdf_cad_* metadata): the
+// same deflection gives the same triangles, which the grid's distances are exact for.
+CadImportOptions cadOptionsForGrid(const SdfCheckOptions& o, const WallGrid& wall,
+                                   bool& assumedDeflection) {
+    CadImportOptions cad;
+    std::string solid;
+    cad.solid = !o.solid.empty() ? o.solid : (gridMeta(wall, "sdf_cad_solid", solid) ? solid : "");
+    double deflection = 0, angle = 0;
+    if (!o.deflection.empty()) {
+        deflection = parseLength(o.deflection, "--deflection").resolve(wall.voxelM);
+    } else if (!gridMeta(wall, "sdf_cad_linear_deflection_m", deflection)) {
+        deflection = 0.1 * wall.voxelM;
+        assumedDeflection = true;
+    }
+    cad.linearDeflection = [deflection](const BoundingBox&) { return deflection; };
+    if (!o.angularDeflection.empty())
+        cad.angularDeflectionRad = parseAngle(o.angularDeflection, "--angular-deflection");
+    else if (gridMeta(wall, "sdf_cad_angular_deflection_rad", angle))
+        cad.angularDeflectionRad = angle;
+    return cad;
+}
+
 // The mesh as mesh2sdf saw it: the same repairs (prepareMesh), and --invert from the contract.
 TriangleMesh meshForGrid(const SdfCheckOptions& o, const WallGrid& wall, std::string& unit,
                          bool& winding, std::vector<std::string>& notes) {
     MeshImportOptions io;
     io.unit = !o.unit.empty() ? o.unit : (wall.contract.sourceUnit.empty() ? "" : wall.contract.sourceUnit);
+    bool assumedDeflection = false;
+    io.cad = cadOptionsForGrid(o, wall, assumedDeflection);
     ImportedMesh imported = importMesh(o.mesh, io);
     unit = imported.unit;
+    for (const auto& w : imported.warnings) notes.push_back("mesh: " + w);
+    if (imported.cad) {
+        const CadReport& cad = *imported.cad;
+        if (assumedDeflection)
+            notes.push_back("the grid does not say how its CAD source was tessellated: a tenth of "
+                            "a voxel assumed (--deflection sets it)");
+        notes.push_back(fmt::format("{} tessellated with deflection {:.4g} m, angular {:.3g}°: "
+                                    "chord error {:.4g} m ({:.3g} voxel) against the CAD "
+                                    "surfaces, not part of the distance error, which is against "
+                                    "the triangles",
+                                    cad.format, cad.linearDeflectionM,
+                                    cad.angularDeflectionRad * 180.0 / M_PI, cad.chordErrorM,
+                                    cad.chordErrorM / wall.voxelM));
+    }
     TriangleMesh mesh = std::move(imported.mesh);
     const MeshPreparation prep = prepareMesh(mesh, wall.contract.inverted);
     for (const auto& w : prep.warnings) notes.push_back("mesh: " + w);

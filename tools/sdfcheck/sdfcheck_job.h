@@ -26,6 +26,11 @@ struct SdfCheckOptions {
     std::string gridName;             ///< empty: the file's first float grid
     std::filesystem::path mesh;       ///< optional: compare with the exact distance
     std::string unit;                 ///< mesh unit; empty: the grid's sdf_source_unit, else mm
+    /// STEP/IGES --mesh: the body and tessellation; empty: as mesh2sdf made the grid (its
+    /// sdf_cad_* metadata), else every body and a tenth of the grid's voxel.
+    std::string solid;
+    std::string deflection;
+    std::string angularDeflection;
     std::string particleDiameter;     ///< e.g. 1mm; empty: no DEM fitness checks
     std::string bandMargin = "1vox";  ///< exterior band ≥ radius + margin
     std::size_t sample = 0;           ///< 0: every active voxel
