@@ -198,9 +198,13 @@ void DieFill::startStroke(Simulation& sim, double time) {
 
 void DieFill::afterStep(Simulation& sim) {
     const double t = sim.time();
+    // The kinetic-energy criteria look at every particle: test them every kCheckEvery steps,
+    // not every step (the step count makes this the same after a restart).
+    constexpr std::uint64_t kCheckEvery = 50;
+    const bool check = sim.stepCount() % kCheckEvery == 0;
     switch (phase()) {
         case DieFillPhase::Settle: {
-            if (t < spec_.minSettleTime) break;
+            if (!check || t < spec_.minSettleTime) break;
             const double ke = reducedKineticEnergy(sim, [](const Vec3&) { return true; });
             if (ke < spec_.settledKineticEnergy) {
                 state_.settledTime = t;
@@ -216,6 +220,7 @@ void DieFill::afterStep(Simulation& sim) {
                 state_.phase = static_cast<int>(DieFillPhase::Rest);
             break;
         case DieFillPhase::Rest: {
+            if (!check) break;
             const double ke = reducedKineticEnergy(sim, [&](const Vec3& x) { return inDie(x); });
             if (ke < spec_.restKineticEnergy) {
                 state_.restTime = t;
