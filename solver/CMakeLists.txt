@@ -31,6 +31,7 @@ add_library(sdfdem_solver STATIC
   insertion.cpp
   neighbor_list.cpp
   particles.cpp
+  overlap_record.cpp
   run_job.cpp
   series_file.cpp
   simulation.cpp

@@ -14,6 +14,7 @@
 #include "solver/die_fill.h"
 #include "solver/die_fill_pictures.h"
 #include "solver/die_fill_record.h"
+#include "solver/overlap_record.h"
 #include "solver/series_file.h"
 #include "solver/simulation.h"
 #include "solver/snapshot_file.h"
@@ -110,8 +111,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     }
     if (options.shoeSpeed) {
         if (!scenario.dieFill.enabled)
-            throw UsageError(fmt::format("--shoe-speed: {} has no [die_fill] section",
-                                         scenario.file.string()));
+            throw UsageError(
+                fmt::format("--shoe-speed: {} has no [die_fill] section", scenario.file.string()));
         if (!(*options.shoeSpeed > 0.0))
             throw UsageError(fmt::format("--shoe-speed {} must be > 0 (m/s)", *options.shoeSpeed));
         scenario.dieFill.shoeSpeed = *options.shoeSpeed;
@@ -124,10 +125,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     Simulation sim(scenario, warn);
     if (checkpoint) {
         if (checkpoint->state.insertionDone.size() != scenario.insertions.size())
-            throw InputError(fmt::format("{}: the checkpoint's scenario has {} insertions, its "
-                                         "state {}",
-                                         options.restart.string(), scenario.insertions.size(),
-                                         checkpoint->state.insertionDone.size()));
+            throw InputError(
+                fmt::format("{}: the checkpoint's scenario has {} insertions, its "
+                            "state {}",
+                            options.restart.string(), scenario.insertions.size(),
+                            checkpoint->state.insertionDone.size()));
         sim.restore(checkpoint->state);
     } else {
         progress.beginStage("insert", 1);
@@ -140,11 +142,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         dieFill.emplace(scenario, sim);
         progress.endStage();
         if (checkpoint) dieFill->restore(checkpoint->dieFill, sim);
-        progress.message(fmt::format("die fill: cavity of wall '{}' holds {:.1f} mm³ of free "
-                                     "space (from its grid); shoe '{}' at {:.3g} m/s over {:.1f} mm",
-                                     scenario.dieFill.dieWall, dieFill->cavityVolume() * 1e9,
-                                     scenario.dieFill.shoeWall, scenario.dieFill.shoeSpeed,
-                                     scenario.dieFill.stroke * 1e3));
+        progress.message(fmt::format(
+            "die fill: cavity of wall '{}' holds {:.1f} mm³ of free "
+            "space (from its grid); shoe '{}' at {:.3g} m/s over {:.1f} mm",
+            scenario.dieFill.dieWall, dieFill->cavityVolume() * 1e9, scenario.dieFill.shoeWall,
+            scenario.dieFill.shoeSpeed, scenario.dieFill.stroke * 1e3));
     }
     const std::string extraHeader = dieFill ? DieFill::seriesHeader() : "";
     DieFillRecord record;
@@ -163,7 +165,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         return dieFill->seriesValues(sim);
     };
     progress.message(fmt::format(
-        "{}: {} particles, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} s",
+        "{}: {} particles, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} "
+        "s",
         scenario.simulation.name, sim.particles().size(), sim.walls().size(), sim.timeStep(),
         sim.contactTime() / sim.timeStep(), sim.skin() * 1e3, scenario.simulation.endTime));
 
@@ -222,20 +225,33 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     const std::filesystem::path images = dir / "images";
     auto frontView = [&](const std::string& label) {
         std::filesystem::create_directories(images);
-        writeFrontView(*dieFill, sim,
-                       fmt::format("{}: {} (t = {:.3f} s)", scenario.simulation.name, label,
-                                   sim.time()),
-                       images / fmt::format("front_{:.3f}s.png", sim.time()));
+        writeFrontView(
+            *dieFill, sim,
+            fmt::format("{}: {} (t = {:.3f} s)", scenario.simulation.name, label, sim.time()),
+            images / fmt::format("front_{:.3f}s.png", sim.time()));
     };
-    bool midStrokeShown = dieFill && dieFill->state().strokeStart >= 0.0 &&
-                          sim.time() > dieFill->state().strokeStart +
-                                           0.5 * scenario.dieFill.stroke / scenario.dieFill.shoeSpeed;
+    // The stroke's front views (fractions of it) already drawn; a restart skips those passed.
+    const double strokeDuration = scenario.dieFill.stroke / scenario.dieFill.shoeSpeed;
+    std::size_t strokeViewsShown = 0;
+    const std::vector<double>& strokeViews = scenario.dieFill.frontViews;
+    if (dieFill && dieFill->state().strokeStart >= 0.0)
+        while (strokeViewsShown < strokeViews.size() &&
+               sim.time() >
+                   dieFill->state().strokeStart + strokeViews[strokeViewsShown] * strokeDuration)
+            ++strokeViewsShown;
     // The largest overlap of the whole run (since this process started), against the ≤ 1 % of
     // the diameter a stiffness choice should keep.
-    double maxOverlap = sim.statistics().maxOverlapRatio;
+    // Where and when it happened goes into summary.json, so a user can look at that contact.
+    OverlapRecord overlaps;
+    std::vector<std::string> wallNames;
+    for (const WallSpec& w : scenario.walls) wallNames.push_back(w.name);
+    auto phaseLabel = [&]() -> std::string {
+        return dieFill ? phaseName(dieFill->phase()) : "run";
+    };
     while (sim.stepCount() < endStep && !(dieFill && dieFill->done())) {
+        const std::string phase = phaseLabel();  // the phase this step belongs to
         sim.step();
-        maxOverlap = std::max(maxOverlap, sim.statistics().maxOverlapRatio);
+        overlaps.observe(sim, phase, wallNames);
         if (dieFill) {
             const DieFillPhase before = dieFill->phase();
             dieFill->afterStep(sim);
@@ -243,11 +259,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             const DieFillState& ds = dieFill->state();
             if (before == DieFillPhase::Settle && now == DieFillPhase::Stroke)
                 frontView("settled, the stroke starts");
-            if (!midStrokeShown && now == DieFillPhase::Stroke &&
-                sim.time() >= ds.strokeStart + 0.5 * scenario.dieFill.stroke /
-                                                   scenario.dieFill.shoeSpeed) {
-                frontView("mid-stroke");
-                midStrokeShown = true;
+            while (now == DieFillPhase::Stroke && strokeViewsShown < strokeViews.size() &&
+                   sim.time() >= ds.strokeStart + strokeViews[strokeViewsShown] * strokeDuration) {
+                const double f = strokeViews[strokeViewsShown++];
+                frontView(f == 0.5 ? std::string("mid-stroke")
+                                   : fmt::format("{:.0f} % of the stroke", 100.0 * f));
             }
             if (before == DieFillPhase::Stroke && now == DieFillPhase::Rest)
                 frontView("the stroke ends");
@@ -259,20 +275,21 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             series->append(sim, extraValues());
             counters.nextSeries = out.seriesInterval > 0.0
                                       ? static_cast<std::uint64_t>(std::floor(
-                                            (sim.time() + 0.5 * dt) / out.seriesInterval)) + 1
+                                            (sim.time() + 0.5 * dt) / out.seriesInterval)) +
+                                            1
                                       : counters.nextSeries + 1;
         }
         if (out.snapshotInterval > 0.0 && due(out.snapshotInterval, counters.nextSnapshot)) {
             writeSnapshot();
-            counters.nextSnapshot =
-                static_cast<std::uint64_t>(std::floor((sim.time() + 0.5 * dt) /
-                                                      out.snapshotInterval)) + 1;
+            counters.nextSnapshot = static_cast<std::uint64_t>(std::floor((sim.time() + 0.5 * dt) /
+                                                                          out.snapshotInterval)) +
+                                    1;
         }
-        if (out.checkpointInterval > 0.0 &&
-            due(out.checkpointInterval, counters.nextCheckpoint) && sim.stepCount() < endStep) {
-            counters.nextCheckpoint =
-                static_cast<std::uint64_t>(std::floor((sim.time() + 0.5 * dt) /
-                                                      out.checkpointInterval)) + 1;
+        if (out.checkpointInterval > 0.0 && due(out.checkpointInterval, counters.nextCheckpoint) &&
+            sim.stepCount() < endStep) {
+            counters.nextCheckpoint = static_cast<std::uint64_t>(std::floor(
+                                          (sim.time() + 0.5 * dt) / out.checkpointInterval)) +
+                                      1;
             saveCheckpoint();
         }
         progress.advance(1);
@@ -281,9 +298,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             const double elapsed = std::chrono::duration<double>(now - loopStart).count();
             const double rate = static_cast<double>(sim.stepCount() - firstStep) / elapsed;
             const double eta = static_cast<double>(endStep - sim.stepCount()) / rate;
-            const std::string detail =
-                fmt::format("t = {:.4g} s  {:.0f} steps/s  ETA {}", sim.time(), rate,
-                            formatDuration(eta));
+            const std::string detail = fmt::format("t = {:.4g} s  {:.0f} steps/s  ETA {}",
+                                                   sim.time(), rate, formatDuration(eta));
             progress.setDetail(detail);
             if (progress.mode() == Progress::Mode::Lines &&
                 now - lastLog > std::chrono::seconds(10)) {
@@ -343,7 +359,13 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             : 0.0;
     summary["neighbour_rebuilds"] = sim.rebuildCount();
     nlohmann::json lostIds = nlohmann::json::array();
-    for (const LostParticle& l : sim.lost()) lostIds.push_back(l.id);
+    nlohmann::json lostWhere = nlohmann::json::array();
+    for (const LostParticle& l : sim.lost()) {
+        lostIds.push_back(l.id);
+        lostWhere.push_back({{"id", l.id},
+                             {"time", l.time},
+                             {"position", {l.position.x(), l.position.y(), l.position.z()}}});
+    }
     summary["final"] = {{"time", sim.time()},
                         {"step", sim.stepCount()},
                         {"kinetic_energy", sim.particles().kineticEnergy()},
@@ -351,12 +373,28 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
                         {"inserted", sim.insertedCount()},
                         {"lost", sim.lost().size()},
                         {"lost_ids", lostIds},
+                        {"lost_particles", lostWhere},
                         {"inside_walls", st.insideWalls},
                         {"pair_contacts", st.pairContacts},
                         {"wall_contacts", st.wallContacts},
                         {"max_overlap_over_r", st.maxOverlapRatio},
-                        {"max_overlap_over_r_during_run", maxOverlap},
+                        {"max_overlap_over_r_during_run", overlaps.maxOverR()},
                         {"state_sha256", sim.stateHash()}};
+    // The frontal projected area at the sample nearest mid-stroke (the comparison
+    // figure across dies); −1 before the stroke reached its middle.
+    auto midStrokeArea = [&] {
+        const DieFillState& ds = dieFill->state();
+        if (ds.strokeStart < 0.0) return -1.0;
+        const double mid =
+            ds.strokeStart + 0.5 * scenario.dieFill.stroke / scenario.dieFill.shoeSpeed;
+        const DieFillSample* best = nullptr;
+        for (const DieFillSample& s : record.samples())
+            if (!best || std::abs(s.time - mid) < std::abs(best->time - mid)) best = &s;
+        return best && std::abs(best->time - mid) <= scenario.dieFill.measureInterval
+                   ? best->projectedArea
+                   : -1.0;
+    };
+    summary["overlap"] = overlaps.toJson();
     bool leak = false;
     if (dieFill) {
         const MassBalance b = dieFill->massBalance(sim);
@@ -370,9 +408,10 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             {"settled_time", ds.settledTime},
             {"stroke_start", ds.strokeStart},
             {"stroke_end", ds.strokeStart >= 0.0 ? ds.strokeStart + scenario.dieFill.stroke /
-                                                                     scenario.dieFill.shoeSpeed
+                                                                        scenario.dieFill.shoeSpeed
                                                  : -1.0},
             {"rest_time", ds.restTime},
+            {"projected_area_mid_stroke_m2", midStrokeArea()},
             {"bulk_density", ds.bulkDensity},
             {"die_mass_kg", b.dieMass},
             {"fill_ratio", fill},
@@ -396,8 +435,9 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             b.inserted, b.inShoe, b.onTable, b.inDie, b.lost,
             b.elsewhere ? fmt::format(" + elsewhere {}", b.elsewhere) : "", st.insideWalls,
             leak ? "  — LEAK: the run failed" : "  (exact)"));
-        progress.message(fmt::format("largest overlap during the run: {:.2f} % of the diameter",
-                                     50.0 * maxOverlap));
+        progress.message(fmt::format(
+            "largest overlap during the run: {:.2f} % of the diameter{}; {} steps above 1 %",
+            50.0 * overlaps.maxOverR(), overlaps.describeWorst(), overlaps.stepsOverLimit()));
     }
     {
         AtomicFile file(dir / "summary.json");
@@ -408,8 +448,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         file.commit();
     }
     if (!sim.lost().empty())
-        progress.message(fmt::format("{} particles left the domain (ids in summary.json)",
-                                     sim.lost().size()));
+        progress.message(
+            fmt::format("{} particles left the domain (ids in summary.json)", sim.lost().size()));
 
     RunResult r;
     r.outputDir = dir;

@@ -158,6 +158,10 @@ struct DieFillSpec {
     double restKineticEnergy = 1e-3;     ///< the die at rest when its KE/N < this × m̄ g d̄
     double minSettleTime = 0.02;      ///< s before the settling test applies
     double measureInterval = 0.01;    ///< s
+    /// Front views during the stroke, at these fractions of it (0 < f < 1), as the frames a
+    /// high-speed camera would keep; the settled state, the stroke's end and the end are
+    /// always drawn.
+    std::vector<double> frontViews{0.5};
     std::string where;
 };
 

@@ -906,6 +906,17 @@ DieFillSpec readDieFill(const Section& s, const std::vector<WallSpec>& walls) {
     d.restKineticEnergy = s.number("rest_kinetic_energy", d.restKineticEnergy, Range::Positive);
     d.minSettleTime = s.number("min_settle_time", d.minSettleTime, Range::NonNegative);
     d.measureInterval = s.number("measure_interval", d.measureInterval, Range::Positive);
+    if (const auto views = s.numbers("front_views")) {
+        for (std::size_t i = 0; i < views->size(); ++i)
+            if (!((*views)[i] > 0.0 && (*views)[i] < 1.0))
+                s.fail("front_views",
+                       fmt::format("element {} is {}; it must be a fraction of the stroke "
+                                   "between 0 and 1",
+                                   i, formatNumber((*views)[i])),
+                       "e.g. front_views = [0.25, 0.5, 0.75]");
+        d.frontViews = *views;
+        std::sort(d.frontViews.begin(), d.frontViews.end());
+    }
     return d;
 }
 
@@ -1052,7 +1063,7 @@ Scenario parseScenario(const std::string& text, const std::filesystem::path& fil
             Section(f, *dieFill, "[die_fill]", "",
                     {"die", "shoe", "cavity", "shoe_inner", "shoe_speed", "stroke",
                      "settled_kinetic_energy", "rest_kinetic_energy", "min_settle_time",
-                     "measure_interval"}),
+                     "measure_interval", "front_views"}),
             s.walls);
     }
     return s;

@@ -19,7 +19,9 @@ namespace sdfdem {
 
 namespace {
 
-Vec3 toVec(const Vec3Spec& v) { return Vec3(v[0], v[1], v[2]); }
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
 
 std::uint32_t blockCountOf(std::size_t n) {
     return static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
@@ -101,7 +103,9 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
 
 Simulation::~Simulation() = default;
 
-WallKinematics Simulation::wallKinematics(std::size_t w) const { return walls_[w].motion.at(time_); }
+WallKinematics Simulation::wallKinematics(std::size_t w) const {
+    return walls_[w].motion.at(time_);
+}
 
 void Simulation::initialize() {
     arena_->execute([&] {
@@ -180,7 +184,7 @@ double Simulation::wallDisplacementSinceRebuild() const {
 
 void Simulation::computeForces() {
     const std::uint32_t blocks = blockCountOf(particles_.size());
-    blockStats_.assign(blocks, BlockStats{0, 0, 0, 0.0});
+    blockStats_.assign(blocks, BlockStats{});
     Particles& P = particles_;
     const double dt = dt_;
     const Vec3 g = gravity_;
@@ -188,15 +192,15 @@ void Simulation::computeForces() {
     // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
     // contacts, and the cross pairs it owns (into the buffer).
     forEachBlock(blocks, [&](std::uint32_t b) {
-        BlockStats st{0, 0, 0, 0.0};
+        BlockStats st;
         const std::uint32_t first = b * kBlockSize;
         const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
         for (std::uint32_t k = first; k < last; ++k) {
             P.force[k] = P.mass[k] * g;
             P.torque[k].setZero();
         }
-        auto pairForce = [&](const PairContact& c, Vec3& spring, std::uint8_t& touching,
-                             Vec3& fi, Vec3& ti, Vec3& tj) -> bool {
+        auto pairForce = [&](const PairContact& c, Vec3& spring, std::uint8_t& touching, Vec3& fi,
+                             Vec3& ti, Vec3& tj) -> bool {
             const std::uint32_t i = c.i, j = c.j;
             const Vec3 d = P.position[i] - P.position[j];
             const double reach = P.radius[i] + P.radius[j];
@@ -221,15 +225,15 @@ void Simulation::computeForces() {
                               (ai * P.angularVelocity[i] + aj * P.angularVelocity[j]).cross(n);
             const double mEff = 1.0 / (P.invMass[i] + P.invMass[j]);
             const double rEff = P.radius[i] * P.radius[j] / reach;  // used only with μ_r > 0
-            const ContactForce cf = springDashpot(
-                table_.law(P.material[i], P.material[j]), mEff, n, overlap, vRel,
-                P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, spring);
+            const ContactForce cf =
+                springDashpot(table_.law(P.material[i], P.material[j]), mEff, n, overlap, vRel,
+                              P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, spring);
             fi = cf.force;
             const Vec3 nxft = n.cross(cf.tangential);
             ti = -ai * nxft + cf.rollTorque;  // (c − x_i) × F_t with c − x_i = −a_i n
             tj = -aj * nxft - cf.rollTorque;  // (c − x_j) × (−F_t) with c − x_j = a_j n
             ++st.pairContacts;
-            st.maxOverlap = std::max(st.maxOverlap, overlap / std::min(P.radius[i], P.radius[j]));
+            st.pair.offer(overlap / std::min(P.radius[i], P.radius[j]), i, j);
             return true;
         };
         for (std::uint32_t p = pairs_.withinStart[b]; p < pairs_.withinStart[b + 1]; ++p) {
@@ -270,15 +274,15 @@ void Simulation::computeForces() {
             const double overlap = r - s.phi;
             const double a = r - 0.5 * overlap;
             const Vec3 contactPoint = P.position[i] - a * n;
-            const Vec3 vRel = P.velocity[i] - (a * P.angularVelocity[i]).cross(n) -
-                              kin.velocityAt(contactPoint);
+            const Vec3 vRel =
+                P.velocity[i] - (a * P.angularVelocity[i]).cross(n) - kin.velocityAt(contactPoint);
             const ContactForce cf =
                 springDashpot(table_.law(P.material[i], walls_[c.wall].material), P.mass[i], n,
                               overlap, vRel, P.angularVelocity[i], r, dt, c.spring);
             P.force[i] += cf.force;
             P.torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
             ++st.wallContacts;
-            st.maxOverlap = std::max(st.maxOverlap, overlap / r);
+            st.wall.offer(overlap / r, i, c.wall);
         }
         for (std::uint32_t p = pairs_.crossStart[b]; p < pairs_.crossStart[b + 1]; ++p) {
             CrossForce& out = crossForces_[p];
@@ -313,8 +317,10 @@ void Simulation::computeForces() {
         stats_.pairContacts += st.pairContacts;
         stats_.wallContacts += st.wallContacts;
         stats_.insideWalls += st.inside;
-        stats_.maxOverlapRatio = std::max(stats_.maxOverlapRatio, st.maxOverlap);
+        stats_.maxPairOverlap.offer(st.pair.ratio, st.pair.slot, st.pair.other);
+        stats_.maxWallOverlap.offer(st.wall.ratio, st.wall.slot, st.wall.other);
     }
+    stats_.maxOverlapRatio = std::max(stats_.maxPairOverlap.ratio, stats_.maxWallOverlap.ratio);
 }
 
 void Simulation::kickAndDrift() {
@@ -465,8 +471,9 @@ std::string Simulation::stateHash() const {
     finishKick();
     std::vector<std::uint32_t> order(particles_.size());
     for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return particles_.id[a] < particles_.id[b]; });
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return particles_.id[a] < particles_.id[b];
+    });
     std::string bytes;
     auto put = [&](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
     put(&time_, sizeof time_);

@@ -28,7 +28,6 @@
 #include "solver/wall.h"
 #include "solver/wall_contact_list.h"
 
-
 namespace sdfdem {
 
 struct LostParticle {
@@ -37,12 +36,28 @@ struct LostParticle {
     Vec3 position;
 };
 
+/// The contact with the largest overlap of one kind: δ / r (r the smaller radius of a pair)
+/// and who touches. `slot` is kNoSlot when there was no such contact.
+struct OverlapExtreme {
+    static constexpr std::uint32_t kNoSlot = ~0u;
+    double ratio = 0.0;
+    std::uint32_t slot = kNoSlot;   ///< particle i
+    std::uint32_t other = kNoSlot;  ///< particle j of a pair, or the wall's index
+    /// Keeps the larger; on a tie the earlier (lower block) one, so the result is the same
+    /// for any thread count.
+    void offer(double r, std::uint32_t i, std::uint32_t o) {
+        if (r > ratio) *this = {r, i, o};
+    }
+};
+
 /// Figures of the last force evaluation.
 struct StepStatistics {
     std::uint64_t pairContacts = 0;
     std::uint64_t wallContacts = 0;
-    double maxOverlapRatio = 0.0;      ///< max δ / r over all contacts
-    std::uint64_t insideWalls = 0;     ///< particles whose centre is inside a wall (φ < 0)
+    double maxOverlapRatio = 0.0;   ///< max δ / r over all contacts
+    std::uint64_t insideWalls = 0;  ///< particles whose centre is inside a wall (φ < 0)
+    OverlapExtreme maxPairOverlap;  ///< other = particle j's slot
+    OverlapExtreme maxWallOverlap;  ///< other = the wall's index
 };
 
 /// Everything a restart needs to continue bit-identically (checkpoint.h writes it).
@@ -51,9 +66,9 @@ struct SimulationState {
     std::uint64_t step = 0;
     std::uint64_t nextId = 0;
     std::uint64_t rebuilds = 0;
-    double rebuildTime = 0.0;               ///< when the neighbour lists were last built
+    double rebuildTime = 0.0;  ///< when the neighbour lists were last built
     Particles particles;
-    std::vector<Vec3> referencePositions;   ///< positions at the last rebuild (slot order)
+    std::vector<Vec3> referencePositions;  ///< positions at the last rebuild (slot order)
     std::vector<PairHistory> pairHistory;
     std::vector<WallHistory> wallHistory;
     std::vector<char> insertionDone;
@@ -61,7 +76,7 @@ struct SimulationState {
 };
 
 class Simulation {
-public:
+  public:
     /// Loads the walls, checks the time step and the insertions. Throws UsageError naming the
     /// scenario's file/line/key on anything unusable. `warn` receives warnings (may be empty).
     explicit Simulation(const Scenario& scenario,
@@ -105,7 +120,7 @@ public:
     /// order: equal hashes mean bit-identical runs.
     std::string stateHash() const;
 
-private:
+  private:
     void insertDue(double upToTime);
     void takeHistory();
     void rebuild(bool reorder, const std::vector<Vec3>* listPositions);
@@ -142,8 +157,8 @@ private:
     };
     std::vector<CrossForce> crossForces_;
     struct BlockStats {
-        std::uint64_t pairContacts, wallContacts, inside;
-        double maxOverlap;
+        std::uint64_t pairContacts = 0, wallContacts = 0, inside = 0;
+        OverlapExtreme pair, wall;
     };
     std::vector<BlockStats> blockStats_;
     StepStatistics stats_;

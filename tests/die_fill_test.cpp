@@ -205,6 +205,7 @@ shoe_speed = 0.2
 stroke = 0.024
 min_settle_time = 0.02
 measure_interval = 0.005
+front_views = [0.75, 0.25]
 )";
 }
 
@@ -235,6 +236,40 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
                             "fill_map_cut.png"})
         EXPECT_TRUE(std::filesystem::exists(dir / "out" / "images" / png)) << png;
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / "diefill.h5"));
+    // Front views: the settled bed, at 25 % and 75 % of the stroke, its end, and at rest, each
+    // named by its time; the stroke's ones at the times the fractions give.
+    std::vector<double> viewTimes;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "out" / "images")) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("front_", 0) == 0) viewTimes.push_back(std::stod(name.substr(6)));
+    }
+    std::sort(viewTimes.begin(), viewTimes.end());
+    ASSERT_EQ(viewTimes.size(), 5u);
+    const double start = fill["stroke_start"].get<double>();
+    EXPECT_NEAR(viewTimes[1], start + 0.25 * 0.12, 1.5e-3);
+    EXPECT_NEAR(viewTimes[2], start + 0.75 * 0.12, 1.5e-3);
+    EXPECT_NEAR(viewTimes[3], fill["stroke_end"].get<double>(), 1.5e-3);
+    EXPECT_GT(fill["projected_area_mid_stroke_m2"].get<double>(), 0.0);
+    // The run's largest overlaps say where they were, per phase and kind of contact; the
+    // worst of them is the run's maximum.
+    const auto& overlap = j["overlap"];
+    EXPECT_DOUBLE_EQ(overlap["worst"]["over_r"].get<double>(),
+                     j["final"]["max_overlap_over_r_during_run"].get<double>());
+    double largest = 0.0;
+    for (const char* phase : {"settle", "stroke", "rest"}) {
+        ASSERT_TRUE(overlap["by_phase"].contains(phase)) << phase;
+        const auto& pp = overlap["by_phase"][phase]["particle_particle"];
+        const auto& pw = overlap["by_phase"][phase]["particle_wall"];
+        ASSERT_TRUE(pp.contains("with_particle_id")) << phase;
+        EXPECT_EQ(pp["phase"].get<std::string>(), phase);
+        if (!pw.is_null()) {
+            const std::string wall = pw["with_wall"].get<std::string>();
+            EXPECT_TRUE(wall == "table" || wall == "shoe") << wall;
+            largest = std::max(largest, pw["over_r"].get<double>());
+        }
+        largest = std::max(largest, pp["over_r"].get<double>());
+    }
+    EXPECT_DOUBLE_EQ(largest, overlap["max_over_r"].get<double>());
 }
 
 TEST(DieFillSweep, RunsEachSpeedWritesSweepCsvAndPlotAndFits) {

@@ -597,6 +597,38 @@ TEST_F(ScenarioFile, NegativeDensityIsOutOfRange) {
                                        "-2500");
 }
 
+/// kMinimal with a shoe wall and a [die_fill] section ending in `extra`.
+std::string withDieFill(const std::string& extra) {
+    return kMinimal + R"(
+[[wall]]
+name = "shoe"
+plane = { normal = [1, 0, 0] }
+material = "steel"
+
+[die_fill]
+die = "floor"
+shoe = "shoe"
+cavity = { min = [-0.005, -0.005, -0.004], max = [0.005, 0.005, 0.0] }
+shoe_inner = { min = [-0.006, -0.006, 0.0], max = [0.006, 0.006, 0.008] }
+stroke = 0.02
+)" + extra;
+}
+
+TEST_F(ScenarioFile, DieFillFrontViewsDefaultToMidStrokeAndAreSorted) {
+    EXPECT_EQ(parseScenario(withDieFill(""), dir_ / "f.toml").dieFill.frontViews,
+              std::vector<double>{0.5});
+    EXPECT_EQ(parseScenario(withDieFill("front_views = [0.9, 0.1, 0.5]\n"), dir_ / "f.toml")
+                  .dieFill.frontViews,
+              (std::vector<double>{0.1, 0.5, 0.9}));
+}
+
+TEST_F(ScenarioFile, DieFillFrontViewsMustBeFractionsOfTheStroke) {
+    const std::string text = withDieFill("front_views = [0.5, 1.2]\n");
+    EXPECT_CONTAINS(errorOf(text), at(text, "front_views") +
+                                       " [die_fill] key 'front_views': element 1 is 1.2; it must "
+                                       "be a fraction of the stroke between 0 and 1");
+}
+
 TEST_F(ScenarioFile, RestitutionMustBeInZeroToOne) {
     for (const std::string bad : {"0", "0.0", "1.5", "-0.2"}) {
         const std::string text =
