@@ -30,14 +30,16 @@ using Vec3 = Eigen::Vector3d;
 
 /// Contact parameters of one pair of materials.
 struct PairLaw {
-    double kn = 0.0;         ///< N/m
-    double kt = 0.0;         ///< N/m
+    double kn = 0.0;  ///< N/m
+    double kt = 0.0;  ///< N/m
     bool absoluteDamping = false;
-    double beta = 0.0;       ///< restitution damping: η_n = β √(m* k_n), η_t = β √(m* k_t)
-    double etaN = 0.0;       ///< absolute damping, N s/m
+    double beta = 0.0;        ///< restitution damping: η_n = β √(m* k_n), η_t = β √(m* k_t)
+    double betaSqrtKn = 0.0;  ///< β √k_n and β √k_t, so that a contact takes one √m*
+    double betaSqrtKt = 0.0;
+    double etaN = 0.0;  ///< absolute damping, N s/m
     double etaT = 0.0;
-    double mu = 0.0;         ///< sliding friction
-    double muRoll = 0.0;     ///< rolling friction (dimensionless)
+    double mu = 0.0;           ///< sliding friction
+    double muRoll = 0.0;       ///< rolling friction (dimensionless)
     double restitution = 1.0;  ///< for reports
 };
 
@@ -48,10 +50,10 @@ inline double dampingRatioFactor(double e) {
 }
 
 struct ContactForce {
-    Vec3 force;        ///< on particle i (normal + tangential)
-    Vec3 tangential;   ///< the tangential part alone (its torque lever is the contact point)
-    Vec3 rollTorque;   ///< rolling-resistance torque on i (j gets its negative)
-    double normal;     ///< signed normal force magnitude, F_n · n
+    Vec3 force;       ///< on particle i (normal + tangential)
+    Vec3 tangential;  ///< the tangential part alone (its torque lever is the contact point)
+    Vec3 rollTorque;  ///< rolling-resistance torque on i (j gets its negative)
+    double normal;    ///< signed normal force magnitude, F_n · n
 };
 
 /// Evaluates the law and advances the tangential spring ξ by one time step.
@@ -64,13 +66,19 @@ struct ContactForce {
 /// @param rollRadius R* for rolling resistance
 /// @param dt        time step
 /// @param spring    ξ, updated in place
-inline ContactForce springDashpot(const PairLaw& law, double mEff, const Vec3& n, double overlap,
-                                  const Vec3& vRel, const Vec3& omegaRel, double rollRadius,
-                                  double dt, Vec3& spring) {
+/// It is inlined into the force loops: called for every contact of every step, its result
+/// is better kept in registers than returned through memory.
+[[gnu::always_inline]] inline ContactForce springDashpot(const PairLaw& law, double mEff,
+                                                         const Vec3& n, double overlap,
+                                                         const Vec3& vRel, const Vec3& omegaRel,
+                                                         double rollRadius, double dt,
+                                                         Vec3& spring) {
     double etaN = law.etaN, etaT = law.etaT;
     if (!law.absoluteDamping) {
-        etaN = law.beta * std::sqrt(mEff * law.kn);
-        etaT = law.beta * std::sqrt(mEff * law.kt);
+        // η = β √(m* k) = (β √k) √m*: one square root per contact instead of two.
+        const double sqrtM = std::sqrt(mEff);
+        etaN = law.betaSqrtKn * sqrtM;
+        etaT = law.betaSqrtKt * sqrtM;
     }
     const double vn = vRel.dot(n);
     const double fn = law.kn * overlap - etaN * vn;

@@ -1,5 +1,7 @@
 #include "solver/contact_table.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -11,8 +13,8 @@ ContactTable::ContactTable(const Scenario& s) {
     for (const auto& m : s.materials) names_.push_back(m.name);
     laws_.resize(static_cast<std::size_t>(count_) * count_);
     const double kn = s.contact.normalStiffness;
-    const double kt = s.contact.tangentialStiffness >= 0.0 ? s.contact.tangentialStiffness
-                                                           : 2.0 / 7.0 * kn;
+    const double kt =
+        s.contact.tangentialStiffness >= 0.0 ? s.contact.tangentialStiffness : 2.0 / 7.0 * kn;
     for (std::uint32_t a = 0; a < count_; ++a) {
         for (std::uint32_t b = 0; b < count_; ++b) {
             const MaterialSpec& ma = s.materials[a];
@@ -37,6 +39,8 @@ ContactTable::ContactTable(const Scenario& s) {
                 if (p.rollingFriction) law.muRoll = *p.rollingFriction;
             }
             law.beta = dampingRatioFactor(law.restitution);
+            law.betaSqrtKn = law.beta * std::sqrt(law.kn);
+            law.betaSqrtKt = law.beta * std::sqrt(law.kt);
             laws_[a * count_ + b] = law;
         }
     }

@@ -13,7 +13,9 @@ namespace sdfdem {
 
 namespace {
 
-Vec3 toVec(const Vec3Spec& v) { return Vec3(v[0], v[1], v[2]); }
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
 
 std::size_t wallIndex(const Simulation& sim, const std::string& name) {
     for (std::size_t w = 0; w < sim.walls().size(); ++w)
@@ -38,10 +40,14 @@ double sphereFractionInBox(const Vec3& c, double r, const Vec3& lo, const Vec3& 
 
 const char* phaseName(DieFillPhase phase) {
     switch (phase) {
-        case DieFillPhase::Settle: return "settle";
-        case DieFillPhase::Stroke: return "stroke";
-        case DieFillPhase::Rest: return "rest";
-        case DieFillPhase::Done: return "done";
+        case DieFillPhase::Settle:
+            return "settle";
+        case DieFillPhase::Stroke:
+            return "stroke";
+        case DieFillPhase::Rest:
+            return "rest";
+        case DieFillPhase::Done:
+            return "done";
     }
     return "?";
 }
@@ -82,9 +88,13 @@ DieFill::DieFill(const Scenario& scenario, Simulation& sim) : spec_(scenario.die
     die_ = wallIndex(sim, spec_.dieWall);
     shoe_ = wallIndex(sim, spec_.shoeWall);
     gravity_ = toVec(scenario.simulation.gravity).norm();
-    cavityVolume_ =
-        integrateFreeVolume(sim.walls()[die_].shape, sim.wallKinematics(die_).pose,
-                            toVec(spec_.cavityMin), toVec(spec_.cavityMax), tableTop());
+    // The grid's box reaches one voxel plus the exterior band beyond the solid.
+    const WallShape& table = sim.walls()[die_].shape;
+    const double inset = table.isPlane() ? 0.0 : table.exteriorBand() + table.voxelSize();
+    footprintMin_ = table.boundsMin() + Vec3::Constant(inset);
+    footprintMax_ = table.boundsMax() - Vec3::Constant(inset);
+    cavityVolume_ = integrateFreeVolume(sim.walls()[die_].shape, sim.wallKinematics(die_).pose,
+                                        toVec(spec_.cavityMin), toVec(spec_.cavityMax), tableTop());
     if (!(cavityVolume_ > 0.0))
         throw UsageError(fmt::format("{}: the cavity box holds no free space of wall '{}' below "
                                      "z = {} m",
@@ -102,14 +112,20 @@ bool DieFill::inDie(const Vec3& x) const {
 bool DieFill::inShoe(const Vec3& x, const WallKinematics& shoe) const {
     const Vec3 q = shoe.pose.toWall(x);
     return q.x() >= spec_.shoeInnerMin[0] && q.x() <= spec_.shoeInnerMax[0] &&
-           q.y() >= spec_.shoeInnerMin[1] && q.y() <= spec_.shoeInnerMax[1] &&
-           x.z() >= tableTop();
+           q.y() >= spec_.shoeInnerMin[1] && q.y() <= spec_.shoeInnerMax[1] && x.z() >= tableTop();
+}
+
+bool DieFill::offTable(const Vec3& x, const WallKinematics& die) const {
+    const Vec3 q = die.pose.toWall(x);
+    return q.x() < footprintMin_.x() || q.x() > footprintMax_.x() || q.y() < footprintMin_.y() ||
+           q.y() > footprintMax_.y();
 }
 
 MassBalance DieFill::massBalance(const Simulation& sim) const {
     MassBalance b;
     const Particles& p = sim.particles();
     const WallKinematics shoe = sim.wallKinematics(shoe_);
+    const WallKinematics die = sim.wallKinematics(die_);
     for (std::size_t k = 0; k < p.size(); ++k) {
         const Vec3& x = p.position[k];
         if (inDie(x)) {
@@ -120,6 +136,8 @@ MassBalance DieFill::massBalance(const Simulation& sim) const {
             b.shoeMass += p.mass[k];
         } else if (x.z() >= tableTop()) {
             ++b.onTable;
+        } else if (offTable(x, die)) {
+            ++b.offTable;
         } else {
             ++b.elsewhere;  // below the table top outside the cavity: through a wall
         }
@@ -239,17 +257,16 @@ void DieFill::restore(const DieFillState& state, Simulation& sim) {
 }
 
 const char* DieFill::seriesHeader() {
-    return "phase,in_die,in_shoe,on_table,elsewhere,die_mass_kg,fill_ratio,shoe_x_m";
+    return "phase,in_die,in_shoe,on_table,off_table,elsewhere,die_mass_kg,fill_ratio,shoe_x_m";
 }
 
 std::string DieFill::seriesValues(const Simulation& sim) const {
     const MassBalance b = massBalance(sim);
-    return fmt::format("{},{},{},{},{},{:.17g},{:.17g},{:.17g}", phaseName(phase()), b.inDie,
-                       b.inShoe, b.onTable, b.elsewhere, b.dieMass,
-                       state_.bulkDensity > 0.0
-                           ? b.dieMass / (cavityVolume_ * state_.bulkDensity)
-                           : 0.0,
-                       sim.wallKinematics(shoe_).pose.translation.x());
+    return fmt::format(
+        "{},{},{},{},{},{},{:.17g},{:.17g},{:.17g}", phaseName(phase()), b.inDie, b.inShoe,
+        b.onTable, b.offTable, b.elsewhere, b.dieMass,
+        state_.bulkDensity > 0.0 ? b.dieMass / (cavityVolume_ * state_.bulkDensity) : 0.0,
+        sim.wallKinematics(shoe_).pose.translation.x());
 }
 
 }  // namespace sdfdem

@@ -29,25 +29,31 @@ const char* phaseName(DieFillPhase phase);
 
 /// Where each particle is.
 struct MassBalance {
-    std::uint64_t inDie = 0, inShoe = 0, onTable = 0, elsewhere = 0, lost = 0, inserted = 0;
+    std::uint64_t inDie = 0, inShoe = 0, onTable = 0, lost = 0, inserted = 0;
+    /// Below the table top beyond the table's edge: powder pushed or thrown off the table,
+    /// falling (it is lost when it leaves the domain).
+    std::uint64_t offTable = 0;
+    /// Below the table top over the table, outside the cavity box: through a wall, or in a
+    /// part of the cavity the box misses. Either way the counts cannot be trusted.
+    std::uint64_t elsewhere = 0;
     double dieMass = 0.0, shoeMass = 0.0;  ///< kg
-    /// inserted = shoe + table + die + lost, and nothing elsewhere.
+    /// inserted = shoe + table + die + off the table + lost, and nothing elsewhere.
     bool exact() const {
-        return elsewhere == 0 && inserted == inDie + inShoe + onTable + lost;
+        return elsewhere == 0 && inserted == inDie + inShoe + onTable + offTable + lost;
     }
 };
 
 /// The state a restart needs (checkpoint.h stores it).
 struct DieFillState {
     int phase = 0;
-    double strokeStart = -1.0;     ///< s
-    double bulkDensity = 0.0;      ///< kg/m³, of the settled powder in the shoe
-    double settledTime = -1.0;     ///< s
-    double restTime = -1.0;        ///< s
+    double strokeStart = -1.0;  ///< s
+    double bulkDensity = 0.0;   ///< kg/m³, of the settled powder in the shoe
+    double settledTime = -1.0;  ///< s
+    double restTime = -1.0;     ///< s
 };
 
 class DieFill {
-public:
+  public:
     /// Finds the die and shoe walls and integrates the cavity volume from the die's grid.
     DieFill(const Scenario& scenario, Simulation& sim);
 
@@ -68,6 +74,9 @@ public:
     bool inDie(const Vec3& x) const;
     /// True when the centre is inside the shoe's interior box at its current pose.
     bool inShoe(const Vec3& x, const WallKinematics& shoe) const;
+    /// True when the centre is beyond the table's edge in x or y (outside the die grid's
+    /// solid, whose extent is its bounding box less the exterior band).
+    bool offTable(const Vec3& x, const WallKinematics& die) const;
 
     /// Bulk density of the powder in the shoe: the particle mass inside a box in the shoe's
     /// interior, 2 d̄ away from its walls and floor and below the bed surface − 2 d̄ (each
@@ -82,7 +91,7 @@ public:
     static const char* seriesHeader();
     std::string seriesValues(const Simulation& sim) const;
 
-private:
+  private:
     void startStroke(Simulation& sim, double time);
     /// Kinetic energy per particle over m̄ g d̄, for the particles that `select` picks.
     template <typename Select>
@@ -91,6 +100,7 @@ private:
     DieFillSpec spec_;
     std::size_t die_ = 0, shoe_ = 0;
     double cavityVolume_ = 0.0;
+    Vec3 footprintMin_, footprintMax_;  ///< the table's extent in its own frame (x, y used)
     double meanMass_ = 0.0, meanDiameter_ = 0.0, gravity_ = 9.81;
     DieFillState state_;
 };

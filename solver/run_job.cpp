@@ -420,6 +420,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
               {"in_die", b.inDie},
               {"in_shoe", b.inShoe},
               {"on_table", b.onTable},
+              {"off_table", b.offTable},
               {"lost", b.lost},
               {"elsewhere", b.elsewhere},
               {"inside_walls", st.insideWalls},
@@ -430,9 +431,9 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             fill, b.dieMass * 1e3, dieFill->cavityVolume() * 1e9, ds.bulkDensity,
             phaseName(dieFill->phase())));
         progress.message(fmt::format(
-            "mass balance: inserted {} = shoe {} + table {} + die {} + lost {}{}; inside walls "
-            "{}{}",
-            b.inserted, b.inShoe, b.onTable, b.inDie, b.lost,
+            "mass balance: inserted {} = shoe {} + table {} + die {} + off the table {} + lost "
+            "{}{}; inside walls {}{}",
+            b.inserted, b.inShoe, b.onTable, b.inDie, b.offTable, b.lost,
             b.elsewhere ? fmt::format(" + elsewhere {}", b.elsewhere) : "", st.insideWalls,
             leak ? "  — LEAK: the run failed" : "  (exact)"));
         progress.message(fmt::format(

@@ -191,19 +191,37 @@ void Simulation::computeForces() {
 
     // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
     // contacts, and the cross pairs it owns (into the buffer).
+    //
+    // The loops read the arrays through raw pointers held in locals of the block's task, and
+    // the pair force captures them by value: Eigen's vector stores may alias anything, so data
+    // reached through references (P's vectors, members, captured-by-reference locals) would be
+    // reloaded from memory after every store.
     forEachBlock(blocks, [&](std::uint32_t b) {
+        const Vec3* const x = P.position.data();
+        const Vec3* const v = P.velocity.data();
+        const Vec3* const w = P.angularVelocity.data();
+        Vec3* const force = P.force.data();
+        Vec3* const torque = P.torque.data();
+        const double* const radius = P.radius.data();
+        const double* const mass = P.mass.data();
+        const double* const invMass = P.invMass.data();
+        const std::uint32_t* const material = P.material.data();
+        const PairLaw* const laws = table_.laws();
+        const std::uint32_t materials = table_.materialCount();
         BlockStats st;
         const std::uint32_t first = b * kBlockSize;
         const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
         for (std::uint32_t k = first; k < last; ++k) {
-            P.force[k] = P.mass[k] * g;
-            P.torque[k].setZero();
+            force[k] = mass[k] * g;
+            torque[k].setZero();
         }
-        auto pairForce = [&](const PairContact& c, Vec3& spring, std::uint8_t& touching, Vec3& fi,
-                             Vec3& ti, Vec3& tj) -> bool {
+        auto pairForce = [ =, &st ](const PairContact& c, Vec3& spring, std::uint8_t& touching,
+                                    Vec3& fi, Vec3& ti, Vec3& tj) __attribute__((always_inline))
+                             ->bool {
             const std::uint32_t i = c.i, j = c.j;
-            const Vec3 d = P.position[i] - P.position[j];
-            const double reach = P.radius[i] + P.radius[j];
+            const Vec3 d = x[i] - x[j];
+            const double ri = radius[i], rj = radius[j];
+            const double reach = ri + rj;
             const double dist2 = d.squaredNorm();
             if (dist2 >= reach * reach) {
                 // Apart: the contact and its history end. The flag keeps the springs of the
@@ -220,41 +238,45 @@ void Simulation::computeForces() {
             const Vec3 n = d * (1.0 / dist);
             const double overlap = reach - dist;
             // Lever arms to the contact point, the middle of the overlap.
-            const double ai = P.radius[i] - 0.5 * overlap, aj = P.radius[j] - 0.5 * overlap;
-            const Vec3 vRel = P.velocity[i] - P.velocity[j] -
-                              (ai * P.angularVelocity[i] + aj * P.angularVelocity[j]).cross(n);
-            const double mEff = 1.0 / (P.invMass[i] + P.invMass[j]);
-            const double rEff = P.radius[i] * P.radius[j] / reach;  // used only with μ_r > 0
+            const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
+            const Vec3 vRel = v[i] - v[j] - (ai * w[i] + aj * w[j]).cross(n);
+            const double mEff = 1.0 / (invMass[i] + invMass[j]);
+            const PairLaw& law = laws[material[i] * materials + material[j]];
+            const double rEff =  // R* = r_i r_j / (r_i + r_j), needed only with μ_r > 0
+                law.muRoll > 0.0 ? ri * rj / reach : 0.0;
             const ContactForce cf =
-                springDashpot(table_.law(P.material[i], P.material[j]), mEff, n, overlap, vRel,
-                              P.angularVelocity[i] - P.angularVelocity[j], rEff, dt, spring);
+                springDashpot(law, mEff, n, overlap, vRel, w[i] - w[j], rEff, dt, spring);
             fi = cf.force;
             const Vec3 nxft = n.cross(cf.tangential);
             ti = -ai * nxft + cf.rollTorque;  // (c − x_i) × F_t with c − x_i = −a_i n
             tj = -aj * nxft - cf.rollTorque;  // (c − x_j) × (−F_t) with c − x_j = a_j n
             ++st.pairContacts;
-            st.pair.offer(overlap / std::min(P.radius[i], P.radius[j]), i, j);
+            st.pair.offer(overlap / std::min(ri, rj), i, j);
             return true;
         };
-        for (std::uint32_t p = pairs_.withinStart[b]; p < pairs_.withinStart[b + 1]; ++p) {
-            const PairContact& c = pairs_.within[p];
+        const PairContact* const within = pairs_.within.data();
+        Vec3* const withinSpring = pairs_.withinSpring.data();
+        std::uint8_t* const withinTouching = pairs_.withinTouching.data();
+        const std::uint32_t withinEnd = pairs_.withinStart[b + 1];
+        for (std::uint32_t p = pairs_.withinStart[b]; p < withinEnd; ++p) {
+            const PairContact c = within[p];
             Vec3 f, ti, tj;
-            if (!pairForce(c, pairs_.withinSpring[p], pairs_.withinTouching[p], f, ti, tj))
-                continue;
-            P.force[c.i] += f;
-            P.force[c.j] -= f;
-            P.torque[c.i] += ti;
-            P.torque[c.j] += tj;
+            if (!pairForce(c, withinSpring[p], withinTouching[p], f, ti, tj)) continue;
+            force[c.i] += f;
+            force[c.j] -= f;
+            torque[c.i] += ti;
+            torque[c.j] += tj;
         }
         std::uint32_t lastInside = ~0u;
-        for (std::uint32_t w = wallContacts_.blockStart[b]; w < wallContacts_.blockStart[b + 1];
-             ++w) {
-            WallContact& c = wallContacts_.contacts[w];
+        for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1];
+             ++k) {
+            WallContact& c = wallContacts_.contacts[k];
             const std::uint32_t i = c.particle;
             const WallKinematics& kin = wallNow_[c.wall];
             WallSample s;
-            const double r = P.radius[i];
-            if (!walls_[c.wall].shape.sample(kin.pose.toWall(P.position[i]), s) || s.phi >= r) {
+            const double r = radius[i];
+            if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.stencils[k], s) ||
+                s.phi >= r) {
                 c.spring.setZero();
                 continue;
             }
@@ -273,21 +295,25 @@ void Simulation::computeForces() {
             const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
             const double overlap = r - s.phi;
             const double a = r - 0.5 * overlap;
-            const Vec3 contactPoint = P.position[i] - a * n;
-            const Vec3 vRel =
-                P.velocity[i] - (a * P.angularVelocity[i]).cross(n) - kin.velocityAt(contactPoint);
+            const Vec3 contactPoint = x[i] - a * n;
+            const Vec3 vRel = v[i] - (a * w[i]).cross(n) - kin.velocityAt(contactPoint);
             const ContactForce cf =
-                springDashpot(table_.law(P.material[i], walls_[c.wall].material), P.mass[i], n,
-                              overlap, vRel, P.angularVelocity[i], r, dt, c.spring);
-            P.force[i] += cf.force;
-            P.torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
+                springDashpot(laws[material[i] * materials + walls_[c.wall].material], mass[i], n,
+                              overlap, vRel, w[i], r, dt, c.spring);
+            force[i] += cf.force;
+            torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
             ++st.wallContacts;
             st.wall.offer(overlap / r, i, c.wall);
         }
-        for (std::uint32_t p = pairs_.crossStart[b]; p < pairs_.crossStart[b + 1]; ++p) {
-            CrossForce& out = crossForces_[p];
-            if (!pairForce(pairs_.cross[p], pairs_.crossSpring[p], pairs_.crossTouching[p],
-                           out.force, out.torqueI, out.torqueJ)) {
+        const PairContact* const cross = pairs_.cross.data();
+        Vec3* const crossSpring = pairs_.crossSpring.data();
+        std::uint8_t* const crossTouching = pairs_.crossTouching.data();
+        CrossForce* const crossOut = crossForces_.data();
+        const std::uint32_t crossEnd = pairs_.crossStart[b + 1];
+        for (std::uint32_t p = pairs_.crossStart[b]; p < crossEnd; ++p) {
+            CrossForce& out = crossOut[p];
+            if (!pairForce(cross[p], crossSpring[p], crossTouching[p], out.force, out.torqueI,
+                           out.torqueJ)) {
                 out.force.setZero();
                 out.torqueI.setZero();
                 out.torqueJ.setZero();
@@ -298,16 +324,22 @@ void Simulation::computeForces() {
 
     // Pass 2, per block: the cross pairs touching it, in ascending pair order.
     forEachBlock(blocks, [&](std::uint32_t b) {
-        for (std::uint32_t e = pairs_.incidenceStart[b]; e < pairs_.incidenceStart[b + 1]; ++e) {
-            const std::uint32_t entry = pairs_.incidence[e];
-            const CrossForce& cf = crossForces_[entry >> 1];
-            const PairContact& c = pairs_.cross[entry >> 1];
+        Vec3* const force = P.force.data();
+        Vec3* const torque = P.torque.data();
+        const std::uint32_t* const incidence = pairs_.incidence.data();
+        const CrossForce* const crossIn = crossForces_.data();
+        const PairContact* const cross = pairs_.cross.data();
+        const std::uint32_t end = pairs_.incidenceStart[b + 1];
+        for (std::uint32_t e = pairs_.incidenceStart[b]; e < end; ++e) {
+            const std::uint32_t entry = incidence[e];
+            const CrossForce& cf = crossIn[entry >> 1];
+            const PairContact c = cross[entry >> 1];
             if (entry & 1u) {
-                P.force[c.j] -= cf.force;
-                P.torque[c.j] += cf.torqueJ;
+                force[c.j] -= cf.force;
+                torque[c.j] += cf.torqueJ;
             } else {
-                P.force[c.i] += cf.force;
-                P.torque[c.i] += cf.torqueI;
+                force[c.i] += cf.force;
+                torque[c.i] += cf.torqueI;
             }
         }
     });
@@ -326,33 +358,51 @@ void Simulation::computeForces() {
 void Simulation::kickAndDrift() {
     Particles& P = particles_;
     const double half = 0.5 * dt_, dt = dt_;
-    const std::uint32_t blocks = blockCountOf(P.size());
-    outside_.assign(P.size(), 0);
-    const bool haveReference = referencePositions_.size() == P.size();
+    const std::uint32_t n = static_cast<std::uint32_t>(P.size());
+    const std::uint32_t blocks = blockCountOf(n);
+    outside_.assign(n, 0);
+    const bool haveReference = referencePositions_.size() == n;
     const bool pending = kickPending_;
     kickPending_ = false;
+    // Raw pointers and local bounds, captured by value: Eigen's vector stores may alias
+    // anything, so everything reachable through a reference (members, captured-by-reference
+    // locals) was reloaded from memory for every particle.
+    Vec3* const x = P.position.data();
+    Vec3* const v = P.velocity.data();
+    Vec3* const w = P.angularVelocity.data();
+    const Vec3* const f = P.force.data();
+    const Vec3* const t = P.torque.data();
+    const double* const invMass = P.invMass.data();
+    const double* const invInertia = P.invInertia.data();
+    const Vec3* const reference = haveReference ? referencePositions_.data() : nullptr;
+    char* const outside = outside_.data();
+    const Vec3 lo = domainMin_, hi = domainMax_;
     // Max displacement since the last rebuild: a max is exact in any order, so the reduction
     // is deterministic.
     maxDisplacement_ = tbb::parallel_reduce(
         tbb::blocked_range<std::uint32_t>(0, blocks, 1), 0.0,
-        [&](const auto& r, double m) {
+        [=](const auto& r, double m) {
             for (std::uint32_t b = r.begin(); b != r.end(); ++b) {
                 const std::uint32_t first = b * kBlockSize;
-                const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+                const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
                 for (std::uint32_t k = first; k < last; ++k) {
-                    const double a = half * P.invMass[k], alpha = half * P.invInertia[k];
-                    if (pending) {  // the last step's second half-kick
-                        P.velocity[k] += a * P.force[k];
-                        P.angularVelocity[k] += alpha * P.torque[k];
+                    const double a = half * invMass[k], alpha = half * invInertia[k];
+                    Vec3 vk = v[k], wk = w[k];
+                    // The last step's second half-kick, added on its own as finishKick()
+                    // would: a restart that took it there continues bit-identically.
+                    if (pending) {
+                        vk += a * f[k];
+                        wk += alpha * t[k];
                     }
-                    P.velocity[k] += a * P.force[k];
-                    P.angularVelocity[k] += alpha * P.torque[k];
-                    P.position[k] += dt * P.velocity[k];
-                    if ((P.position[k].array() < domainMin_.array()).any() ||
-                        (P.position[k].array() > domainMax_.array()).any())
-                        outside_[k] = 1;
-                    if (haveReference)
-                        m = std::max(m, (P.position[k] - referencePositions_[k]).squaredNorm());
+                    vk += a * f[k];
+                    wk += alpha * t[k];
+                    v[k] = vk;
+                    w[k] = wk;
+                    const Vec3 xk = x[k] + dt * vk;
+                    x[k] = xk;
+                    if ((xk.array() < lo.array()).any() || (xk.array() > hi.array()).any())
+                        outside[k] = 1;
+                    if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
                 }
             }
             return m;

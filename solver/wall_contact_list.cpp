@@ -20,8 +20,10 @@ const Vec3* findWallHistory(const std::vector<WallHistory>& h, std::uint64_t id,
     std::size_t lo = 0, hi = h.size();
     while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
-        if (historyLess(h[mid], id, wall)) lo = mid + 1;
-        else hi = mid;
+        if (historyLess(h[mid], id, wall))
+            lo = mid + 1;
+        else
+            hi = mid;
     }
     if (lo < h.size() && h[lo].id == id && h[lo].wall == wall) return &h[lo].spring;
     return nullptr;
@@ -37,6 +39,7 @@ void WallContactList::build(const std::vector<Vec3>& x, const std::vector<double
     const std::size_t n = x.size();
     const std::uint32_t blocks = static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
     std::vector<std::vector<WallContact>> perBlock(blocks);
+    std::vector<std::vector<WallStencil>> perBlockStencils(blocks);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks, 1), [&](const auto& range) {
         for (std::uint32_t b = range.begin(); b != range.end(); ++b) {
             const std::uint32_t first = b * kBlockSize;
@@ -54,15 +57,19 @@ void WallContactList::build(const std::vector<Vec3>& x, const std::vector<double
                     }
                     const Vec3* h = findWallHistory(history, ids[p], w);
                     perBlock[b].push_back({p, w, h ? *h : Vec3::Zero()});
+                    perBlockStencils[b].emplace_back();
+                    walls[w].shape.fillStencil(q, perBlockStencils[b].back());
                 }
             }
         }
     });
     contacts.clear();
+    stencils.clear();
     blockStart.assign(blocks + 1, 0);
     for (std::uint32_t b = 0; b < blocks; ++b) {
         blockStart[b] = static_cast<std::uint32_t>(contacts.size());
         contacts.insert(contacts.end(), perBlock[b].begin(), perBlock[b].end());
+        stencils.insert(stencils.end(), perBlockStencils[b].begin(), perBlockStencils[b].end());
     }
     blockStart[blocks] = static_cast<std::uint32_t>(contacts.size());
 }

@@ -5,7 +5,8 @@
 // A particle is a candidate for a wall when φ < r + skin at build time. Particles outside the
 // grid's bounding box (by more than r + skin) are skipped without a lookup, and so are those in
 // the grid's inactive exterior, where φ is the background value ≥ the band ≥ r + skin. The
-// rebuild test in Simulation adds the wall's own displacement to the particles'.
+// rebuild test in Simulation adds the wall's own displacement to the particles'. Each candidate
+// keeps a copy of the voxels around it, read instead of the grid until the next build.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +19,7 @@ namespace sdfdem {
 struct WallContact {
     std::uint32_t particle;  ///< slot
     std::uint32_t wall;
-    Vec3 spring;             ///< tangential history ξ, m
+    Vec3 spring;  ///< tangential history ξ, m
 };
 
 struct WallHistory {
@@ -28,7 +29,7 @@ struct WallHistory {
 };
 
 class WallContactList {
-public:
+  public:
     /// @param kinematics  each wall's pose at build time
     /// @param history     springs to carry over, sorted by (id, wall)
     void build(const std::vector<Vec3>& positions, const std::vector<double>& radius,
@@ -40,6 +41,8 @@ public:
 
     // Candidates of block b (neighbor_list.h's blocks): contacts[blockStart[b] .. [b+1]).
     std::vector<WallContact> contacts;
+    /// Per contact, the grid's voxels around the particle at build time (wall_shape.h).
+    std::vector<WallStencil> stencils;
     std::vector<std::uint32_t> blockStart;
 };
 

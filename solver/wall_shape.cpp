@@ -71,6 +71,7 @@ WallShape WallShape::fromGrid(const WallGrid& wall) {
     s.isPlane_ = false;
     s.voxel_ = h;
     s.invVoxel_ = 1.0 / h;
+    s.exteriorBand_ = wall.exteriorBandM;
     s.origin_ = Vec3(o[0], o[1], o[2]);
     const openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
     // One voxel of margin: trilinear stencils at the box's edge still see active values.
@@ -122,6 +123,12 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
             for (int b = 0; b < 2; ++b)
                 for (int c = 0; c < 2; ++c) v[a][b][c] = acc.getValue(ijk.offsetBy(a, b, c));
     }
+    interpolate(v, x, y, z, out);
+    return true;
+}
+
+void WallShape::interpolate(const double (&v)[2][2][2], double x, double y, double z,
+                            WallSample& out) const {
     // Trilinear interpolation φ(x,y,z) = Σ v_abc · wa(x) wb(y) wc(z), and its exact partials.
     const double x0 = 1.0 - x, y0 = 1.0 - y, z0 = 1.0 - z;
     const double c00 = v[0][0][0] * z0 + v[0][0][1] * z, c01 = v[0][1][0] * z0 + v[0][1][1] * z;
@@ -134,6 +141,40 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
     const double d10 = v[1][0][1] - v[1][0][0], d11 = v[1][1][1] - v[1][1][0];
     const double dz = (d00 * y0 + d01 * y) * x0 + (d10 * y0 + d11 * y) * x;
     out.gradient = Vec3(dx, dy, dz) * invVoxel_;
+}
+
+void WallShape::fillStencil(const Vec3& p, WallStencil& st) const {
+    st.valid = false;
+    if (isPlane_ || farOutside(p, 0.0)) return;
+    const Vec3 u = (p - origin_) * invVoxel_;
+    const nanovdb::Coord base(static_cast<int>(std::floor(u.x())) - 1,
+                              static_cast<int>(std::floor(u.y())) - 1,
+                              static_cast<int>(std::floor(u.z())) - 1);
+    auto acc = grid_->grid->getAccessor();
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 4; ++c) st.v[a][b][c] = acc.getValue(base.offsetBy(a, b, c));
+    st.base[0] = base[0];
+    st.base[1] = base[1];
+    st.base[2] = base[2];
+    st.valid = true;
+}
+
+bool WallShape::sample(const Vec3& p, const WallStencil& st, WallSample& out) const {
+    if (!st.valid) return sample(p, out);
+    const Vec3 u = (p - origin_) * invVoxel_;
+    const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
+    const int a0 = static_cast<int>(fx) - st.base[0], b0 = static_cast<int>(fy) - st.base[1],
+              c0 = static_cast<int>(fz) - st.base[2];
+    // The stencil holds cells base .. base + 2; outside (the point moved a voxel) or outside the
+    // grid's box, where sample() answers false, the grid decides.
+    if (a0 < 0 || a0 > 2 || b0 < 0 || b0 > 2 || c0 < 0 || c0 > 2 || farOutside(p, 0.0))
+        return sample(p, out);
+    double v[2][2][2];
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+            for (int c = 0; c < 2; ++c) v[a][b][c] = st.v[a0 + a][b0 + b][c0 + c];
+    interpolate(v, u.x() - fx, u.y() - fy, u.z() - fz, out);
     return true;
 }
 

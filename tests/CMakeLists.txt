@@ -42,6 +42,7 @@ add_executable(solver_tests
   solver_test_support.cpp
   test_meshes.cpp
   simulation_test.cpp
+  wall_shape_test.cpp
   die_fill_test.cpp
   sdfdem_cli_test.cpp)
 target_link_libraries(solver_tests PRIVATE sdfdem_solver sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)

@@ -44,12 +44,12 @@ const SmallDie& smallDie() {
         walls = test::merged(walls, test::makeBox({-6, 6, 0.2}, {6, 7, 8}));
         test::writeObj(dir / "shoe.obj", walls);
         for (const char* name : {"die", "shoe"}) {
-            const auto r = test::runTool(
-                "mesh2sdf",
-                (dir / (std::string(name) + ".obj")).string() + " -o " +
-                    (dir / (std::string(name) + ".vdb")).string() +
-                    " --unit mm --voxel 0.1mm --band 1mm --quiet --name " + name,
-                dir);
+            const auto r =
+                test::runTool("mesh2sdf",
+                              (dir / (std::string(name) + ".obj")).string() + " -o " +
+                                  (dir / (std::string(name) + ".vdb")).string() +
+                                  " --unit mm --voxel 0.1mm --band 1mm --quiet --name " + name,
+                              dir);
             EXPECT_EQ(r.code, 0) << r.err;
         }
         return SmallDie{dir / "die.vdb", dir / "shoe.vdb"};
@@ -87,11 +87,13 @@ TEST(DieFill, CavityVolumeFromTheGridIsTheCavitysVolume) {
 
 TEST(DieFill, CountsEachHandPlacedParticleWhereItIs) {
     // 3 in the cavity (one touching its floor, one just below the table top), 2 in the shoe,
-    // 2 on the table outside the shoe; the die's opening is under the shoe here.
+    // 2 on the table outside the shoe, 2 fallen off the table's edges (x = ±30 mm, y = 15 mm)
+    // below its top; the die's opening is under the shoe here.
     const std::vector<Vec3Spec> positions = {
-        {0.0, 0.0, -0.0035},  {0.002, 0.001, -0.002}, {-0.003, 0.0, -0.0005},  // die
-        {0.004, 0.004, 0.003}, {-0.004, -0.004, 0.0006},                    // shoe
-        {0.010, 0.0, 0.0006},  {0.0, -0.012, 0.0006}};                      // table
+        {0.0, 0.0, -0.0035},   {0.002, 0.001, -0.002},   {-0.003, 0.0, -0.0005},  // die
+        {0.004, 0.004, 0.003}, {-0.004, -0.004, 0.0006},                          // shoe
+        {0.010, 0.0, 0.0006},  {0.0, -0.012, 0.0006},                             // table
+        {0.0312, 0.0, -0.002}, {-0.010, 0.0158, -0.004}};                         // off the table
     Scenario s = dieScenario(positions);
     Simulation sim(s);
     sim.initialize();
@@ -100,8 +102,9 @@ TEST(DieFill, CountsEachHandPlacedParticleWhereItIs) {
     EXPECT_EQ(b.inDie, 3u);
     EXPECT_EQ(b.inShoe, 2u);
     EXPECT_EQ(b.onTable, 2u);
+    EXPECT_EQ(b.offTable, 2u);
     EXPECT_EQ(b.elsewhere, 0u);
-    EXPECT_EQ(b.inserted, 7u);
+    EXPECT_EQ(b.inserted, 9u);
     EXPECT_TRUE(b.exact());
     const double m = 2500.0 * M_PI / 6.0 * kD * kD * kD;
     EXPECT_NEAR(b.dieMass, 3 * m, 1e-12 * m);
@@ -136,8 +139,8 @@ TEST_P(LatticeDensity, BulkDensityIsTheLatticesPackingFractionTimesDensity) {
     for (int k = 0; k < layers; ++k)
         for (int j = 0; j < 9; ++j)
             for (int i = 0; i < 9; ++i)
-                lattice.push_back({-0.006 + (i + 0.5) * 12e-3 / 9, -0.006 + (j + 0.5) * 12e-3 / 9,
-                                   z0 + k * a});
+                lattice.push_back(
+                    {-0.006 + (i + 0.5) * 12e-3 / 9, -0.006 + (j + 0.5) * 12e-3 / 9, z0 + k * a});
     Scenario s = dieScenario(lattice);
     Simulation sim(s);
     sim.initialize();
@@ -181,12 +184,14 @@ friction = 0.3
 
 [[wall]]
 name = "table"
-grid = ")" + smallDie().die.string() + R"("
+grid = ")" +
+           smallDie().die.string() + R"("
 material = "glass"
 
 [[wall]]
 name = "shoe"
-grid = ")" + smallDie().shoe.string() + R"("
+grid = ")" +
+           smallDie().shoe.string() + R"("
 material = "glass"
 position = [-0.012, 0.0, 0.0]
 
@@ -215,9 +220,8 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     const auto dir = test::freshDirectory("die_fill_run");
     const std::string text = smallFillScenario();
     std::ofstream(dir / "fill.toml") << text;
-    const auto r = test::runTool("sdfdem", "run " + (dir / "fill.toml").string() + " -q -o " +
-                                               (dir / "out").string(),
-                                 dir);
+    const auto r = test::runTool(
+        "sdfdem", "run " + (dir / "fill.toml").string() + " -q -o " + (dir / "out").string(), dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
     const auto& fill = j["die_fill"];
@@ -228,12 +232,11 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     EXPECT_GT(fill["fill_ratio"].get<double>(), 0.1);
     EXPECT_LT(fill["fill_ratio"].get<double>(), 1.2);
     EXPECT_GT(fill["settled_time"].get<double>(), 0.02);
-    EXPECT_NEAR(fill["stroke_end"].get<double>() - fill["stroke_start"].get<double>(), 0.12,
-                1e-12);
+    EXPECT_NEAR(fill["stroke_end"].get<double>() - fill["stroke_start"].get<double>(), 0.12, 1e-12);
     EXPECT_GT(fill["rest_time"].get<double>(), fill["stroke_end"].get<double>());
     EXPECT_LT(j["final"]["max_overlap_over_r"].get<double>(), 0.1);
-    for (const char* png : {"fill_ratio.png", "projected_area.png", "fill_map_top.png",
-                            "fill_map_cut.png"})
+    for (const char* png :
+         {"fill_ratio.png", "projected_area.png", "fill_map_top.png", "fill_map_cut.png"})
         EXPECT_TRUE(std::filesystem::exists(dir / "out" / "images" / png)) << png;
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / "diefill.h5"));
     // Front views: the settled bed, at 25 % and 75 % of the stroke, its end, and at rest, each
@@ -275,9 +278,9 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
 TEST(DieFillSweep, RunsEachSpeedWritesSweepCsvAndPlotAndFits) {
     const auto dir = test::freshDirectory("die_fill_sweep");
     std::ofstream(dir / "fill.toml") << smallFillScenario();
-    const auto r = test::runTool("sdfdem", "sweep " + (dir / "fill.toml").string() +
-                                               " -q --shoe-speed 0.4,0.1,0.2 -o " +
-                                               (dir / "sweep").string(),
+    const auto r = test::runTool("sdfdem",
+                                 "sweep " + (dir / "fill.toml").string() +
+                                     " -q --shoe-speed 0.4,0.1,0.2 -o " + (dir / "sweep").string(),
                                  dir);
     ASSERT_EQ(r.code, 0) << r.err << r.out;
     std::ifstream csv(dir / "sweep" / "sweep.csv");
