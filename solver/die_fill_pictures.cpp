@@ -45,8 +45,7 @@ ScalarField2D toScalarField(const Field2& f) {
 double frontProjectedArea(const DieFill& fill, const Simulation& sim, Field2* profile) {
     const DieFillSpec& spec = fill.spec();
     const WallKinematics shoe = sim.wallKinematics(fill.shoeWall());
-    const SphereSet spheres =
-        spheresOf(sim, [&](const Vec3& x) { return fill.inShoe(x, shoe); });
+    const SphereSet spheres = spheresOf(sim, [&](const Vec3& x) { return fill.inShoe(x, shoe); });
     const double d = meanDiameter(sim.particles());
     SphereViewSpec view;
     view.look = ViewAxis::PlusY;
@@ -80,10 +79,9 @@ void writeFrontView(const DieFill& fill, const Simulation& sim, const std::strin
     const double height = spec.shoeInnerMax[2] - spec.shoeInnerMin[2];
     SphereViewSpec view;
     view.look = ViewAxis::PlusY;
-    const double strokeStart =
-        fill.state().strokeStart >= 0.0 ? x0 - (sim.time() - fill.state().strokeStart) *
-                                                   spec.shoeSpeed
-                                        : x0;
+    const double strokeStart = fill.state().strokeStart >= 0.0
+                                   ? x0 - (sim.time() - fill.state().strokeStart) * spec.shoeSpeed
+                                   : x0;
     const double startX = std::min(strokeStart, x0);
     view.u0 = std::min(startX + spec.shoeInnerMin[0], spec.cavityMin[0]) - 0.005;
     view.u1 = std::max(startX + spec.stroke + spec.shoeInnerMax[0], spec.cavityMax[0]) + 0.005;
@@ -175,6 +173,37 @@ void writeFillMapPictures(const FillMaps& maps, const std::string& name,
     writeFieldMapPng(cut, toScalarField(maps.cut), {}, dir / "fill_map_cut.png");
 }
 
+void writeVelocityFieldPicture(const VelocityField& field, const std::string& title,
+                               const std::filesystem::path& path) {
+    ScalarField2D speed = toScalarField(field.u);
+    std::vector<Arrow> arrows;
+    for (int row = 0; row < field.u.nv; ++row)
+        for (int col = 0; col < field.u.nu; ++col) {
+            const std::size_t k = static_cast<std::size_t>(row) * field.u.nu + col;
+            const double u = field.u.value[k], w = field.w.value[k];
+            if (!(std::isfinite(u) && std::isfinite(w))) {
+                speed.values[k] = std::nan("");
+                continue;
+            }
+            speed.values[k] = std::hypot(u, w);
+            arrows.push_back({field.u.u0 + (col + 0.5) * field.u.du,
+                              field.u.v0 + (row + 0.5) * field.u.dv, u, w});
+        }
+    FieldMapSpec spec;
+    spec.title = title;
+    spec.uLabel = "x in the shoe's frame (mm)";
+    spec.vLabel = "z (mm)";
+    spec.labelScale = 1e3;
+    spec.valueLabel = "speed relative to the shoe (m/s)";
+    spec.valueMin = 0.0;
+    spec.maxWidth = 900;
+    spec.arrowUnit = "m/s";
+    spec.notes = {
+        "particles within two diameters of the shoe's front wall, mean velocity per "
+        "bin of one diameter; the shoe moves along +x, the die is below z = 0"};
+    writeFieldMapPng(spec, speed, arrows, path);
+}
+
 void writeSweepPlot(const SweepResult& sweep, const std::string& name,
                     const std::filesystem::path& path) {
     std::vector<double> v, d;
@@ -201,10 +230,10 @@ void writeSweepPlot(const SweepResult& sweep, const std::string& name,
             lv.push_back(x);
             ld.push_back(criticalVelocityLaw(x, sweep.fit->vc, sweep.fit->n));
         }
-        PlotSeries law(fmt::format("δ = (v_c/v)^n, v_c = {:.3g} ± {:.2g} m/s, n = {:.3g} ± {:.2g}",
-                                   sweep.fit->vc, sweep.fit->vcStdError, sweep.fit->n,
-                                   sweep.fit->nStdError),
-                       lv, ld);
+        PlotSeries law(
+            fmt::format("δ = (v_c/v)^n, v_c = {:.3g} ± {:.2g} m/s, n = {:.3g} ± {:.2g}",
+                        sweep.fit->vc, sweep.fit->vcStdError, sweep.fit->n, sweep.fit->nStdError),
+            lv, ld);
         law.dashed = true;
         series.push_back(law);
     }

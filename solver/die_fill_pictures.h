@@ -32,6 +32,11 @@ void writeDieFillPlots(const DieFillRecord& record, const DieFill& fill, const s
 void writeFillMapPictures(const FillMaps& maps, const std::string& name,
                           const std::filesystem::path& dir);
 
+/// The PIV-like field at the shoe's front wall (die_fill_fields.h) as a map in the shoe's
+/// frame: speed relative to the shoe as colour, (u, w) as arrows, empty bins grey.
+void writeVelocityFieldPicture(const VelocityField& field, const std::string& title,
+                               const std::filesystem::path& path);
+
 /// sweep.png: δ(v) and the fitted critical-velocity law on log–log axes.
 void writeSweepPlot(const SweepResult& sweep, const std::string& name,
                     const std::filesystem::path& path);

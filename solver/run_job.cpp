@@ -80,9 +80,25 @@ std::string formatDuration(double s) {
 /// The output files a run writes, removed before a fresh run so nothing stale is mixed in.
 void clearPreviousRun(const std::filesystem::path& dir) {
     for (const char* name : {"snapshots.h5", "snapshots.xdmf", "walls.h5", "series.csv",
-                             "summary.json", "checkpoint.h5"})
+                             "summary.json", "checkpoint.h5", "diefill.h5"})
         std::filesystem::remove(dir / name);
     std::filesystem::remove_all(dir / "snapshots");
+    // The pictures of an earlier run, whose front views are named by their times and would
+    // otherwise stand beside the new ones; anything else in images/ is left alone.
+    std::error_code ec;
+    const std::filesystem::path images = dir / "images";
+    if (std::filesystem::is_directory(images, ec)) {
+        std::vector<std::filesystem::path> ours;
+        for (const auto& e : std::filesystem::directory_iterator(images, ec)) {
+            const std::string name = e.path().filename().string();
+            const bool png = e.path().extension() == ".png";
+            if (png && (name.rfind("front_", 0) == 0 || name.rfind("fill_map_", 0) == 0 ||
+                        name == "piv_midstroke.png" || name == "fill_ratio.png" ||
+                        name == "projected_area.png"))
+                ours.push_back(e.path());
+        }
+        for (const auto& p : ours) std::filesystem::remove(p, ec);
+    }
 }
 
 }  // namespace
@@ -298,8 +314,25 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             const double elapsed = std::chrono::duration<double>(now - loopStart).count();
             const double rate = static_cast<double>(sim.stepCount() - firstStep) / elapsed;
             const double eta = static_cast<double>(endStep - sim.stepCount()) / rate;
-            const std::string detail = fmt::format("t = {:.4g} s  {:.0f} steps/s  ETA {}",
-                                                   sim.time(), rate, formatDuration(eta));
+            std::string detail = fmt::format("t = {:.4g} s  {:.0f} steps/s  ", sim.time(), rate);
+            if (!dieFill) {
+                detail += "ETA " + formatDuration(eta);
+            } else {
+                // A die fill ends on criteria, not at end_time (a ceiling): say what it waits
+                // for, and during the stroke how long until the shoe stops.
+                const DieFillState& ds = dieFill->state();
+                const DieFillPhase current = dieFill->phase();
+                if (current == DieFillPhase::Settle) {
+                    detail += "pour and settle";
+                } else if (current == DieFillPhase::Stroke) {
+                    const double left = ds.strokeStart + strokeDuration - sim.time();
+                    detail += fmt::format("stroke {:.0f} %, its end in {}",
+                                          100.0 * (1.0 - left / strokeDuration),
+                                          formatDuration(left / dt / rate));
+                } else {
+                    detail += "the die's powder coming to rest";
+                }
+            }
             progress.setDetail(detail);
             if (progress.mode() == Progress::Mode::Lines &&
                 now - lastLog > std::chrono::seconds(10)) {
@@ -319,6 +352,17 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - loopStart).count();
 
     // 4. The end (or the interruption): last snapshot, checkpoint, summary.
+    // The measurement nearest mid-stroke, when the stroke got there (null otherwise).
+    auto midStrokeSample = [&]() -> const DieFillSample* {
+        const DieFillState& ds = dieFill->state();
+        if (ds.strokeStart < 0.0) return nullptr;
+        const double mid = ds.strokeStart + 0.5 * strokeDuration;
+        const DieFillSample* best = nullptr;
+        for (const DieFillSample& s : record.samples())
+            if (!best || std::abs(s.time - mid) < std::abs(best->time - mid)) best = &s;
+        return best && std::abs(best->time - mid) <= scenario.dieFill.measureInterval ? best
+                                                                                      : nullptr;
+    };
     if (counters.lastSnapshotStep != sim.stepCount()) writeSnapshot();
     if (dieFill && !interrupted) {
         progress.beginStage("fill maps, pictures", 1);
@@ -327,6 +371,12 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         writeFillMapPictures(maps, scenario.simulation.name, images);
         record.setFillMaps(std::move(maps));
         writeDieFillPlots(record, *dieFill, scenario.simulation.name, images);
+        if (const DieFillSample* mid = midStrokeSample())
+            writeVelocityFieldPicture(
+                mid->velocity,
+                fmt::format("{}: velocity at the shoe's front wall, mid-stroke (t = {:.3f} s)",
+                            scenario.simulation.name, mid->time),
+                images / "piv_midstroke.png");
         frontView(dieFill->done() ? "the die's powder at rest" : "the end");
         progress.endStage();
     }
@@ -380,19 +430,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
                         {"max_overlap_over_r", st.maxOverlapRatio},
                         {"max_overlap_over_r_during_run", overlaps.maxOverR()},
                         {"state_sha256", sim.stateHash()}};
-    // The frontal projected area at the sample nearest mid-stroke (the comparison
-    // figure across dies); −1 before the stroke reached its middle.
+    // The frontal projected area at the sample nearest mid-stroke (the figure that compares
+    // dies); −1 before the stroke reached its middle.
     auto midStrokeArea = [&] {
-        const DieFillState& ds = dieFill->state();
-        if (ds.strokeStart < 0.0) return -1.0;
-        const double mid =
-            ds.strokeStart + 0.5 * scenario.dieFill.stroke / scenario.dieFill.shoeSpeed;
-        const DieFillSample* best = nullptr;
-        for (const DieFillSample& s : record.samples())
-            if (!best || std::abs(s.time - mid) < std::abs(best->time - mid)) best = &s;
-        return best && std::abs(best->time - mid) <= scenario.dieFill.measureInterval
-                   ? best->projectedArea
-                   : -1.0;
+        const DieFillSample* mid = midStrokeSample();
+        return mid ? mid->projectedArea : -1.0;
     };
     summary["overlap"] = overlaps.toJson();
     bool leak = false;

@@ -5,11 +5,13 @@
 #include <cmath>
 
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "solver/die_fill.h"
+#include "solver/die_fill_pictures.h"
 #include "solver/simulation.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
@@ -108,6 +110,32 @@ TEST(DieFill, CountsEachHandPlacedParticleWhereItIs) {
     EXPECT_TRUE(b.exact());
     const double m = 2500.0 * M_PI / 6.0 * kD * kD * kD;
     EXPECT_NEAR(b.dieMass, 3 * m, 1e-12 * m);
+}
+
+TEST(DieFill, FrontProjectedAreaOfOneLayerIsNPiRSquaredAndItsProfileTheLayersTop) {
+    // One layer of 4 × 3 spheres in the shoe, 2.3 r apart in x and z, one behind another in
+    // y at random, so that the front view sees 12 disjoint discs; plus a sphere on the table
+    // outside the shoe, which the measurement must not see.
+    const double r = 0.5 * kD;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> depth(-0.004, 0.004);
+    std::vector<Vec3Spec> positions;
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k)
+            positions.push_back({-0.004 + 2.3 * r * i, depth(rng), 0.002 + 2.3 * r * k});
+    positions.push_back({0.010, 0.0, 0.0006});
+    Scenario s = dieScenario(positions);
+    Simulation sim(s);
+    sim.initialize();
+    DieFill fill(s, sim);
+    Field2 profile;
+    const double area = frontProjectedArea(fill, sim, &profile);
+    EXPECT_NEAR(area / (12 * M_PI * r * r), 1.0, 0.01);
+    // The surface height over the middle of a column is the top sphere's top above the table.
+    const double top = 0.002 + 2.3 * r * 2 + r;
+    const int column = static_cast<int>((-0.004 + 0.006) / profile.du);  // x = −4 mm
+    ASSERT_GT(profile.nu, column);
+    EXPECT_NEAR(profile.value[column], top, profile.du);
 }
 
 TEST(DieFill, AParticleInsideTheTableBreaksTheMassBalance) {
@@ -220,6 +248,10 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     const auto dir = test::freshDirectory("die_fill_run");
     const std::string text = smallFillScenario();
     std::ofstream(dir / "fill.toml") << text;
+    // A front view of an earlier run in the same folder goes; a file of the user's stays.
+    std::filesystem::create_directories(dir / "out" / "images");
+    std::ofstream(dir / "out" / "images" / "front_9.999s.png") << "stale";
+    std::ofstream(dir / "out" / "images" / "notes.txt") << "mine";
     const auto r = test::runTool(
         "sdfdem", "run " + (dir / "fill.toml").string() + " -q -o " + (dir / "out").string(), dir);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -235,8 +267,8 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     EXPECT_NEAR(fill["stroke_end"].get<double>() - fill["stroke_start"].get<double>(), 0.12, 1e-12);
     EXPECT_GT(fill["rest_time"].get<double>(), fill["stroke_end"].get<double>());
     EXPECT_LT(j["final"]["max_overlap_over_r"].get<double>(), 0.1);
-    for (const char* png :
-         {"fill_ratio.png", "projected_area.png", "fill_map_top.png", "fill_map_cut.png"})
+    for (const char* png : {"fill_ratio.png", "projected_area.png", "fill_map_top.png",
+                            "fill_map_cut.png", "piv_midstroke.png"})
         EXPECT_TRUE(std::filesystem::exists(dir / "out" / "images" / png)) << png;
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / "diefill.h5"));
     // Front views: the settled bed, at 25 % and 75 % of the stroke, its end, and at rest, each
@@ -248,6 +280,7 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     }
     std::sort(viewTimes.begin(), viewTimes.end());
     ASSERT_EQ(viewTimes.size(), 5u);
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "images" / "notes.txt"));
     const double start = fill["stroke_start"].get<double>();
     EXPECT_NEAR(viewTimes[1], start + 0.25 * 0.12, 1.5e-3);
     EXPECT_NEAR(viewTimes[2], start + 0.75 * 0.12, 1.5e-3);
