@@ -2,36 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "solver/portable_random.h"
 
 namespace sdfdem {
 
 namespace {
 
-/// Uniform doubles in [0, 1) from the top 53 bits of mt19937_64 (portable, unlike
-/// std::uniform_real_distribution whose algorithm the standard leaves open).
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : engine_(seed) {}
-    double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-    double uniform(double a, double b) { return a + (b - a) * uniform(); }
-    /// Standard normal by Box–Muller.
-    double normal() {
-        double u = uniform();
-        while (u <= 0.0) u = uniform();
-        return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * uniform());
-    }
-
-private:
-    std::mt19937_64 engine_;
-};
-
-double drawDiameter(const DiameterSpec& d, Random& rng) {
+double drawDiameter(const DiameterSpec& d, PortableRandom& rng) {
     auto inRange = [&](double x) {
         return x > 0.0 && (d.min <= 0.0 || x >= d.min) && (d.max <= 0.0 || x <= d.max);
     };
@@ -66,7 +48,7 @@ double drawDiameter(const DiameterSpec& d, Random& rng) {
 
 /// Hash grid of spheres for overlap tests during placement.
 class SphereGrid {
-public:
+  public:
     explicit SphereGrid(double cell) : cell_(cell) {}
     void add(const Vec3& x, double r) {
         const std::size_t k = centres_.size();
@@ -89,7 +71,7 @@ public:
         return false;
     }
 
-private:
+  private:
     std::array<std::int64_t, 3> coords(const Vec3& x) const {
         return {static_cast<std::int64_t>(std::floor(x.x() / cell_)),
                 static_cast<std::int64_t>(std::floor(x.y() / cell_)),
@@ -110,14 +92,18 @@ private:
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
 };
 
-Vec3 toVec(const Vec3Spec& v) { return Vec3(v[0], v[1], v[2]); }
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
 
 }  // namespace
 
 double smallestDiameter(const DiameterSpec& d) {
     switch (d.distribution) {
-        case DiameterSpec::Distribution::Fixed: return d.value;
-        case DiameterSpec::Distribution::Uniform: return d.min;
+        case DiameterSpec::Distribution::Fixed:
+            return d.value;
+        case DiameterSpec::Distribution::Uniform:
+            return d.min;
         default:
             if (d.min > 0.0) return d.min;
             // Untruncated: four standard deviations below the mean cover all but 3e-5.
@@ -127,8 +113,10 @@ double smallestDiameter(const DiameterSpec& d) {
 
 double largestDiameter(const DiameterSpec& d) {
     switch (d.distribution) {
-        case DiameterSpec::Distribution::Fixed: return d.value;
-        case DiameterSpec::Distribution::Uniform: return d.max;
+        case DiameterSpec::Distribution::Fixed:
+            return d.value;
+        case DiameterSpec::Distribution::Uniform:
+            return d.max;
         default:
             if (d.max > 0.0) return d.max;
             return d.mean + 6.0 * d.std;
@@ -138,7 +126,7 @@ double largestDiameter(const DiameterSpec& d) {
 std::vector<NewParticle> placeInsertion(const InsertionSpec& spec, std::uint64_t seed,
                                         std::size_t index, double density,
                                         const InsertionObstacles& obstacles) {
-    Random rng(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL * (index + 1));
+    PortableRandom rng(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL * (index + 1));
     const double dMax = largestDiameter(spec.diameter);
     SphereGrid grid(std::max(dMax, 1e-9));
     if (obstacles.positions)
@@ -216,10 +204,9 @@ std::vector<NewParticle> placeInsertion(const InsertionSpec& spec, std::uint64_t
             throw UsageError(
                 fmt::format("{}: cannot place {} non-overlapping spheres in the region; only {} "
                             "fit at random ({:.3f} of the region's volume, {:.4g} kg){}",
-                            spec.where, diameters.size(), out.size(),
-                            placedVolume / regionVolume, placedVolume * density,
-                            spec.avoidWalls && obstacles.wallDistance ? " outside the walls"
-                                                                      : ""),
+                            spec.where, diameters.size(), out.size(), placedVolume / regionVolume,
+                            placedVolume * density,
+                            spec.avoidWalls && obstacles.wallDistance ? " outside the walls" : ""),
                 fmt::format("ask for at most {} (count), enlarge the region, or use pattern = "
                             "\"lattice\"; random packing stops near a fraction of 0.3",
                             out.size()));

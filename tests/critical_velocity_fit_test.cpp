@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -16,6 +15,7 @@
 
 #include "core/error.h"
 #include "solver/critical_velocity_fit.h"
+#include "solver/portable_random.h"
 
 namespace sdfdem {
 namespace {
@@ -24,23 +24,6 @@ const std::vector<double> kSpeeds = {0.02, 0.05, 0.1, 0.2, 0.4};  // m/s
 constexpr double kVc = 0.08;                                      // m/s
 constexpr double kN = 1.3;
 
-/// Uniform and normal draws with a portable algorithm (std distributions are implementation-
-/// defined), so every platform sees the same noise.
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : engine_(seed) {}
-    double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-    /// Standard normal by Box–Muller.
-    double normal() {
-        double u = uniform();
-        while (u <= 0.0) u = uniform();
-        return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * uniform());
-    }
-
-private:
-    std::mt19937_64 engine_;
-};
-
 std::vector<double> lawFills(const std::vector<double>& speeds, double vc, double n) {
     std::vector<double> fill;
     for (double v : speeds) fill.push_back(criticalVelocityLaw(v, vc, n));
@@ -48,7 +31,8 @@ std::vector<double> lawFills(const std::vector<double>& speeds, double vc, doubl
 }
 
 /// δ_i · exp(σ ε_i), ε standard normal: multiplicative noise, σ ≈ relative error.
-std::vector<double> withLogNormalNoise(std::vector<double> fill, double sigma, Random& rng) {
+std::vector<double> withLogNormalNoise(std::vector<double> fill, double sigma,
+                                       PortableRandom& rng) {
     for (double& f : fill) f *= std::exp(sigma * rng.normal());
     return fill;
 }
@@ -146,12 +130,9 @@ TEST(CriticalVelocityFit, VcBelowTheSweepIsExtrapolatedAndSaysSo) {
 TEST(CriticalVelocityFit, DeterministicTwoPercentNoiseWithinThreeStandardErrors) {
     // A fixed ±2 % multiplicative sequence (uniform, seed fixed): the slow points land a little
     // above and below δ = 1, as they do in a real sweep.
-    std::mt19937_64 engine(20030601);
+    PortableRandom rng(20030601);
     std::vector<double> fill = lawFills(kSpeeds, kVc, kN);
-    for (double& f : fill) {
-        const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;  // [0, 1)
-        f *= 1.0 + 0.02 * (2.0 * u - 1.0);
-    }
+    for (double& f : fill) f *= 1.0 + 0.02 * rng.uniform(-1.0, 1.0);
     const CriticalVelocityFit fit = fitCriticalVelocity(kSpeeds, fill);
     ASSERT_EQ(fit.status, CriticalVelocityFitStatus::Ok) << fit.message;
     fmt::print("noisy fills: {:.4f}\nnoisy fit: {}\n", fmt::join(fill, ", "), fit.message);
@@ -172,7 +153,7 @@ TEST(CriticalVelocityFit, StandardErrorsMatchMonteCarloSpread) {
     // must agree with it within a factor 1.5.
     constexpr int kRealisations = 200;
     constexpr double kSigma = 0.02;
-    Random rng(0x5DFDE3u);
+    PortableRandom rng(0x5DFDE3u);
     const std::vector<double> clean = lawFills(kSpeeds, kVc, kN);
     double sumVc = 0.0, sumVc2 = 0.0, sumN = 0.0, sumN2 = 0.0;
     double sumSeVc2 = 0.0, sumSeN2 = 0.0;
@@ -214,7 +195,7 @@ TEST(CriticalVelocityFit, StandardErrorsMatchMonteCarloSpread) {
 TEST(CriticalVelocityFit, FindsTheGlobalMinimumOnNoisySweeps) {
     // Large noise (10 %) and random v_c make the objective multi-modal (one local minimum per gap
     // between speeds); the fit must never end above a brute-force scan of the profile.
-    Random rng(42);
+    PortableRandom rng(42);
     const std::vector<double> speeds = {0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.25, 0.4};
     std::map<CriticalVelocityFitStatus, int> statuses;
     for (int k = 0; k < 100; ++k) {
