@@ -18,6 +18,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
 include(Warnings)
 include(Sanitizers)
+include(Simd)
 
 # ---- dependencies (all Debian packages; scripts/install-deps installs them) ----
 find_package(TBB REQUIRED)

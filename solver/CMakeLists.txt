@@ -44,6 +44,7 @@ add_library(sdfdem_solver STATIC
 target_link_libraries(sdfdem_solver PUBLIC sdfdem_scenario sdfdem_solver_io sdfdem_sdfgrid sdfdem_fit
                                     sdfdem_imaging
                                     Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json
+                                    sdfdem_simd
                                     PRIVATE OpenVDB::openvdb sdfdem_warnings)
 
 add_executable(sdfdem main.cpp)

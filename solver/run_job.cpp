@@ -408,6 +408,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
             ? static_cast<double>(steps) * static_cast<double>(sim.particles().size()) / loopSeconds
             : 0.0;
     summary["neighbour_rebuilds"] = sim.rebuildCount();
+    summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
     nlohmann::json lostIds = nlohmann::json::array();
     nlohmann::json lostWhere = nlohmann::json::array();
     for (const LostParticle& l : sim.lost()) {

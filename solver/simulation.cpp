@@ -13,6 +13,7 @@
 #include "core/sha256.h"
 #include "sdfgrid/grid_validation.h"
 #include "solver/insertion.h"
+#include "solver/pair_force_batch.h"
 #include "solver/time_step_check.h"
 
 namespace sdfdem {
@@ -215,58 +216,60 @@ void Simulation::computeForces() {
             force[k] = mass[k] * g;
             torque[k].setZero();
         }
-        auto pairForce = [ =, &st ](const PairContact& c, Vec3& spring, std::uint8_t& touching,
-                                    Vec3& fi, Vec3& ti, Vec3& tj) __attribute__((always_inline))
-                             ->bool {
-            const std::uint32_t i = c.i, j = c.j;
-            const Vec3 d = x[i] - x[j];
-            const double ri = radius[i], rj = radius[j];
-            const double reach = ri + rj;
-            const double dist2 = d.squaredNorm();
-            if (dist2 >= reach * reach) {
-                // Apart: the contact and its history end. The flag keeps the springs of the
-                // many distant pairs out of the cache.
-                if (touching) {
-                    spring.setZero();
-                    touching = 0;
+        // Pairs are tested in list order; the touching ones are gathered kPairLanes at a time
+        // and evaluated together (pair_force_batch.h), and their results are applied in list
+        // order, so every particle sums its forces in the same order as one pair at a time.
+        PairBatch batch;
+        PairBatchResult res;
+        std::uint32_t lanePair[kPairLanes];
+        auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
+                                    std::uint32_t begin, std::uint32_t end, auto&& apply) {
+            int n = 0;
+            auto flush = [&](int count) {
+                batch.padFrom(count);
+                pairForceBatch(batch, dt, res);
+                for (int l = 0; l < count; ++l) {
+                    const std::uint32_t p = lanePair[l];
+                    springs[p] = Vec3(res.sx[l], res.sy[l], res.sz[l]);
+                    touching[p] = 1;
+                    ++st.pairContacts;
+                    st.pair.offer(res.overlapRatio[l], list[p].i, list[p].j);
+                    apply(p, l);
                 }
-                return false;
+            };
+            for (std::uint32_t p = begin; p < end; ++p) {
+                const std::uint32_t i = list[p].i, j = list[p].j;
+                const Vec3 d = x[i] - x[j];
+                const double ri = radius[i], rj = radius[j];
+                const double reach = ri + rj;
+                if (d.squaredNorm() < reach * reach) {
+                    batch.set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
+                              invMass[j], &laws[material[i] * materials + material[j]]);
+                    lanePair[n] = p;
+                    if (++n == kPairLanes) {
+                        flush(n);
+                        n = 0;
+                    }
+                } else if (touching[p]) {
+                    // Apart: the contact and its history end. The flag keeps the springs of
+                    // the many distant pairs out of the cache.
+                    springs[p].setZero();
+                    touching[p] = 0;
+                }
             }
-            touching = 1;
-            // Divisions and square roots dominate a contact's cost: one of each here.
-            const double dist = std::sqrt(dist2);
-            const Vec3 n = d * (1.0 / dist);
-            const double overlap = reach - dist;
-            // Lever arms to the contact point, the middle of the overlap.
-            const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
-            const Vec3 vRel = v[i] - v[j] - (ai * w[i] + aj * w[j]).cross(n);
-            const double mEff = 1.0 / (invMass[i] + invMass[j]);
-            const PairLaw& law = laws[material[i] * materials + material[j]];
-            const double rEff =  // R* = r_i r_j / (r_i + r_j), needed only with μ_r > 0
-                law.muRoll > 0.0 ? ri * rj / reach : 0.0;
-            const ContactForce cf =
-                springDashpot(law, mEff, n, overlap, vRel, w[i] - w[j], rEff, dt, spring);
-            fi = cf.force;
-            const Vec3 nxft = n.cross(cf.tangential);
-            ti = -ai * nxft + cf.rollTorque;  // (c − x_i) × F_t with c − x_i = −a_i n
-            tj = -aj * nxft - cf.rollTorque;  // (c − x_j) × (−F_t) with c − x_j = a_j n
-            ++st.pairContacts;
-            st.pair.offer(overlap / std::min(ri, rj), i, j);
-            return true;
+            if (n > 0) flush(n);
         };
         const PairContact* const within = pairs_.within.data();
-        Vec3* const withinSpring = pairs_.withinSpring.data();
-        std::uint8_t* const withinTouching = pairs_.withinTouching.data();
-        const std::uint32_t withinEnd = pairs_.withinStart[b + 1];
-        for (std::uint32_t p = pairs_.withinStart[b]; p < withinEnd; ++p) {
-            const PairContact c = within[p];
-            Vec3 f, ti, tj;
-            if (!pairForce(c, withinSpring[p], withinTouching[p], f, ti, tj)) continue;
-            force[c.i] += f;
-            force[c.j] -= f;
-            torque[c.i] += ti;
-            torque[c.j] += tj;
-        }
+        forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
+                         pairs_.withinStart[b], pairs_.withinStart[b + 1],
+                         [&](std::uint32_t p, int l) {
+                             const std::uint32_t i = within[p].i, j = within[p].j;
+                             const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
+                             force[i] += f;
+                             force[j] -= f;
+                             torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
+                             torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
+                         });
         std::uint32_t lastInside = ~0u;
         for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1];
              ++k) {
@@ -305,20 +308,16 @@ void Simulation::computeForces() {
             ++st.wallContacts;
             st.wall.offer(overlap / r, i, c.wall);
         }
-        const PairContact* const cross = pairs_.cross.data();
-        Vec3* const crossSpring = pairs_.crossSpring.data();
-        std::uint8_t* const crossTouching = pairs_.crossTouching.data();
         CrossForce* const crossOut = crossForces_.data();
-        const std::uint32_t crossEnd = pairs_.crossStart[b + 1];
-        for (std::uint32_t p = pairs_.crossStart[b]; p < crossEnd; ++p) {
-            CrossForce& out = crossOut[p];
-            if (!pairForce(cross[p], crossSpring[p], crossTouching[p], out.force, out.torqueI,
-                           out.torqueJ)) {
-                out.force.setZero();
-                out.torqueI.setZero();
-                out.torqueJ.setZero();
-            }
-        }
+        for (std::uint32_t p = pairs_.crossStart[b]; p < pairs_.crossStart[b + 1]; ++p)
+            crossOut[p] = CrossForce{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(),
+                         pairs_.crossTouching.data(), pairs_.crossStart[b],
+                         pairs_.crossStart[b + 1], [&](std::uint32_t p, int l) {
+                             crossOut[p] = CrossForce{Vec3(res.fx[l], res.fy[l], res.fz[l]),
+                                                      Vec3(res.tix[l], res.tiy[l], res.tiz[l]),
+                                                      Vec3(res.tjx[l], res.tjy[l], res.tjz[l])};
+                         });
         blockStats_[b] = st;
     });
 
