@@ -81,14 +81,18 @@ void sortByCell(const CellGrid& grid, const std::vector<Vec3>& x, std::vector<st
 
 }  // namespace
 
-const Vec3* findPairHistory(const std::vector<PairHistory>& h, std::uint64_t a, std::uint64_t b) {
+PairHistoryIndex::PairHistoryIndex(const std::vector<PairHistory>& history) : history_(history) {
+    if (history.empty()) return;
+    first_.assign(static_cast<std::size_t>(history.back().idLow) + 2, 0);
+    for (const PairHistory& h : history) ++first_[static_cast<std::size_t>(h.idLow) + 1];
+    for (std::size_t k = 1; k < first_.size(); ++k) first_[k] += first_[k - 1];
+}
+
+const Vec3* PairHistoryIndex::find(std::uint64_t a, std::uint64_t b) const {
     if (a > b) std::swap(a, b);
-    auto it = std::lower_bound(h.begin(), h.end(), std::make_pair(a, b),
-                               [](const PairHistory& e, const std::pair<std::uint64_t, std::uint64_t>& k) {
-                                   return e.idLow < k.first ||
-                                          (e.idLow == k.first && e.idHigh < k.second);
-                               });
-    if (it != h.end() && it->idLow == a && it->idHigh == b) return &it->spring;
+    if (a + 1 >= first_.size()) return nullptr;
+    for (std::uint32_t k = first_[a]; k < first_[a + 1]; ++k)
+        if (history_[k].idHigh == b) return &history_[k].spring;
     return nullptr;
 }
 
@@ -137,6 +141,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     std::vector<std::uint32_t> cellStart, cellItems;
     std::vector<std::int64_t> cellOf;
     sortByCell(grid, x, cellStart, cellItems, cellOf);
+    const PairHistoryIndex carried(history);
 
     struct Found {
         std::vector<PairContact> pairs;
@@ -170,7 +175,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
                                 if ((x[i] - x[q]).squaredNorm() >= reach * reach) continue;
                                 // History is stored as seen from the lower id; flip it when
                                 // that is slot q.
-                                const Vec3* h = findPairHistory(history, ids[i], ids[q]);
+                                const Vec3* h = carried.find(ids[i], ids[q]);
                                 const Vec3 spring =
                                     h ? (ids[i] < ids[q] ? *h : Vec3(-*h)) : Vec3::Zero();
                                 Found& f = q / kBlockSize == b ? in : out;

@@ -40,7 +40,7 @@ struct PairHistory {
 };
 
 class NeighborList {
-public:
+  public:
     /// Builds the list for `positions` (slots as in the particle arrays).
     /// @param radius  per slot
     /// @param ids     per slot, to look up carried-over history
@@ -60,8 +60,8 @@ public:
     std::uint32_t blockCount() const { return blocks_; }
     // Within pairs of block b: within[withinStart[b] .. withinStart[b+1]).
     std::vector<PairContact> within;
-    std::vector<Vec3> withinSpring;             ///< tangential history ξ per within pair, m
-    std::vector<std::uint8_t> withinTouching;   ///< 1 while the pair is in contact
+    std::vector<Vec3> withinSpring;            ///< tangential history ξ per within pair, m
+    std::vector<std::uint8_t> withinTouching;  ///< 1 while the pair is in contact
     std::vector<std::uint32_t> withinStart;
     // Cross pairs whose lower slot is in block b: cross[crossStart[b] .. crossStart[b+1]).
     std::vector<PairContact> cross;
@@ -73,12 +73,24 @@ public:
     std::vector<std::uint32_t> incidence;
     std::vector<std::uint32_t> incidenceStart;
 
-private:
+  private:
     std::uint32_t blocks_ = 0;
 };
 
-/// Binary search of a sorted history for a pair of ids; null when absent.
-const Vec3* findPairHistory(const std::vector<PairHistory>& history, std::uint64_t a,
-                            std::uint64_t b);
+/// Finds carried springs by the pair's ids. Ids are dense (0, 1, … in insertion order), so the
+/// index holds, per lower id, where its springs start in the sorted history: a lookup scans
+/// the few springs of one particle instead of a binary search through all of them (which
+/// missed the cache at every step, for every pair of a rebuild).
+class PairHistoryIndex {
+  public:
+    /// @param history sorted by (idLow, idHigh); must outlive the index
+    explicit PairHistoryIndex(const std::vector<PairHistory>& history);
+    /// The spring of the pair (a, b) as seen from the lower id, or null.
+    const Vec3* find(std::uint64_t a, std::uint64_t b) const;
+
+  private:
+    const std::vector<PairHistory>& history_;
+    std::vector<std::uint32_t> first_;  ///< springs of id k: history_[first_[k] .. first_[k+1])
+};
 
 }  // namespace sdfdem

@@ -28,6 +28,11 @@ std::uint32_t blockCountOf(std::size_t n) {
     return static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
 }
 
+/// True when x lies outside the box [lo, hi] (the domain: particles there are removed).
+bool outsideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
+    return (x.array() < lo.array()).any() || (x.array() > hi.array()).any();
+}
+
 /// Runs body(b) for every block b in parallel; each block is independent work.
 template <typename Body>
 void forEachBlock(std::uint32_t blocks, const Body& body) {
@@ -308,9 +313,8 @@ void Simulation::computeForces() {
             ++st.wallContacts;
             st.wall.offer(overlap / r, i, c.wall);
         }
+        // Only touching cross pairs get a buffer entry: pass 2 reads their flags.
         CrossForce* const crossOut = crossForces_.data();
-        for (std::uint32_t p = pairs_.crossStart[b]; p < pairs_.crossStart[b + 1]; ++p)
-            crossOut[p] = CrossForce{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(),
                          pairs_.crossTouching.data(), pairs_.crossStart[b],
                          pairs_.crossStart[b + 1], [&](std::uint32_t p, int l) {
@@ -328,9 +332,11 @@ void Simulation::computeForces() {
         const std::uint32_t* const incidence = pairs_.incidence.data();
         const CrossForce* const crossIn = crossForces_.data();
         const PairContact* const cross = pairs_.cross.data();
+        const std::uint8_t* const touching = pairs_.crossTouching.data();
         const std::uint32_t end = pairs_.incidenceStart[b + 1];
         for (std::uint32_t e = pairs_.incidenceStart[b]; e < end; ++e) {
             const std::uint32_t entry = incidence[e];
+            if (!touching[entry >> 1]) continue;  // no force: skipping it changes no sum
             const CrossForce& cf = crossIn[entry >> 1];
             const PairContact c = cross[entry >> 1];
             if (entry & 1u) {
@@ -359,7 +365,6 @@ void Simulation::kickAndDrift() {
     const double half = 0.5 * dt_, dt = dt_;
     const std::uint32_t n = static_cast<std::uint32_t>(P.size());
     const std::uint32_t blocks = blockCountOf(n);
-    outside_.assign(n, 0);
     const bool haveReference = referencePositions_.size() == n;
     const bool pending = kickPending_;
     kickPending_ = false;
@@ -374,13 +379,18 @@ void Simulation::kickAndDrift() {
     const double* const invMass = P.invMass.data();
     const double* const invInertia = P.invInertia.data();
     const Vec3* const reference = haveReference ? referencePositions_.data() : nullptr;
-    char* const outside = outside_.data();
     const Vec3 lo = domainMin_, hi = domainMax_;
-    // Max displacement since the last rebuild: a max is exact in any order, so the reduction
-    // is deterministic.
-    maxDisplacement_ = tbb::parallel_reduce(
-        tbb::blocked_range<std::uint32_t>(0, blocks, 1), 0.0,
-        [=](const auto& r, double m) {
+    // Max displacement since the last rebuild, and whether anyone left the domain: a max and
+    // an "or" are exact in any order, so the reduction is deterministic.
+    struct Drift {
+        double maxDisplacement2 = 0.0;
+        bool anyOutside = false;
+    };
+    const Drift drift = tbb::parallel_reduce(
+        tbb::blocked_range<std::uint32_t>(0, blocks, 1), Drift{},
+        [=](const auto& r, Drift d) {
+            double m = d.maxDisplacement2;
+            bool out = d.anyOutside;
             for (std::uint32_t b = r.begin(); b != r.end(); ++b) {
                 const std::uint32_t first = b * kBlockSize;
                 const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
@@ -399,16 +409,18 @@ void Simulation::kickAndDrift() {
                     w[k] = wk;
                     const Vec3 xk = x[k] + dt * vk;
                     x[k] = xk;
-                    if ((xk.array() < lo.array()).any() || (xk.array() > hi.array()).any())
-                        outside[k] = 1;
+                    out = out | outsideBox(xk, lo, hi);
                     if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
                 }
             }
-            return m;
+            return Drift{m, out};
         },
-        [](double a, double b) { return std::max(a, b); });
-    maxDisplacement_ = std::sqrt(maxDisplacement_);
-    anyOutside_ = std::find(outside_.begin(), outside_.end(), 1) != outside_.end();
+        [](Drift a, Drift b) {
+            return Drift{std::max(a.maxDisplacement2, b.maxDisplacement2),
+                         a.anyOutside || b.anyOutside};
+        });
+    maxDisplacement_ = std::sqrt(drift.maxDisplacement2);
+    anyOutside_ = drift.anyOutside;
 }
 
 void Simulation::finishKick() const {
@@ -432,7 +444,7 @@ void Simulation::removeLost() {
     takeHistory();
     std::vector<char> keep(particles_.size(), 1);
     for (std::size_t k = 0; k < particles_.size(); ++k) {
-        if (!outside_[k]) continue;
+        if (!outsideBox(particles_.position[k], domainMin_, domainMax_)) continue;
         keep[k] = 0;
         lost_.push_back({particles_.id[k], time_, particles_.position[k]});
     }

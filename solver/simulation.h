@@ -151,7 +151,6 @@ class Simulation {
     bool historyTaken_ = false;
     std::vector<char> insertionDone_;
     std::vector<LostParticle> lost_;
-    std::vector<char> outside_;
     struct CrossForce {
         Vec3 force, torqueI, torqueJ;
     };
