@@ -224,17 +224,21 @@ void Simulation::computeForces() {
         // Pairs are tested in list order; the touching ones are gathered kPairLanes at a time
         // and evaluated together (pair_force_batch.h), and their results are applied in list
         // order, so every particle sums its forces in the same order as one pair at a time.
-        PairBatch batch;
+        // Two batches alternate: a full batch is evaluated only once the next one is full, so
+        // that its lanes, stored one number at a time, are read back as vectors long after
+        // (a vector load right behind the narrow stores it reads waits for them to retire).
+        PairBatch batches[2];
+        std::uint32_t lanePairs[2][kPairLanes];
         PairBatchResult res;
-        std::uint32_t lanePair[kPairLanes];
         auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
                                     std::uint32_t begin, std::uint32_t end, auto&& apply) {
-            int n = 0;
-            auto flush = [&](int count) {
-                batch.padFrom(count);
-                pairForceBatch(batch, dt, res);
+            int cur = 0, n = 0;
+            bool previousFull = false;
+            auto evaluate = [&](int which, int count) {
+                batches[which].padFrom(count);
+                pairForceBatch(batches[which], dt, res);
                 for (int l = 0; l < count; ++l) {
-                    const std::uint32_t p = lanePair[l];
+                    const std::uint32_t p = lanePairs[which][l];
                     springs[p] = Vec3(res.sx[l], res.sy[l], res.sz[l]);
                     touching[p] = 1;
                     ++st.pairContacts;
@@ -248,11 +252,13 @@ void Simulation::computeForces() {
                 const double ri = radius[i], rj = radius[j];
                 const double reach = ri + rj;
                 if (d.squaredNorm() < reach * reach) {
-                    batch.set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
-                              invMass[j], &laws[material[i] * materials + material[j]]);
-                    lanePair[n] = p;
+                    batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
+                                     invMass[j], &laws[material[i] * materials + material[j]]);
+                    lanePairs[cur][n] = p;
                     if (++n == kPairLanes) {
-                        flush(n);
+                        if (previousFull) evaluate(cur ^ 1, kPairLanes);
+                        previousFull = true;
+                        cur ^= 1;
                         n = 0;
                     }
                 } else if (touching[p]) {
@@ -262,7 +268,8 @@ void Simulation::computeForces() {
                     touching[p] = 0;
                 }
             }
-            if (n > 0) flush(n);
+            if (previousFull) evaluate(cur ^ 1, kPairLanes);
+            if (n > 0) evaluate(cur, n);
         };
         const PairContact* const within = pairs_.within.data();
         forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
