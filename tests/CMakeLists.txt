@@ -54,6 +54,14 @@ target_compile_definitions(solver_tests PRIVATE
 add_dependencies(solver_tests mesh2sdf sdfdem)
 gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 
+# The pair batches once more at the x86-64 baseline (SSE2), whatever SDFDEM_SIMD chose for the
+# solver: batch and scalar law agree bit for bit at both SIMD widths. Header-only code.
+add_executable(pair_force_batch_baseline_tests pair_force_batch_test.cpp)
+target_link_libraries(pair_force_batch_baseline_tests PRIVATE Eigen3::Eigen GTest::gtest_main sdfdem_warnings)
+target_compile_options(pair_force_batch_baseline_tests PRIVATE -ffp-contract=off)
+target_include_directories(pair_force_batch_baseline_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(pair_force_batch_baseline_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "baseline.")
+
 # STEP and IGES through OpenCASCADE (issue 7): solids built with the OpenCASCADE API, written
 # with its STEP/IGES writers, converted by mesh2sdf and compared with their analytic distance;
 # the gear die's STEP (geometries/make_step.cpp) against its STL. Only in builds that read CAD.
