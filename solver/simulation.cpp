@@ -198,10 +198,9 @@ void Simulation::computeForces() {
     // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
     // contacts, and the cross pairs it owns (into the buffer).
     //
-    // The loops read the arrays through raw pointers held in locals of the block's task, and
-    // the pair force captures them by value: Eigen's vector stores may alias anything, so data
-    // reached through references (P's vectors, members, captured-by-reference locals) would be
-    // reloaded from memory after every store.
+    // The loops read the arrays through raw pointers held in locals of the block's task:
+    // Eigen's vector stores may alias anything, so data reached through references (P's
+    // vectors, members) would be reloaded from memory after every store.
     forEachBlock(blocks, [&](std::uint32_t b) {
         const Vec3* const x = P.position.data();
         const Vec3* const v = P.velocity.data();
