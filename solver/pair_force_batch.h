@@ -191,7 +191,9 @@ struct PairBatchResult {
         where(roll, mrz) = scale * wrz;
     }
 
-    // F = F_n n + F_t;  T_i = −a_i n × F_t + M_r,  T_j = −a_j n × F_t − M_r
+    // F = F_n n + F_t on i, −F on j. The torques are taken about each centre at the contact
+    // point c: T_i = (c − x_i) × F_t + M_r with c − x_i = −a_i n, and
+    // T_j = (c − x_j) × (−F_t) − M_r with c − x_j = a_j n, i.e. −a_j n × F_t − M_r.
     const Lanes fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
     const Lanes qx = ny * ftz - nz * fty, qy = nz * ftx - nx * ftz, qz = nx * fty - ny * ftx;
     const Lanes mai = -ai, maj = -aj;
