@@ -24,6 +24,7 @@ target_link_libraries(sdfdem_fit PUBLIC sdfdem_core Eigen3::Eigen PRIVATE sdfdem
 add_library(sdfdem_solver STATIC
   checkpoint.cpp
   contact_table.cpp
+  crease_planes.cpp
   die_fill.cpp
   die_fill_fields.cpp
   die_fill_pictures.cpp

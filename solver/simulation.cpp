@@ -289,7 +289,7 @@ void Simulation::computeForces() {
             const WallKinematics& kin = wallNow_[c.wall];
             WallSample s;
             const double r = radius[i];
-            if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.stencils[k], s) ||
+            if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.cells[k], s) ||
                 s.phi >= r) {
                 c.spring.setZero();
                 continue;

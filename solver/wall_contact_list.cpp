@@ -39,7 +39,7 @@ void WallContactList::build(const std::vector<Vec3>& x, const std::vector<double
     const std::size_t n = x.size();
     const std::uint32_t blocks = static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
     std::vector<std::vector<WallContact>> perBlock(blocks);
-    std::vector<std::vector<WallStencil>> perBlockStencils(blocks);
+    std::vector<std::vector<WallCell>> perBlockCells(blocks);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks, 1), [&](const auto& range) {
         for (std::uint32_t b = range.begin(); b != range.end(); ++b) {
             const std::uint32_t first = b * kBlockSize;
@@ -50,26 +50,26 @@ void WallContactList::build(const std::vector<Vec3>& x, const std::vector<double
                     const double reach = r[p] + skin;
                     if (walls[w].shape.farOutside(q, reach)) continue;
                     WallSample s;
+                    WallCell cell;
                     // A moving plane may reach any particle: keep them all.
                     const bool movingPlane = walls[w].shape.isPlane() && !walls[w].motion.isFixed();
                     if (!movingPlane) {
-                        if (!walls[w].shape.sample(q, s) || s.phi >= reach) continue;
+                        if (!walls[w].shape.sample(q, cell, s) || s.phi >= reach) continue;
                     }
                     const Vec3* h = findWallHistory(history, ids[p], w);
                     perBlock[b].push_back({p, w, h ? *h : Vec3::Zero()});
-                    perBlockStencils[b].emplace_back();
-                    walls[w].shape.fillStencil(q, perBlockStencils[b].back());
+                    perBlockCells[b].push_back(cell);
                 }
             }
         }
     });
     contacts.clear();
-    stencils.clear();
+    cells.clear();
     blockStart.assign(blocks + 1, 0);
     for (std::uint32_t b = 0; b < blocks; ++b) {
         blockStart[b] = static_cast<std::uint32_t>(contacts.size());
         contacts.insert(contacts.end(), perBlock[b].begin(), perBlock[b].end());
-        stencils.insert(stencils.end(), perBlockStencils[b].begin(), perBlockStencils[b].end());
+        cells.insert(cells.end(), perBlockCells[b].begin(), perBlockCells[b].end());
     }
     blockStart[blocks] = static_cast<std::uint32_t>(contacts.size());
 }

@@ -6,7 +6,7 @@
 // grid's bounding box (by more than r + skin) are skipped without a lookup, and so are those in
 // the grid's inactive exterior, where φ is the background value ≥ the band ≥ r + skin. The
 // rebuild test in Simulation adds the wall's own displacement to the particles'. Each candidate
-// keeps a copy of the voxels around it, read instead of the grid until the next build.
+// keeps the interpolant of the voxel cell it was last looked up in (wall_shape.h's WallCell).
 #pragma once
 
 #include <cstdint>
@@ -41,8 +41,8 @@ class WallContactList {
 
     // Candidates of block b (neighbor_list.h's blocks): contacts[blockStart[b] .. [b+1]).
     std::vector<WallContact> contacts;
-    /// Per contact, the grid's voxels around the particle at build time (wall_shape.h).
-    std::vector<WallStencil> stencils;
+    /// Per contact, the cell its particle was last looked up in (wall_shape.h).
+    std::vector<WallCell> cells;
     std::vector<std::uint32_t> blockStart;
 };
 

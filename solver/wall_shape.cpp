@@ -88,6 +88,11 @@ bool WallShape::farOutside(const Vec3& p, double margin) const {
 }
 
 bool WallShape::sample(const Vec3& p, WallSample& out) const {
+    WallCell cell;
+    return sample(p, cell, out);
+}
+
+bool WallShape::sample(const Vec3& p, WallCell& cell, WallSample& out) const {
     if (isPlane_) {
         // φ = (x − p0) · n̂: exact, and its gradient is n̂ everywhere.
         out.phi = (p - planePoint_).dot(planeNormal_);
@@ -97,8 +102,15 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
     if (farOutside(p, 0.0)) return false;
     const Vec3 u = (p - origin_) * invVoxel_;
     const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
-    const double x = u.x() - fx, y = u.y() - fy, z = u.z() - fz;
-    nanovdb::Coord ijk(static_cast<int>(fx), static_cast<int>(fy), static_cast<int>(fz));
+    const std::int32_t ijk[3] = {static_cast<std::int32_t>(fx), static_cast<std::int32_t>(fy),
+                                 static_cast<std::int32_t>(fz)};
+    if (!cell.valid || ijk[0] != cell.ijk[0] || ijk[1] != cell.ijk[1] || ijk[2] != cell.ijk[2])
+        loadCell(ijk, cell);
+    interpolate(cell, u.x() - fx, u.y() - fy, u.z() - fz, out);
+    return true;
+}
+
+void WallShape::loadCell(const std::int32_t (&ijk)[3], WallCell& cell) const {
     // One accessor per thread and grid, kept between calls: its cached path to the last leaf
     // makes the next particle's lookup (usually in the same leaf, particles being in Morton
     // order) nearly free. It is a pure cache; the values read do not depend on it.
@@ -110,26 +122,44 @@ bool WallShape::sample(const Vec3& p, WallSample& out) const {
         cachedSerial = grid_->serial;
     }
     Accessor& acc = *cachedAccessor;
-    double v[2][2][2];
-    // Most stencils lie inside one 8³ leaf: read them from it directly, without eight trips
-    // through the tree.
-    const auto* leaf = acc.probeLeaf(ijk);
-    if (leaf && (ijk[0] & 7) < 7 && (ijk[1] & 7) < 7 && (ijk[2] & 7) < 7) {
-        for (int a = 0; a < 2; ++a)
-            for (int b = 0; b < 2; ++b)
-                for (int c = 0; c < 2; ++c) v[a][b][c] = leaf->getValue(ijk.offsetBy(a, b, c));
-    } else {
-        for (int a = 0; a < 2; ++a)
-            for (int b = 0; b < 2; ++b)
-                for (int c = 0; c < 2; ++c) v[a][b][c] = acc.getValue(ijk.offsetBy(a, b, c));
+    auto read = [&](int a, int b, int c) {  // block index → grid value, a ∈ 0..5 ↔ ijk − 2 + a
+        return static_cast<double>(
+            acc.getValue(nanovdb::Coord(ijk[0] - 2 + a, ijk[1] - 2 + b, ijk[2] - 2 + c)));
+    };
+    // First the corners and their axis neighbours. When every corner is linear along every
+    // axis, no crease passes through the cell (one would put a kink within a voxel of some
+    // corner on the edge it crosses) and φ is linear in it: trilinear is exact.
+    CellBlock block;
+    for (int a = 1; a <= 4; ++a)
+        for (int b = 1; b <= 4; ++b)
+            for (int c = 1; c <= 4; ++c) block[a][b][c] = read(a, b, c);
+    bool linear = true;
+    for (int a = 2; a <= 3; ++a)
+        for (int b = 2; b <= 3; ++b)
+            for (int c = 2; c <= 3; ++c) {
+                cell.v[a - 2][b - 2][c - 2] = block[a][b][c];
+                linear = linear && nodeIsLinear(block, a, b, c, voxel_);
+            }
+    cell.planes = CellPlanes{};
+    if (!linear) {
+        // The shell around: the neighbours of the 4³ nodes whose planes may explain the cell.
+        for (int a = 0; a <= 5; ++a)
+            for (int b = 0; b <= 5; ++b)
+                for (int c = 0; c <= 5; ++c)
+                    if (a == 0 || a == 5 || b == 0 || b == 5 || c == 0 || c == 5)
+                        block[a][b][c] = read(a, b, c);
+        cell.planes = findCreasePlanes(block, voxel_);
     }
-    interpolate(v, x, y, z, out);
-    return true;
+    cell.ijk[0] = ijk[0];
+    cell.ijk[1] = ijk[1];
+    cell.ijk[2] = ijk[2];
+    cell.valid = true;
 }
 
-void WallShape::interpolate(const double (&v)[2][2][2], double x, double y, double z,
+void WallShape::interpolate(const WallCell& cell, double x, double y, double z,
                             WallSample& out) const {
     // Trilinear interpolation φ(x,y,z) = Σ v_abc · wa(x) wb(y) wc(z), and its exact partials.
+    const auto& v = cell.v;
     const double x0 = 1.0 - x, y0 = 1.0 - y, z0 = 1.0 - z;
     const double c00 = v[0][0][0] * z0 + v[0][0][1] * z, c01 = v[0][1][0] * z0 + v[0][1][1] * z;
     const double c10 = v[1][0][0] * z0 + v[1][0][1] * z, c11 = v[1][1][0] * z0 + v[1][1][1] * z;
@@ -141,41 +171,18 @@ void WallShape::interpolate(const double (&v)[2][2][2], double x, double y, doub
     const double d10 = v[1][0][1] - v[1][0][0], d11 = v[1][1][1] - v[1][1][0];
     const double dz = (d00 * y0 + d01 * y) * x0 + (d10 * y0 + d11 * y) * x;
     out.gradient = Vec3(dx, dy, dz) * invVoxel_;
-}
-
-void WallShape::fillStencil(const Vec3& p, WallStencil& st) const {
-    st.valid = false;
-    if (isPlane_ || farOutside(p, 0.0)) return;
-    const Vec3 u = (p - origin_) * invVoxel_;
-    const nanovdb::Coord base(static_cast<int>(std::floor(u.x())) - 1,
-                              static_cast<int>(std::floor(u.y())) - 1,
-                              static_cast<int>(std::floor(u.z())) - 1);
-    auto acc = grid_->grid->getAccessor();
-    for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b)
-            for (int c = 0; c < 4; ++c) st.v[a][b][c] = acc.getValue(base.offsetBy(a, b, c));
-    st.base[0] = base[0];
-    st.base[1] = base[1];
-    st.base[2] = base[2];
-    st.valid = true;
-}
-
-bool WallShape::sample(const Vec3& p, const WallStencil& st, WallSample& out) const {
-    if (!st.valid) return sample(p, out);
-    const Vec3 u = (p - origin_) * invVoxel_;
-    const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
-    const int a0 = static_cast<int>(fx) - st.base[0], b0 = static_cast<int>(fy) - st.base[1],
-              c0 = static_cast<int>(fz) - st.base[2];
-    // The stencil holds cells base .. base + 2; outside (the point moved a voxel) or outside the
-    // grid's box, where sample() answers false, the grid decides.
-    if (a0 < 0 || a0 > 2 || b0 < 0 || b0 > 2 || c0 < 0 || c0 > 2 || farOutside(p, 0.0))
-        return sample(p, out);
-    double v[2][2][2];
-    for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-            for (int c = 0; c < 2; ++c) v[a][b][c] = st.v[a0 + a][b0 + b][c0 + c];
-    interpolate(v, u.x() - fx, u.y() - fy, u.z() - fz, out);
-    return true;
+    if (cell.planes.count == 0) return;
+    // At a crease the faces' planes give the true distance, min_k φ_k, which the trilinear
+    // interpolant of a concave function never exceeds; taking the larger of the two keeps the
+    // trilinear value wherever the planes would undercut it (never adding overlap), and the
+    // gradient is that of whichever is taken.
+    int k;
+    const double m = cell.planes.minimum(x, y, z, k);
+    if (m > out.phi) {
+        out.phi = m;
+        const double* p = cell.planes.plane[k];
+        out.gradient = Vec3(p[0], p[1], p[2]) * invVoxel_;
+    }
 }
 
 }  // namespace sdfdem

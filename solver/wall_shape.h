@@ -2,10 +2,17 @@
 // material, positive in free space) and its gradient, either from a level-set grid or from an
 // analytic plane (the reference the grids are tested against).
 //
-// Grid walls are sampled trilinearly in double precision from the eight voxel values around the
-// point, and the gradient is the exact derivative of that same trilinear interpolant, so φ and
-// ∇φ are consistent (the force −∂U/∂x of U = ½ k (r − φ)² is what the contact applies). The
-// lookups go through a read-only NanoVDB copy of the OpenVDB grid.
+// Grid walls are sampled per voxel cell, in double precision, from the grid's values (through
+// a read-only NanoVDB copy of the OpenVDB grid):
+//  - in general trilinearly from the cell's eight corners, with the gradient the exact
+//    derivative of that same interpolant, so φ and ∇φ are consistent (the force −∂U/∂x of
+//    U = ½ k (r − φ)² is what the contact applies);
+//  - at a concave crease between planar faces (a die's floor meeting its side), where the
+//    samples are of min(distance to each face) and a trilinear interpolant would fall short of
+//    the true distance by up to 3h/8 (a phantom overlap of 15 % of r in the lattice benchmark),
+//    as the minimum of the faces' planes found in the cell's neighbourhood, which is exact
+//    there (crease_planes.h). The cell's interpolant is a pure function of the cell, cached per
+//    wall contact in a WallCell.
 //
 // Example:
 //   WallShape shape = WallShape::fromGrid(loadWallGrid("plate.vdb", "plate", need));
@@ -18,6 +25,8 @@
 
 #include <Eigen/Core>
 
+#include "solver/crease_planes.h"
+
 namespace sdfdem {
 
 using Vec3 = Eigen::Vector3d;
@@ -28,15 +37,16 @@ struct WallSample {
     Vec3 gradient = Vec3::Zero();  ///< ∇φ in the wall frame (|∇φ| ≈ 1 in the band)
 };
 
-/// A copy of the 4³ voxel values around a particle's position at a neighbour-list rebuild
-/// (WallShape::fillStencil), so that its lookups until the next rebuild read 256 contiguous
-/// bytes that stay in cache instead of the grid's tree and leaves, which missed the cache on
-/// most lookups (the grids are 60–140 MB). The values are the grid's own: a lookup through the
-/// stencil gives bit for bit what one through the grid gives.
-struct WallStencil {
-    std::int32_t base[3] = {0, 0, 0};  ///< index of v[0][0][0]
-    bool valid = false;                ///< false: look up in the grid
-    float v[4][4][4];
+/// One voxel cell's interpolant, kept by a wall contact between lookups: its eight corner
+/// values and, at a concave crease, the faces' planes (crease_planes.h). While the contact's
+/// particle stays in the cell, lookups read these ~220 contiguous bytes instead of the grid's
+/// tree and leaves, which missed the cache on most lookups (the grids are 60–140 MB). It is a
+/// pure function of the cell, so a lookup through it gives bit for bit what one without gives.
+struct WallCell {
+    std::int32_t ijk[3] = {0, 0, 0};  ///< index of the cell's first corner
+    bool valid = false;               ///< false: not loaded yet
+    double v[2][2][2] = {};           ///< corner values, m
+    CellPlanes planes;                ///< count 0: trilinear alone
 };
 
 class WallShape {
@@ -48,14 +58,9 @@ class WallShape {
     /// bounding box, where φ ≥ the exterior band (no contact is possible there).
     bool sample(const Vec3& wallPoint, WallSample& out) const;
 
-    /// Fills `stencil` with the voxels from one below to two above the cell holding
-    /// `wallPoint` on each axis: a trilinear lookup stays inside it while the point moves by
-    /// less than one voxel. A plane, or a point outside the grid's box, leaves it invalid.
-    void fillStencil(const Vec3& wallPoint, WallStencil& stencil) const;
-
-    /// sample() through `stencil` when it holds the point's eight voxels, else through the
-    /// grid; the same result either way.
-    bool sample(const Vec3& wallPoint, const WallStencil& stencil, WallSample& out) const;
+    /// sample() through `cell`, which is loaded when it does not hold the point's cell; the
+    /// same result either way. A plane leaves it alone.
+    bool sample(const Vec3& wallPoint, WallCell& cell, WallSample& out) const;
 
     /// True when `wallPoint` is farther than `margin` outside the grid's bounding box.
     bool farOutside(const Vec3& wallPoint, double margin) const;
@@ -70,10 +75,12 @@ class WallShape {
 
   private:
     struct Grid;
-    /// φ and ∇φ of the trilinear interpolant of the cell's corner values v at fractional
-    /// coordinates (x, y, z) ∈ [0, 1)³.
-    void interpolate(const double (&v)[2][2][2], double x, double y, double z,
-                     WallSample& out) const;
+    /// The interpolant of the cell whose first corner is ijk.
+    void loadCell(const std::int32_t (&ijk)[3], WallCell& cell) const;
+    /// φ and ∇φ in `cell` at fractional coordinates (x, y, z) ∈ [0, 1)³: the trilinear
+    /// interpolant of the corners, or where the cell has crease planes and their minimum is
+    /// larger, that minimum.
+    void interpolate(const WallCell& cell, double x, double y, double z, WallSample& out) const;
     bool isPlane_ = true;
     Vec3 planePoint_ = Vec3::Zero();
     Vec3 planeNormal_ = Vec3::UnitZ();

@@ -43,6 +43,7 @@ add_executable(solver_tests
   test_meshes.cpp
   simulation_test.cpp
   wall_shape_test.cpp
+  crease_planes_test.cpp
   pair_force_batch_test.cpp
   neighbor_list_test.cpp
   die_fill_test.cpp

@@ -15,6 +15,7 @@ namespace sdfdem {
 namespace {
 
 using test::baseScenario;
+using test::boxCavityGrid;
 using test::gridWall;
 using test::listInsertion;
 using test::planeWall;
@@ -174,7 +175,8 @@ double totalEnergy(const Simulation& sim, double k) {
     double e = p.kineticEnergy();
     for (std::size_t i = 0; i < p.size(); ++i) {
         for (std::size_t j = i + 1; j < p.size(); ++j) {
-            const double overlap = p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
+            const double overlap =
+                p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
             if (overlap > 0) e += 0.5 * k * overlap * overlap;
         }
         for (std::size_t w = 0; w < sim.walls().size(); ++w) {
@@ -269,22 +271,24 @@ TEST(Momentum, FrictionalBinaryCollisionConservesMomentumAndAngularMomentum) {
 /// and 5 ms of flight after it. The grid stores φ in float (relative error ~5e-8), which leaves
 /// a rebound velocity different by ~1e-7 m/s, so in a long flight the distance grows by
 /// about 1e-10 m per millisecond.
-double trajectoryDifference(double height, const Vec3Spec& velocity, const Vec3Spec& spin) {
+double trajectoryDifference(const Vec3Spec& start, const Vec3Spec& velocity, const Vec3Spec& spin,
+                            const WallSpec& gridWalls, const std::vector<WallSpec>& planes,
+                            double endTime = 0.008) {
     const double k = 1e4;
-    auto make = [&](const WallSpec& wall) {
-        Scenario s = baseScenario(expectedContactTime(k, kMass, 0.9) / 50.0, 0.008, k);
-        s.walls = {wall};
-        s.insertions = {listInsertion({{0.0, 0.0, height}}, kD, velocity)};
+    auto make = [&](const std::vector<WallSpec>& walls) {
+        Scenario s = baseScenario(expectedContactTime(k, kMass, 0.9) / 50.0, endTime, k);
+        s.walls = walls;
+        s.insertions = {listInsertion({start}, kD, velocity)};
         s.insertions[0].angularVelocity = spin;
         auto sim = std::make_unique<Simulation>(s);
         sim->initialize();
         return sim;
     };
-    auto grid = make(gridWall("plate", plateGrid()));
-    auto plane = make(planeWall("plane", {0, 0, 0}, {0, 0, 1}));
+    auto grid = make({gridWalls});
+    auto plane = make(planes);
     double worst = 0.0;
     std::uint64_t contacts = 0;
-    while (grid->time() < 0.008) {
+    while (grid->time() < endTime) {
         grid->step();
         plane->step();
         contacts += grid->statistics().wallContacts;
@@ -295,8 +299,29 @@ double trajectoryDifference(double height, const Vec3Spec& velocity, const Vec3S
     return worst;
 }
 
+double trajectoryDifference(double height, const Vec3Spec& velocity, const Vec3Spec& spin) {
+    return trajectoryDifference({0.0, 0.0, height}, velocity, spin, gridWall("plate", plateGrid()),
+                                {planeWall("plane", {0, 0, 0}, {0, 0, 1})});
+}
+
 TEST(SdfAgainstPlane, DropGivesTheSameTrajectory) {
     EXPECT_LT(trajectoryDifference(kR + 1e-3, {0, 0, -0.3}, {0, 0, 0}), 1e-9);
+}
+
+TEST(SdfAgainstPlane, AConcaveCornerOfOneGridActsAsItsThreeFaces) {
+    // A sphere dropped into the corner of a box cavity (one grid, voxel 0.2 mm), drifting
+    // towards both sides, bounces in the corner on the floor and the two sides at once, as on
+    // three analytic planes: at the concave edges and the corner φ is the exact distance, not
+    // the trilinear interpolant's shortfall there. Its centre, 2.5 voxels from each face, sits
+    // mid-cell on the corner's diagonal, where that shortfall is largest (as in the lattice
+    // benchmark).
+    const WallSpec box = gridWall("box", boxCavityGrid(10, 0.2));
+    const std::vector<WallSpec> planes = {planeWall("floor", {0, 0, 0}, {0, 0, 1}),
+                                          planeWall("side x", {0, 0, 0}, {1, 0, 0}),
+                                          planeWall("side y", {0, 0, 0}, {0, 1, 0})};
+    EXPECT_LT(trajectoryDifference({kR + 1e-6, kR + 2e-6, kR + 1e-4}, {-0.01, -0.01, -0.1},
+                                   {0, 0, 0}, box, planes),
+              1e-9);
 }
 
 TEST(SdfAgainstPlane, SlideGivesTheSameTrajectory) {
@@ -349,8 +374,10 @@ TEST(MovingWall, ReboundFromAnApproachingWallHasTheWallFrameRestitution) {
     bool contact = false;
     while (sim.time() < 0.02) {
         sim.step();
-        if (sim.statistics().wallContacts > 0) contact = true;
-        else if (contact) break;
+        if (sim.statistics().wallContacts > 0)
+            contact = true;
+        else if (contact)
+            break;
     }
     ASSERT_TRUE(contact);
     const double expected = speed + e * (u + speed);

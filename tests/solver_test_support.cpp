@@ -1,10 +1,12 @@
 #include "tests/solver_test_support.h"
 
+#include <cmath>
 #include <map>
 #include <mutex>
 
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "tests/test_meshes.h"
@@ -61,12 +63,12 @@ std::filesystem::path plateGrid() {
     return makeGrid("plate", makeBox({-50, -50, -5}, {50, 50, 0}), "--voxel 0.5mm --band 2mm");
 }
 
-std::filesystem::path boxCavityGrid(double side) {
+std::filesystem::path boxCavityGrid(double side, double voxelMm) {
     TriangleMesh inner = makeBox({0, 0, 0}, {side, side, side});
     flipOrientation(inner);  // the cavity's faces point into it, away from the solid
-    return makeGrid("box" + std::to_string(static_cast<int>(side)),
+    return makeGrid(fmt::format("box{}_v{}um", static_cast<int>(side), std::lround(voxelMm * 1e3)),
                     merged(makeBox({-2, -2, -2}, {side + 2, side + 2, side + 2}), inner),
-                    "--voxel 0.25mm --band 1.5mm --interior-band 1mm");
+                    fmt::format("--voxel {}mm --band 1.5mm --interior-band 1mm", voxelMm));
 }
 
 WallSpec gridWall(const std::string& name, const std::filesystem::path& grid) {

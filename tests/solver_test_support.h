@@ -18,8 +18,8 @@ Scenario baseScenario(double dt, double endTime, double kn);
 std::filesystem::path plateGrid();
 
 /// A closed box cavity [0, L]³ mm (free space inside) in a 2 mm thick shell, as a grid
-/// (voxel 0.25 mm, band 1.5 mm). Made once per test run.
-std::filesystem::path boxCavityGrid(double sideMm);
+/// (voxel 0.25 mm unless given, band 1.5 mm). Made once per test run.
+std::filesystem::path boxCavityGrid(double sideMm, double voxelMm = 0.25);
 
 /// A wall from a grid file, of material steel.
 WallSpec gridWall(const std::string& name, const std::filesystem::path& grid);
