@@ -11,19 +11,19 @@ namespace {
 nlohmann::json describeContact(const Simulation& sim, const OverlapExtreme& e, bool wall,
                                const std::string& phase,
                                const std::vector<std::string>& wallNames) {
-    const Particles& P = sim.particles();
-    const Vec3& x = P.position[e.slot];
+    // One particle's velocity, not particles(): a new largest overlap can come every step.
+    const Simulation::ParticleAt a = sim.particleAt(e.slot);
     nlohmann::json j = {{"over_r", e.ratio},
                         {"time", sim.time()},
                         {"phase", phase},
-                        {"particle_id", P.id[e.slot]},
-                        {"position", {x.x(), x.y(), x.z()}},
-                        {"speed", P.velocity[e.slot].norm()}};
+                        {"particle_id", a.id},
+                        {"position", {a.position.x(), a.position.y(), a.position.z()}},
+                        {"speed", a.velocity.norm()}};
     if (wall)
         j["with_wall"] =
             e.other < wallNames.size() ? wallNames[e.other] : fmt::format("#{}", e.other);
     else
-        j["with_particle_id"] = P.id[e.other];
+        j["with_particle_id"] = sim.particleAt(e.other).id;
     return j;
 }
 

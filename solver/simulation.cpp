@@ -446,6 +446,14 @@ void Simulation::finishKick() const {
     kickPending_ = false;
 }
 
+Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
+    const Particles& P = particles_;
+    Vec3 v = P.velocity[slot];
+    // The same operation finishKick() would do for this particle: the same bits.
+    if (kickPending_) v += (0.5 * dt_ * P.invMass[slot]) * P.force[slot];
+    return {P.id[slot], P.position[slot], v};
+}
+
 void Simulation::removeLost() {
     takeHistory();
     std::vector<char> keep(particles_.size(), 1);

@@ -101,6 +101,13 @@ class Simulation {
         finishKick();
         return particles_;
     }
+    /// One particle at the end of the last step, without the pass over all particles that
+    /// particles() may make to complete their velocities (for reporting one contact).
+    struct ParticleAt {
+        std::uint64_t id;
+        Vec3 position, velocity;
+    };
+    ParticleAt particleAt(std::uint32_t slot) const;
     const std::vector<Wall>& walls() const { return walls_; }
     WallKinematics wallKinematics(std::size_t wall) const;
     const ContactTable& contactTable() const { return table_; }

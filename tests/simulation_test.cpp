@@ -230,6 +230,32 @@ TEST(Energy, ElasticFrictionlessSpheresInAnSdfBoxConserveEnergy) {
                 static_cast<unsigned long long>(sim.rebuildCount()));
 }
 
+TEST(Reporting, OneParticleAtTheEndOfAStepIsWhatAllParticlesGive) {
+    // particleAt() completes one particle's half-kick instead of all of them (a new largest
+    // overlap can be reported every step); it must give the bits particles() gives.
+    Scenario s = baseScenario(expectedContactTime(1e4, kMass, 0.5) / 50.0, 1.0, 1e4);
+    s.walls = {gridWall("plate", plateGrid())};
+    s.insertions = {
+        listInsertion({{0, 0, kR + 1e-5}, {0.0004, 0, 2 * kR + 3e-4}}, kD, {0.01, 0, -0.2})};
+    Simulation sim(s);
+    sim.initialize();
+    std::uint64_t contacts = 0;
+    for (int n = 0; n < 300; ++n) {
+        sim.step();
+        contacts += sim.statistics().wallContacts + sim.statistics().pairContacts;
+    }
+    ASSERT_GT(contacts, 0u);
+    std::vector<Simulation::ParticleAt> one;
+    for (std::uint32_t k = 0; k < 2; ++k) one.push_back(sim.particleAt(k));
+    const Particles& all = sim.particles();
+    for (std::uint32_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(one[k].id, all.id[k]);
+        EXPECT_EQ(one[k].position, all.position[k]);
+        EXPECT_EQ(one[k].velocity, all.velocity[k]);
+        EXPECT_EQ(sim.particleAt(k).velocity, all.velocity[k]);  // once completed, unchanged
+    }
+}
+
 TEST(Momentum, FrictionalBinaryCollisionConservesMomentumAndAngularMomentum) {
     const double k = 1e3;
     Scenario s = baseScenario(expectedContactTime(k, 0.5 * kMass, 0.7) / 100.0, 0.004, k);
