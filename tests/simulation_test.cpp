@@ -292,14 +292,14 @@ TEST(Momentum, FrictionalBinaryCollisionConservesMomentumAndAngularMomentum) {
     EXPECT_LT((l1 - l0).norm(), 1e-11 * l0.norm());
 }
 
-/// Runs the same scenario with a grid wall and with an analytic plane and returns the largest
-/// distance between the two trajectories: the fall, one bounce (about 100 steps in contact)
-/// and 5 ms of flight after it. The grid stores φ in float (relative error ~5e-8), which leaves
-/// a rebound velocity different by ~1e-7 m/s, so in a long flight the distance grows by
-/// about 1e-10 m per millisecond.
+/// Runs one sphere for 8 ms with a grid wall and with the analytic planes it stands for, and
+/// returns the largest distance between the two trajectories. For a drop on the plate: the
+/// fall, one bounce (about 100 steps in contact) and 5 ms of flight after it. The grid stores φ
+/// in float (relative error ~5e-8), which leaves a rebound velocity different by ~1e-7 m/s, so
+/// in a long flight the distance grows by about 1e-10 m per millisecond.
 double trajectoryDifference(const Vec3Spec& start, const Vec3Spec& velocity, const Vec3Spec& spin,
-                            const WallSpec& gridWalls, const std::vector<WallSpec>& planes,
-                            double endTime = 0.008) {
+                            const WallSpec& gridWalls, const std::vector<WallSpec>& planes) {
+    const double endTime = 0.008;
     const double k = 1e4;
     auto make = [&](const std::vector<WallSpec>& walls) {
         Scenario s = baseScenario(expectedContactTime(k, kMass, 0.9) / 50.0, endTime, k);
