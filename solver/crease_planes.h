@@ -4,8 +4,8 @@
 // three faces meet) the exact signed distance in free space is the minimum of the distances to
 // the faces' planes, φ = min_k (n_k·x + d_k). That is not linear across the crease, and a
 // trilinear interpolant of its samples lies below it (interpolating a concave function): by up
-// to 3h/8 on a 90° crease, h the voxel. A sphere resting in the crease then feels an overlap
-// that is not there.
+// to h/4 mid-cell on a 90° edge and 3h/8 at a corner of three faces, h the voxel. A sphere
+// resting in the crease then feels an overlap that is not there.
 //
 // The planes can be read off the grid itself. A node whose value is linear along each axis
 // over its two neighbours (second differences zero to the float rounding of the stored values)
@@ -21,7 +21,8 @@
 // Example:
 //   double block[6][6][6];   // samples at cell − 2 … cell + 3 on each axis
 //   const CellPlanes planes = findCreasePlanes(block, h);
-//   if (planes.count > 0) phi = planes.minimum(u, &which);   // u ∈ [0, 1]³ in the cell
+//   int which;
+//   if (planes.count > 0) phi = planes.minimum(ux, uy, uz, which);  // u ∈ [0, 1]³ in the cell
 #pragma once
 
 namespace sdfdem {

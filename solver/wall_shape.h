@@ -9,10 +9,10 @@
 //    U = ½ k (r − φ)² is what the contact applies);
 //  - at a concave crease between planar faces (a die's floor meeting its side), where the
 //    samples are of min(distance to each face) and a trilinear interpolant would fall short of
-//    the true distance by up to 3h/8 (a phantom overlap of 15 % of r in the lattice benchmark),
-//    as the minimum of the faces' planes found in the cell's neighbourhood, which is exact
-//    there (crease_planes.h). The cell's interpolant is a pure function of the cell, cached per
-//    wall contact in a WallCell.
+//    the true distance by up to h/4 on an edge and 3h/8 at a corner (a phantom overlap of
+//    15 % of r in the lattice benchmark), as the minimum of the faces' planes found in the
+//    cell's neighbourhood, which is exact there (crease_planes.h). The cell's interpolant is a
+//    pure function of the cell, cached per wall contact in a WallCell.
 //
 // Example:
 //   WallShape shape = WallShape::fromGrid(loadWallGrid("plate.vdb", "plate", need));
