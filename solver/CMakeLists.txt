@@ -22,6 +22,7 @@ add_library(sdfdem_fit STATIC critical_velocity_fit.cpp)
 target_link_libraries(sdfdem_fit PUBLIC sdfdem_core Eigen3::Eigen PRIVATE sdfdem_warnings)
 
 add_library(sdfdem_solver STATIC
+  block_scheduler.cpp
   checkpoint.cpp
   contact_table.cpp
   crease_planes.cpp

@@ -5,9 +5,6 @@
 #include <cstring>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include "core/error.h"
 #include "core/sha256.h"
@@ -31,14 +28,6 @@ std::uint32_t blockCountOf(std::size_t n) {
 /// True when x lies outside the box [lo, hi] (the domain: particles there are removed).
 bool outsideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
     return (x.array() < lo.array()).any() || (x.array() > hi.array()).any();
-}
-
-/// Runs body(b) for every block b in parallel; each block is independent work.
-template <typename Body>
-void forEachBlock(std::uint32_t blocks, const Body& body) {
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks, 1), [&](const auto& r) {
-        for (std::uint32_t b = r.begin(); b != r.end(); ++b) body(b);
-    });
 }
 
 }  // namespace
@@ -201,7 +190,7 @@ void Simulation::computeForces() {
     // The loops read the arrays through raw pointers held in locals of the block's task:
     // Eigen's vector stores may alias anything, so data reached through references (P's
     // vectors, members) would be reloaded from memory after every store.
-    forEachBlock(blocks, [&](std::uint32_t b) {
+    scheduler_.run(blocks, [&](std::uint32_t b) {
         const Vec3* const x = P.position.data();
         const Vec3* const v = P.velocity.data();
         const Vec3* const w = P.angularVelocity.data();
@@ -331,29 +320,9 @@ void Simulation::computeForces() {
         blockStats_[b] = st;
     });
 
-    // Pass 2, per block: the cross pairs touching it, in ascending pair order.
-    forEachBlock(blocks, [&](std::uint32_t b) {
-        Vec3* const force = P.force.data();
-        Vec3* const torque = P.torque.data();
-        const std::uint32_t* const incidence = pairs_.incidence.data();
-        const CrossForce* const crossIn = crossForces_.data();
-        const PairContact* const cross = pairs_.cross.data();
-        const std::uint8_t* const touching = pairs_.crossTouching.data();
-        const std::uint32_t end = pairs_.incidenceStart[b + 1];
-        for (std::uint32_t e = pairs_.incidenceStart[b]; e < end; ++e) {
-            const std::uint32_t entry = incidence[e];
-            if (!touching[entry >> 1]) continue;  // no force: skipping it changes no sum
-            const CrossForce& cf = crossIn[entry >> 1];
-            const PairContact c = cross[entry >> 1];
-            if (entry & 1u) {
-                force[c.j] -= cf.force;
-                torque[c.j] += cf.torqueJ;
-            } else {
-                force[c.i] += cf.force;
-                torque[c.i] += cf.torqueI;
-            }
-        }
-    });
+    // The cross pairs' second half, adding their forces to the other block, is left to the
+    // next pass over the particles (addCrossForces).
+    crossPending_ = true;
 
     stats_ = StepStatistics{};
     for (const BlockStats& st : blockStats_) {
@@ -366,6 +335,36 @@ void Simulation::computeForces() {
     stats_.maxOverlapRatio = std::max(stats_.maxPairOverlap.ratio, stats_.maxWallOverlap.ratio);
 }
 
+template <typename Add>
+void Simulation::forEachCrossForceOn(std::uint32_t b, const Add& add) const {
+    const std::uint32_t* const incidence = pairs_.incidence.data();
+    const CrossForce* const crossIn = crossForces_.data();
+    const PairContact* const cross = pairs_.cross.data();
+    const std::uint8_t* const touching = pairs_.crossTouching.data();
+    const std::uint32_t end = pairs_.incidenceStart[b + 1];
+    for (std::uint32_t e = pairs_.incidenceStart[b]; e < end; ++e) {
+        const std::uint32_t entry = incidence[e];
+        if (!touching[entry >> 1]) continue;  // no force: skipping it changes no sum
+        const CrossForce& cf = crossIn[entry >> 1];
+        const PairContact c = cross[entry >> 1];
+        if (entry & 1u)
+            add(c.j, -cf.force, cf.torqueJ);
+        else
+            add(c.i, cf.force, cf.torqueI);
+    }
+}
+
+void Simulation::addCrossForces(std::uint32_t b) const {
+    // Pass 2 of a force evaluation, for block b: the cross pairs touching it, in ascending pair
+    // order, so every particle sums its forces in the same order whichever block owns a pair.
+    Vec3* const force = particles_.force.data();
+    Vec3* const torque = particles_.torque.data();
+    forEachCrossForceOn(b, [=](std::uint32_t k, const Vec3& f, const Vec3& t) {
+        force[k] += f;
+        torque[k] += t;
+    });
+}
+
 void Simulation::kickAndDrift() {
     Particles& P = particles_;
     const double half = 0.5 * dt_, dt = dt_;
@@ -373,7 +372,9 @@ void Simulation::kickAndDrift() {
     const std::uint32_t blocks = blockCountOf(n);
     const bool haveReference = referencePositions_.size() == n;
     const bool pending = kickPending_;
+    const bool cross = crossPending_;
     kickPending_ = false;
+    crossPending_ = false;
     // Raw pointers and local bounds, captured by value: Eigen's vector stores may alias
     // anything, so everything reachable through a reference (members, captured-by-reference
     // locals) was reloaded from memory for every particle.
@@ -386,55 +387,56 @@ void Simulation::kickAndDrift() {
     const double* const invInertia = P.invInertia.data();
     const Vec3* const reference = haveReference ? referencePositions_.data() : nullptr;
     const Vec3 lo = domainMin_, hi = domainMax_;
-    // Max displacement since the last rebuild, and whether anyone left the domain: a max and
-    // an "or" are exact in any order, so the reduction is deterministic.
-    struct Drift {
-        double maxDisplacement2 = 0.0;
-        bool anyOutside = false;
-    };
-    const Drift drift = tbb::parallel_reduce(
-        tbb::blocked_range<std::uint32_t>(0, blocks, 1), Drift{},
-        [=](const auto& r, Drift d) {
-            double m = d.maxDisplacement2;
-            bool out = d.anyOutside;
-            for (std::uint32_t b = r.begin(); b != r.end(); ++b) {
-                const std::uint32_t first = b * kBlockSize;
-                const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
-                for (std::uint32_t k = first; k < last; ++k) {
-                    const double a = half * invMass[k], alpha = half * invInertia[k];
-                    Vec3 vk = v[k], wk = w[k];
-                    // The last step's second half-kick, added on its own as finishKick()
-                    // would: a restart that took it there continues bit-identically.
-                    if (pending) {
-                        vk += a * f[k];
-                        wk += alpha * t[k];
-                    }
-                    vk += a * f[k];
-                    wk += alpha * t[k];
-                    v[k] = vk;
-                    w[k] = wk;
-                    const Vec3 xk = x[k] + dt * vk;
-                    x[k] = xk;
-                    out = out | outsideBox(xk, lo, hi);
-                    if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
-                }
+    // Max displacement since the last rebuild, and whether anyone left the domain, per block:
+    // a max and an "or" are exact in any order, so their reduction is deterministic.
+    drift_.assign(blocks, Drift{});
+    Drift* const drift = drift_.data();
+    scheduler_.run(blocks, [=](std::uint32_t b) {
+        // The last force evaluation's second pass, fused into this one: the block's forces are
+        // complete before its particles are kicked, and they are still in the cache.
+        if (cross) addCrossForces(b);
+        double m = 0.0;
+        bool out = false;
+        const std::uint32_t first = b * kBlockSize;
+        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
+        for (std::uint32_t k = first; k < last; ++k) {
+            const double a = half * invMass[k], alpha = half * invInertia[k];
+            Vec3 vk = v[k], wk = w[k];
+            // The last step's second half-kick, added on its own as finishKick() would: a
+            // restart that took it there continues bit-identically.
+            if (pending) {
+                vk += a * f[k];
+                wk += alpha * t[k];
             }
-            return Drift{m, out};
-        },
-        [](Drift a, Drift b) {
-            return Drift{std::max(a.maxDisplacement2, b.maxDisplacement2),
-                         a.anyOutside || b.anyOutside};
-        });
-    maxDisplacement_ = std::sqrt(drift.maxDisplacement2);
-    anyOutside_ = drift.anyOutside;
+            vk += a * f[k];
+            wk += alpha * t[k];
+            v[k] = vk;
+            w[k] = wk;
+            const Vec3 xk = x[k] + dt * vk;
+            x[k] = xk;
+            out = out | outsideBox(xk, lo, hi);
+            if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
+        }
+        drift[b] = Drift{m, out};
+    });
+    Drift total;
+    for (const Drift& d : drift_) {
+        total.maxDisplacement2 = std::max(total.maxDisplacement2, d.maxDisplacement2);
+        total.anyOutside = total.anyOutside || d.anyOutside;
+    }
+    maxDisplacement_ = std::sqrt(total.maxDisplacement2);
+    anyOutside_ = total.anyOutside;
 }
 
 void Simulation::finishKick() const {
-    if (!kickPending_) return;
+    if (!kickPending_ && !crossPending_) return;
     Particles& P = particles_;
     const double half = 0.5 * dt_;
+    const bool kick = kickPending_, cross = crossPending_;
     arena_->execute([&] {
-        forEachBlock(blockCountOf(P.size()), [&](std::uint32_t b) {
+        scheduler_.run(blockCountOf(P.size()), [&](std::uint32_t b) {
+            if (cross) addCrossForces(b);
+            if (!kick) return;
             const std::uint32_t first = b * kBlockSize;
             const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
             for (std::uint32_t k = first; k < last; ++k) {
@@ -444,13 +446,22 @@ void Simulation::finishKick() const {
         });
     });
     kickPending_ = false;
+    crossPending_ = false;
 }
 
 Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     const Particles& P = particles_;
     Vec3 v = P.velocity[slot];
-    // The same operation finishKick() would do for this particle: the same bits.
-    if (kickPending_) v += (0.5 * dt_ * P.invMass[slot]) * P.force[slot];
+    if (kickPending_) {
+        // The same operations finishKick() would do for this particle: the same bits.
+        Vec3 f = P.force[slot];
+        if (crossPending_)
+            forEachCrossForceOn(slot / kBlockSize,
+                                [&](std::uint32_t k, const Vec3& fk, const Vec3&) {
+                                    if (k == slot) f += fk;
+                                });
+        v += (0.5 * dt_ * P.invMass[slot]) * f;
+    }
     return {P.id[slot], P.position[slot], v};
 }
 
@@ -524,6 +535,7 @@ void Simulation::restore(const SimulationState& s) {
         rebuildTime_ = s.rebuildTime;
         particles_ = s.particles;
         kickPending_ = false;
+        crossPending_ = false;
         insertionDone_ = s.insertionDone;
         lost_ = s.lost;
         for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -21,6 +21,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "solver/block_scheduler.h"
 #include "solver/contact_table.h"
 #include "solver/neighbor_list.h"
 #include "solver/particles.h"
@@ -135,6 +136,11 @@ class Simulation {
     void computeForces();
     void kickAndDrift();
     void finishKick() const;
+    /// Calls add(slot, force, torque) for every touching cross pair's force on a particle of
+    /// block b, in ascending pair order.
+    template <typename Add>
+    void forEachCrossForceOn(std::uint32_t b, const Add& add) const;
+    void addCrossForces(std::uint32_t b) const;
     void removeLost();
     double wallDisplacementSinceRebuild() const;
 
@@ -150,6 +156,10 @@ class Simulation {
     // results are bit-identical whether or not someone looked.
     mutable Particles particles_;
     mutable bool kickPending_ = false;
+    // Likewise the second pass of a force evaluation (adding the cross pairs' forces to the
+    // block that does not own them) is fused with the next kick; anything that looks at forces
+    // or velocities completes it first.
+    mutable bool crossPending_ = false;
     NeighborList pairs_;
     WallContactList wallContacts_;
     std::vector<Vec3> referencePositions_;
@@ -167,6 +177,12 @@ class Simulation {
         OverlapExtreme pair, wall;
     };
     std::vector<BlockStats> blockStats_;
+    struct Drift {
+        double maxDisplacement2 = 0.0;
+        bool anyOutside = false;
+    };
+    std::vector<Drift> drift_;
+    mutable BlockScheduler scheduler_;
     StepStatistics stats_;
     Vec3 gravity_;
     Vec3 domainMin_, domainMax_;

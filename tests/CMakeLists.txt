@@ -39,6 +39,7 @@ gtest_discover_tests(solver_io_tests DISCOVERY_TIMEOUT 60)
 
 # The solver's physics against analytic answers; its SDF walls are made by mesh2sdf.
 add_executable(solver_tests
+  block_scheduler_test.cpp
   solver_test_support.cpp
   test_meshes.cpp
   simulation_test.cpp

@@ -256,6 +256,34 @@ TEST(Reporting, OneParticleAtTheEndOfAStepIsWhatAllParticlesGive) {
     }
 }
 
+TEST(Reporting, OneParticleInAPackingOfManyBlocksIsWhatAllParticlesGive) {
+    // 1,200 spheres, packed so that they touch, fill three blocks of the neighbour list: pairs
+    // across blocks add their forces to the second block in the next pass over the particles,
+    // and particleAt() must add them for its particle as that pass would.
+    Scenario s = baseScenario(expectedContactTime(1e4, kMass, 0.5) / 50.0, 1.0, 1e4);
+    s.walls = {gridWall("plate", plateGrid())};
+    std::vector<Vec3Spec> positions;
+    const double a = 0.995 * kD;  // closer than a diameter: every neighbour touches
+    for (int k = 0; k < 10; ++k)
+        for (int j = 0; j < 10; ++j)
+            for (int i = 0; i < 12; ++i)
+                positions.push_back({i * a + 1e-6 * (j % 3), j * a, kR + k * a});
+    s.insertions = {listInsertion(positions, kD)};
+    Simulation sim(s);
+    sim.initialize();
+    for (int n = 0; n < 20; ++n) sim.step();
+    ASSERT_GT(sim.particles().size(), 2 * kBlockSize);
+    ASSERT_GT(sim.statistics().pairContacts, 2000u);
+    for (int n = 0; n < 3; ++n) sim.step();
+    std::vector<Simulation::ParticleAt> one;
+    for (std::uint32_t k = 0; k < positions.size(); ++k) one.push_back(sim.particleAt(k));
+    const Particles& all = sim.particles();
+    for (std::uint32_t k = 0; k < positions.size(); ++k) {
+        ASSERT_EQ(one[k].id, all.id[k]);
+        ASSERT_EQ(one[k].velocity, all.velocity[k]) << "slot " << k;
+    }
+}
+
 TEST(Momentum, FrictionalBinaryCollisionConservesMomentumAndAngularMomentum) {
     const double k = 1e3;
     Scenario s = baseScenario(expectedContactTime(k, 0.5 * kMass, 0.7) / 100.0, 0.004, k);
