@@ -37,6 +37,7 @@ add_library(sdfdem_solver STATIC
   run_job.cpp
   series_file.cpp
   simulation.cpp
+  spatial_order.cpp
   sweep_job.cpp
   time_step_check.cpp
   wall.cpp

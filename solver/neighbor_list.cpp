@@ -96,42 +96,6 @@ const Vec3* PairHistoryIndex::find(std::uint64_t a, std::uint64_t b) const {
     return nullptr;
 }
 
-namespace {
-
-/// Spreads the low 21 bits of v so that two zero bits follow each one (for Morton codes).
-std::uint64_t spreadBits(std::uint64_t v) {
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
-    return v;
-}
-
-}  // namespace
-
-std::vector<std::uint32_t> NeighborList::cellOrder(const std::vector<Vec3>& x,
-                                                   const std::vector<double>& r, double skin) {
-    // Cells in Morton (Z-curve) order: consecutive slots then fill compact, cube-like regions,
-    // so a block of kBlockSize particles has few neighbours in other blocks (few cross pairs)
-    // and the particles it touches share cache lines.
-    CellGrid grid(x, r, skin);
-    std::vector<std::uint64_t> code(x.size());
-    for (std::size_t p = 0; p < x.size(); ++p) {
-        std::int64_t i, j, k;
-        grid.coords(x[p], i, j, k);
-        code[p] = spreadBits(static_cast<std::uint64_t>(i)) |
-                  spreadBits(static_cast<std::uint64_t>(j)) << 1 |
-                  spreadBits(static_cast<std::uint64_t>(k)) << 2;
-    }
-    std::vector<std::uint32_t> order(x.size());
-    for (std::uint32_t p = 0; p < order.size(); ++p) order[p] = p;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });
-    return order;
-}
-
 void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& r,
                          const std::vector<std::uint64_t>& ids, double skin,
                          const std::vector<PairHistory>& history) {

@@ -50,10 +50,6 @@ class NeighborList {
                const std::vector<std::uint64_t>& ids, double skin,
                const std::vector<PairHistory>& history);
 
-    /// Slot order that sorts particles by cell (for locality), computed from `positions`.
-    static std::vector<std::uint32_t> cellOrder(const std::vector<Vec3>& positions,
-                                                const std::vector<double>& radius, double skin);
-
     /// The non-zero springs of the current list, sorted by ids.
     std::vector<PairHistory> history(const std::vector<std::uint64_t>& ids) const;
 

@@ -11,6 +11,7 @@
 #include "sdfgrid/grid_validation.h"
 #include "solver/insertion.h"
 #include "solver/pair_force_batch.h"
+#include "solver/spatial_order.h"
 #include "solver/time_step_check.h"
 
 namespace sdfdem {
@@ -149,8 +150,11 @@ void Simulation::rebuild(bool reorder, const std::vector<Vec3>* listPositions) {
     // Springs are carried by particle ids, so reordering and list changes keep them. They are
     // taken while the old lists still match the slots.
     takeHistory();
-    if (reorder && particles_.size() > 1)
-        particles_.permute(NeighborList::cellOrder(particles_.position, particles_.radius, skin_));
+    if (reorder && particles_.size() > 1) {
+        // Blocks are subtrees of a k-d tree, in Morton order of their cells inside.
+        const double rMax = *std::max_element(particles_.radius.begin(), particles_.radius.end());
+        particles_.permute(kdTreeOrder(particles_.position, kBlockSize, 2.0 * rMax + skin_));
+    }
     const std::vector<Vec3>& x = listPositions ? *listPositions : particles_.position;
     pairs_.build(x, particles_.radius, particles_.id, skin_, pendingPairHistory_);
     wallContacts_.build(x, particles_.radius, particles_.id, skin_, walls_, wallAtRebuild_,

@@ -47,6 +47,7 @@ add_executable(solver_tests
   crease_planes_test.cpp
   pair_force_batch_test.cpp
   neighbor_list_test.cpp
+  spatial_order_test.cpp
   die_fill_test.cpp
   sdfdem_cli_test.cpp)
 target_link_libraries(solver_tests PRIVATE sdfdem_solver sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
