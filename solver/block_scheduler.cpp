@@ -33,27 +33,18 @@ void BlockScheduler::prepare(int lanes, std::uint32_t blocks) {
     }
 }
 
-bool BlockScheduler::takeFront(int share, std::uint32_t& block) {
+bool BlockScheduler::take(int share, End end, std::uint32_t& block) {
     std::atomic<std::uint64_t>& range = shares_[share].range;
     std::uint64_t r = range.load(std::memory_order_relaxed);
     for (;;) {
-        const std::uint32_t begin = beginOf(r), end = endOf(r);
-        if (begin >= end) return false;
-        if (range.compare_exchange_weak(r, pack(begin + 1, end), std::memory_order_relaxed)) {
-            block = begin;
-            return true;
-        }
-    }
-}
-
-bool BlockScheduler::takeBack(int share, std::uint32_t& block) {
-    std::atomic<std::uint64_t>& range = shares_[share].range;
-    std::uint64_t r = range.load(std::memory_order_relaxed);
-    for (;;) {
-        const std::uint32_t begin = beginOf(r), end = endOf(r);
-        if (begin >= end) return false;
-        if (range.compare_exchange_weak(r, pack(begin, end - 1), std::memory_order_relaxed)) {
-            block = end - 1;
+        const std::uint32_t first = beginOf(r), last = endOf(r);
+        if (first >= last) return false;
+        const std::uint64_t rest =
+            end == End::Front ? pack(first + 1, last) : pack(first, last - 1);
+        // Relaxed: the claim only has to be exclusive; what the blocks write is published to
+        // the caller by the end of the parallel loop.
+        if (range.compare_exchange_weak(r, rest, std::memory_order_relaxed)) {
+            block = end == End::Front ? first : last - 1;
             return true;
         }
     }

@@ -1,14 +1,15 @@
 // Runs the passes of a time step over the particle blocks so that every thread works on the
 // same particles in every pass.
 //
-// Why: a step makes three passes over the particles (integration, pair and wall forces, the
-// cross pairs' second half). Each pass writes the particles of a block, and the next one reads
-// them. When the blocks are dealt to the threads afresh in every pass, as TBB's partitioners
-// do, about half of them were written by the other core in the pass before, and their cache
-// lines must be fetched from it: on the two-core machine of the benchmark one round trip of a
-// line between the cores takes 450 ns. The two threads then spent 30 % more CPU time on a step
-// than one thread did. Fixed shares alone do not help: the threads then wait for each other
-// whenever the shares' costs differ or one thread is interrupted.
+// Why: a step makes two passes over the particles (integration, which first adds the cross
+// pairs' forces of the last evaluation; then pair and wall forces). Each pass writes the
+// particles of a block, and the next one reads them. When the blocks are dealt to the threads
+// afresh in every pass, as TBB's partitioners do, about half of them were written by the other
+// core in the pass before, and their cache lines must be fetched from it: on the two-core
+// machine of the benchmark one round trip of a line between the cores takes 450 ns. The two
+// threads then spent 30 % more CPU time on a step than one thread did. Fixed shares alone do
+// not help: the threads then wait for each other whenever the shares' costs differ, a core is
+// slower (the benchmark machine's two differ by up to 28 %), or one thread is interrupted.
 //
 // So each thread owns a contiguous share of the blocks, the same in every pass, and takes them
 // from its front; a thread whose share is done takes the remaining blocks of another share from
@@ -53,9 +54,9 @@ class BlockScheduler {
             [&](const tbb::blocked_range<int>&) {
                 const int home = tbb::this_task_arena::current_thread_index() % lanes;
                 std::uint32_t b;
-                while (takeFront(home, b)) body(b);
+                while (take(home, End::Front, b)) body(b);
                 for (int k = 1; k < lanes; ++k)
-                    while (takeBack((home + k) % lanes, b)) body(b);
+                    while (take((home + k) % lanes, End::Back, b)) body(b);
             },
             tbb::simple_partitioner());
     }
@@ -67,9 +68,11 @@ class BlockScheduler {
         std::atomic<std::uint64_t> range{0};
     };
 
+    enum class End { Front, Back };
+
     void prepare(int lanes, std::uint32_t blocks);
-    bool takeFront(int share, std::uint32_t& block);
-    bool takeBack(int share, std::uint32_t& block);
+    /// Takes the first (Front) or last (Back) block not yet taken of a share; false if none.
+    bool take(int share, End end, std::uint32_t& block);
 
     std::unique_ptr<Share[]> shares_;
     int shareCount_ = 0;
