@@ -62,12 +62,16 @@ std::vector<std::uint32_t> kdTreeOrder(const std::vector<Vec3>& positions, std::
     if (positions.empty()) return order;
     Vec3 lo = positions[0];
     for (const Vec3& p : positions) lo = lo.cwiseMin(p);
+    // Cell coordinates from 0, clamped to the 21 bits a code holds per axis (a NaN too: the
+    // conversion of an out-of-range double is undefined).
+    auto coordinate = [](double c) {
+        return static_cast<std::uint64_t>(c < 2097151.0 ? c : 2097151.0);
+    };
     std::vector<std::uint64_t> morton(positions.size());
     for (std::size_t k = 0; k < positions.size(); ++k) {
         const Vec3 c = (positions[k] - lo) / cell;
-        morton[k] = spreadBits(static_cast<std::uint64_t>(c[0])) |
-                    spreadBits(static_cast<std::uint64_t>(c[1])) << 1 |
-                    spreadBits(static_cast<std::uint64_t>(c[2])) << 2;
+        morton[k] = spreadBits(coordinate(c[0])) | spreadBits(coordinate(c[1])) << 1 |
+                    spreadBits(coordinate(c[2])) << 2;
     }
     splitNode(positions, morton, std::max<std::size_t>(group, 1), order.begin(), order.end());
     return order;
