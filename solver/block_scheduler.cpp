@@ -22,7 +22,8 @@ void BlockScheduler::prepare(int lanes, std::uint32_t blocks) {
         shareCount_ = lanes;
     }
     // Share k is blocks [k B / L, (k + 1) B / L): contiguous, so that a thread's particles are
-    // neighbours in space (the blocks follow the cell order) and few pairs cross to another share.
+    // neighbours in space (the blocks are the leaves of a k-d tree, spatial_order.h) and few
+    // pairs cross to another share.
     const std::uint64_t n = blocks;
     for (int k = 0; k < lanes; ++k) {
         const auto begin = static_cast<std::uint32_t>(n * static_cast<std::uint64_t>(k) /
