@@ -13,10 +13,10 @@
 
 #include "core/error.h"
 #include "sdfgrid/grid_validation.h"
-#include "tools/mesh2sdf/mesh_diagnosis.h"
-#include "tools/mesh2sdf/mesh_distance.h"
-#include "tools/mesh2sdf/mesh_import.h"
-#include "tools/mesh2sdf/pseudonormal_sign.h"
+#include "mesh/mesh_diagnosis.h"
+#include "mesh/mesh_distance.h"
+#include "mesh/mesh_import.h"
+#include "mesh/pseudonormal_sign.h"
 
 int main(int argc, char** argv) {
     std::string gridPath, meshPath, unit = "mm";

@@ -1,6 +1,6 @@
 # sdfdem_simd: an interface target with the solver's instruction set and floating-point rules.
 #
-# The pair-force batches (solver/pair_force_batch.h) run kPairLanes contacts per instruction;
+# The pair-force batches (solver/engine/pair_force_batch.h) run kPairLanes contacts per instruction;
 # AVX2 holds all four lanes in one register, the x86-64 baseline (SSE2) in two. As GROMACS
 # does, the default builds for the machine that builds: SDFDEM_SIMD=AUTO takes AVX2
 # (-march=x86-64-v3) when this machine runs it, else the baseline. A binary built with AVX2

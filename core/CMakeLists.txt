@@ -2,6 +2,7 @@
 # the two error tiers, length quantities ("1.5mm", "4vox"), atomic output files, progress.
 add_library(sdfdem_core STATIC
   atomic_file.cpp
+  error.cpp
   length_spec.cpp
   progress.cpp
   sha256.cpp)

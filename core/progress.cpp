@@ -7,7 +7,6 @@
 
 #include <fmt/format.h>
 
-#include "core/error.h"
 
 namespace sdfdem {
 
@@ -15,13 +14,6 @@ namespace {
 volatile std::sig_atomic_t gInterrupted = 0;
 void onInterrupt(int) { gInterrupted = 1; }
 }  // namespace
-
-void assertionFailed(const char* expr, const char* file, int line, const char* msg) {
-    std::fprintf(stderr, "sdfdem internal error: %s\n  assertion '%s' failed at %s:%d\n"
-                         "  please report this with the command line that caused it\n",
-                 msg, expr, file, line);
-    std::abort();
-}
 
 Progress::Progress(Mode mode, std::string program) : mode_(mode), program_(std::move(program)) {
     if (mode_ == Mode::Auto) mode_ = ::isatty(STDERR_FILENO) ? Mode::Bar : Mode::Lines;

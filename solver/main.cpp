@@ -1,4 +1,4 @@
-// sdfdem: the DEM solver's command line. A thin main over solver/run_job.h.
+// sdfdem: the DEM solver's command line. A thin main over solver/run/run_job.h.
 //
 //   sdfdem run SCENARIO.toml [-o DIR] [--threads N] [--end-time T] [--quiet]
 //   sdfdem run --restart DIR/checkpoint.h5 [--end-time T]
@@ -16,8 +16,8 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "sdfgrid/grid_io.h"
-#include "solver/run_job.h"
-#include "solver/sweep_job.h"
+#include "solver/run/run_job.h"
+#include "solver/diefill/sweep_job.h"
 
 int main(int argc, char** argv) {
     using namespace sdfdem;

@@ -34,7 +34,7 @@ target_compile_definitions(scenario_tests PRIVATE SDFDEM_SOURCE_DIR="${PROJECT_S
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(solver_io_tests solver_io_test.cpp)
-target_link_libraries(solver_io_tests PRIVATE sdfdem_solver_io sdfdem_sdfgrid OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
+target_link_libraries(solver_io_tests PRIVATE sdfdem_output sdfdem_sdfgrid OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
 gtest_discover_tests(solver_io_tests DISCOVERY_TIMEOUT 60)
 
 # The solver's physics against analytic answers; its SDF walls are made by mesh2sdf.
@@ -50,7 +50,7 @@ add_executable(solver_tests
   spatial_order_test.cpp
   die_fill_test.cpp
   sdfdem_cli_test.cpp)
-target_link_libraries(solver_tests PRIVATE sdfdem_solver sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
+target_link_libraries(solver_tests PRIVATE sdfdem_run sdfdem_diefill sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
 target_compile_definitions(solver_tests PRIVATE
   SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -60,9 +60,8 @@ gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 # The pair batches once more at the x86-64 baseline (SSE2), whatever SDFDEM_SIMD chose for the
 # solver: batch and scalar law agree bit for bit at both SIMD widths. Header-only code.
 add_executable(pair_force_batch_baseline_tests pair_force_batch_test.cpp)
-target_link_libraries(pair_force_batch_baseline_tests PRIVATE Eigen3::Eigen GTest::gtest_main sdfdem_warnings)
+target_link_libraries(pair_force_batch_baseline_tests PRIVATE sdfdem_contact_law GTest::gtest_main sdfdem_warnings)
 target_compile_options(pair_force_batch_baseline_tests PRIVATE -ffp-contract=off)
-target_include_directories(pair_force_batch_baseline_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(pair_force_batch_baseline_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "baseline.")
 
 # STEP and IGES through OpenCASCADE (issue 7): solids built with the OpenCASCADE API, written
@@ -87,7 +86,7 @@ endif()
 
 # The critical-velocity fit against synthetic sweeps (exact, noisy, Monte Carlo, degenerate).
 add_executable(critical_velocity_fit_tests critical_velocity_fit_test.cpp)
-target_link_libraries(critical_velocity_fit_tests PRIVATE sdfdem_fit GTest::gtest_main sdfdem_warnings)
+target_link_libraries(critical_velocity_fit_tests PRIVATE sdfdem_diefill GTest::gtest_main sdfdem_warnings)
 gtest_discover_tests(critical_velocity_fit_tests DISCOVERY_TIMEOUT 60)
 
 # The pictures library: silhouette area and surface profile against known answers, the

@@ -9,7 +9,7 @@
 
 #include <tbb/task_arena.h>
 
-#include "solver/block_scheduler.h"
+#include "solver/engine/block_scheduler.h"
 
 namespace sdfdem {
 namespace {

@@ -49,7 +49,7 @@
 #include "sdfgrid/grid_validation.h"
 #include "test_meshes.h"
 #include "tool_run.h"
-#include "tools/mesh2sdf/cad_format.h"
+#include "mesh/cad_format.h"
 
 namespace sdfdem {
 namespace {

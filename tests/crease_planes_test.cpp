@@ -7,7 +7,7 @@
 #include <functional>
 #include <random>
 
-#include "solver/crease_planes.h"
+#include "solver/engine/crease_planes.h"
 
 namespace sdfdem {
 namespace {

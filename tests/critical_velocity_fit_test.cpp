@@ -14,8 +14,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "solver/critical_velocity_fit.h"
-#include "solver/portable_random.h"
+#include "solver/diefill/critical_velocity_fit.h"
+#include "solver/engine/portable_random.h"
 
 namespace sdfdem {
 namespace {

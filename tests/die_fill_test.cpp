@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "solver/die_fill.h"
-#include "solver/die_fill_pictures.h"
-#include "solver/simulation.h"
+#include "solver/diefill/die_fill.h"
+#include "solver/diefill/die_fill_pictures.h"
+#include "solver/engine/simulation.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
 #include "tests/tool_run.h"

@@ -16,8 +16,8 @@
 
 #include "test_meshes.h"
 #include "tool_run.h"
-#include "tools/mesh2sdf/mesh_diagnosis.h"
-#include "tools/mesh2sdf/mesh_import.h"
+#include "mesh/mesh_diagnosis.h"
+#include "mesh/mesh_import.h"
 
 namespace sdfdem {
 namespace {

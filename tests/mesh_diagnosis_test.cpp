@@ -1,10 +1,10 @@
-#include "tools/mesh2sdf/mesh_diagnosis.h"
+#include "mesh/mesh_diagnosis.h"
 
 #include <gtest/gtest.h>
 
 #include "test_meshes.h"
-#include "tools/mesh2sdf/orientation_repair.h"
-#include "tools/mesh2sdf/self_intersections.h"
+#include "mesh/orientation_repair.h"
+#include "mesh/self_intersections.h"
 
 namespace sdfdem {
 namespace {

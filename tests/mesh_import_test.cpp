@@ -1,5 +1,5 @@
 // Import through assimp: formats, node transforms, units, mesh selection, bad files.
-#include "tools/mesh2sdf/mesh_import.h"
+#include "mesh/mesh_import.h"
 
 #include <assimp/material.h>
 #include <assimp/scene.h>
@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 #include "test_meshes.h"
-#include "tools/mesh2sdf/mesh_diagnosis.h"
+#include "mesh/mesh_diagnosis.h"
 
 namespace sdfdem {
 namespace {

@@ -10,10 +10,10 @@
 #include <tbb/parallel_for.h>
 
 #include "test_meshes.h"
-#include "tools/mesh2sdf/mesh_diagnosis.h"
-#include "tools/mesh2sdf/mesh_import.h"
-#include "tools/mesh2sdf/pseudonormal_sign.h"
-#include "tools/mesh2sdf/winding_number.h"
+#include "mesh/mesh_diagnosis.h"
+#include "mesh/mesh_import.h"
+#include "mesh/pseudonormal_sign.h"
+#include "mesh/winding_number.h"
 
 namespace sdfdem {
 namespace {

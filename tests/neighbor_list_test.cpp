@@ -5,7 +5,7 @@
 #include <random>
 #include <set>
 
-#include "solver/neighbor_list.h"
+#include "solver/engine/neighbor_list.h"
 
 namespace sdfdem {
 namespace {

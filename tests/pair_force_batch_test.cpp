@@ -1,4 +1,4 @@
-// The batched pair force (solver/pair_force_batch.h) against the scalar law it batches:
+// The batched pair force (solver/engine/pair_force_batch.h) against the scalar law it batches:
 // springDashpot() of contact_law.h with the pair geometry (normal, overlap, lever arms, relative
 // velocity at the contact point) written out here one pair at a time. Every lane must give the
 // scalar contact's force, torques and spring to the last bit, for any mix of lanes: sticking
@@ -12,7 +12,7 @@
 
 #include <Eigen/Geometry>
 
-#include "solver/pair_force_batch.h"
+#include "solver/engine/pair_force_batch.h"
 
 namespace sdfdem {
 namespace {

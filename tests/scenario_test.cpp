@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "solver/scenario.h"
+#include "solver/scenario/scenario.h"
 
 namespace sdfdem {
 namespace {

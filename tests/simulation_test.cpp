@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "solver/contact_law.h"
-#include "solver/particles.h"
-#include "solver/simulation.h"
+#include "solver/engine/contact_law.h"
+#include "solver/engine/particles.h"
+#include "solver/engine/simulation.h"
 #include "tests/solver_test_support.h"
 
 namespace sdfdem {

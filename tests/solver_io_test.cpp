@@ -16,9 +16,9 @@
 
 #include "core/error.h"
 #include "sdfgrid/grid_io.h"
-#include "solver/hdf5_file.h"
-#include "solver/snapshot_file.h"
-#include "solver/wall_surface.h"
+#include "solver/output/hdf5_file.h"
+#include "solver/output/snapshot_file.h"
+#include "solver/output/wall_surface.h"
 
 namespace sdfdem {
 namespace {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "solver/scenario.h"
+#include "solver/scenario/scenario.h"
 
 namespace sdfdem::test {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <random>
 
-#include "solver/spatial_order.h"
+#include "solver/engine/spatial_order.h"
 
 namespace sdfdem {
 namespace {

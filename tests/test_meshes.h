@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "tools/mesh2sdf/triangle_mesh.h"
+#include "mesh/triangle_mesh.h"
 
 namespace sdfdem::test {
 

@@ -14,7 +14,7 @@
 #include <cmath>
 
 #include "sdfgrid/grid_validation.h"
-#include "solver/wall_shape.h"
+#include "solver/engine/wall_shape.h"
 #include "tests/solver_test_support.h"
 
 namespace sdfdem {

@@ -1,11 +1,11 @@
-#include "tools/mesh2sdf/winding_number.h"
+#include "mesh/winding_number.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "test_meshes.h"
-#include "tools/mesh2sdf/mesh_import.h"
+#include "mesh/mesh_import.h"
 
 namespace sdfdem {
 namespace {

@@ -17,12 +17,12 @@
 #include "core/sha256.h"
 #include "sdfgrid/grid_contract.h"
 #include "sdfgrid/grid_io.h"
-#include "tools/mesh2sdf/angle_spec.h"
-#include "tools/mesh2sdf/mesh_import.h"
-#include "tools/mesh2sdf/mesh_preparation.h"
-#include "tools/mesh2sdf/pseudonormal_sign.h"
-#include "tools/mesh2sdf/self_intersections.h"
-#include "tools/mesh2sdf/winding_number.h"
+#include "mesh/angle_spec.h"
+#include "mesh/mesh_import.h"
+#include "mesh/mesh_preparation.h"
+#include "mesh/pseudonormal_sign.h"
+#include "mesh/self_intersections.h"
+#include "mesh/winding_number.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;

@@ -24,7 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/progress.h"
-#include "tools/mesh2sdf/mesh_diagnosis.h"
+#include "mesh/mesh_diagnosis.h"
 #include "tools/mesh2sdf/narrow_band.h"
 
 namespace sdfdem {

@@ -16,9 +16,9 @@
 #include <openvdb/tools/SignedFloodFill.h>
 
 #include "core/error.h"
-#include "tools/mesh2sdf/leaf_nearest.h"
-#include "tools/mesh2sdf/pseudonormal_sign.h"
-#include "tools/mesh2sdf/winding_number.h"
+#include "mesh/leaf_nearest.h"
+#include "mesh/pseudonormal_sign.h"
+#include "mesh/winding_number.h"
 
 namespace sdfdem {
 

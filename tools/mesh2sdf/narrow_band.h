@@ -28,8 +28,8 @@
 #include <openvdb/openvdb.h>
 
 #include "core/progress.h"
-#include "tools/mesh2sdf/mesh_diagnosis.h"
-#include "tools/mesh2sdf/mesh_distance.h"
+#include "mesh/mesh_diagnosis.h"
+#include "mesh/mesh_distance.h"
 
 namespace sdfdem {
 

@@ -1,5 +1,5 @@
-# sdfcheck: the checks (library) and a thin CLI. Mesh import and exact distances come from the
-# mesh2sdf library; pictures from sdfdem_imaging (canvas, text, colour bar, axes, PNG).
+# sdfcheck: the checks (library) and a thin CLI. Mesh import and exact distances come from
+# sdfdem_mesh (mesh/), the library mesh2sdf uses too; pictures from sdfdem_imaging (canvas, text, colour bar, axes, PNG).
 add_library(sdfdem_sdfcheck STATIC
   level_set_checks.cpp
   thin_features.cpp
@@ -7,7 +7,7 @@ add_library(sdfdem_sdfcheck STATIC
   slice_image.cpp
   sdfcheck_job.cpp)
 target_link_libraries(sdfdem_sdfcheck
-  PUBLIC sdfdem_mesh2sdf sdfdem_sdfgrid nlohmann_json::nlohmann_json
+  PUBLIC sdfdem_mesh sdfdem_sdfgrid nlohmann_json::nlohmann_json
   PRIVATE sdfdem_imaging TBB::tbb sdfdem_warnings)
 
 add_executable(sdfcheck main.cpp)

@@ -13,10 +13,10 @@
 #include <openvdb/tree/LeafManager.h>
 
 #include "core/error.h"
-#include "tools/mesh2sdf/leaf_nearest.h"
-#include "tools/mesh2sdf/mesh_distance.h"
-#include "tools/mesh2sdf/pseudonormal_sign.h"
-#include "tools/mesh2sdf/winding_number.h"
+#include "mesh/leaf_nearest.h"
+#include "mesh/mesh_distance.h"
+#include "mesh/pseudonormal_sign.h"
+#include "mesh/winding_number.h"
 #include "tools/sdfcheck/level_set_checks.h"
 
 namespace sdfdem {

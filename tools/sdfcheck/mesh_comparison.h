@@ -12,7 +12,7 @@
 
 #include "core/progress.h"
 #include "sdfgrid/grid_validation.h"
-#include "tools/mesh2sdf/triangle_mesh.h"
+#include "mesh/triangle_mesh.h"
 #include "tools/sdfcheck/check_item.h"
 
 namespace sdfdem {

@@ -1,0 +1,71 @@
+#include "mesh/orientation_repair.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <map>
+
+namespace sdfdem {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Surface = CGAL::Surface_mesh<Kernel::Point_3>;
+
+std::size_t repairOrientation(TriangleMesh& mesh, bool closed) {
+    std::vector<Kernel::Point_3> points;
+    points.reserve(mesh.vertices.size());
+    for (const auto& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+    std::vector<std::vector<std::size_t>> polygons;
+    polygons.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles) polygons.push_back({t[0], t[1], t[2]});
+
+    PMP::orient_polygon_soup(points, polygons);
+    // Points the soup orientation duplicated (at non-manifold vertices) map back by coordinate.
+    std::map<std::array<double, 3>, std::size_t> original;
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+        original.emplace(std::array<double, 3>{mesh.vertices[i].x(), mesh.vertices[i].y(),
+                                               mesh.vertices[i].z()},
+                         i);
+    auto backToOriginal = [&](std::size_t p) -> std::size_t {
+        if (p < mesh.vertices.size()) return p;
+        return original.at({points[p].x(), points[p].y(), points[p].z()});
+    };
+
+    std::vector<std::array<std::size_t, 3>> oriented;
+    if (closed) {
+        Surface surface;
+        PMP::polygon_soup_to_polygon_mesh(points, polygons, surface);
+        PMP::orient_to_bound_a_volume(surface);
+        // Surface_mesh vertices are created in point order and faces in polygon order.
+        for (Surface::Face_index f : surface.faces()) {
+            std::array<std::size_t, 3> tri{};
+            int k = 0;
+            for (Surface::Vertex_index v : CGAL::vertices_around_face(surface.halfedge(f), surface))
+                if (k < 3) tri[k++] = backToOriginal(static_cast<std::size_t>(v));
+            oriented.push_back(tri);
+        }
+    } else {
+        for (const auto& poly : polygons)
+            oriented.push_back({backToOriginal(poly[0]), backToOriginal(poly[1]),
+                                backToOriginal(poly[2])});
+    }
+
+    std::size_t flipped = 0;
+    for (std::size_t i = 0; i < mesh.triangles.size() && i < oriented.size(); ++i) {
+        auto& t = mesh.triangles[i];
+        const auto& o = oriented[i];
+        // Same orientation when o is a cyclic rotation of t.
+        const bool same = (o[0] == t[0] && o[1] == t[1]) || (o[0] == t[1] && o[1] == t[2]) ||
+                          (o[0] == t[2] && o[1] == t[0]);
+        if (!same) {
+            std::swap(t[1], t[2]);
+            ++flipped;
+        }
+    }
+    return flipped;
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,26 @@
+# sdfdem_engine: the physics of a step. Particles and their contacts, neighbour lists in
+# k-d tree order, the walls (grids and planes, their motion, crease planes), insertion, the
+# time-step check, and Simulation, which advances them (docs/design.md, "The step").
+# The contact law and its SIMD pair batches are header-only (contact_law.h,
+# pair_force_batch.h): an interface library of their own, so that a test can build them at
+# another SIMD level than the engine's.
+add_library(sdfdem_contact_law INTERFACE)
+target_link_libraries(sdfdem_contact_law INTERFACE sdfdem_core Eigen3::Eigen)
+
+add_library(sdfdem_engine STATIC
+  block_scheduler.cpp
+  contact_table.cpp
+  crease_planes.cpp
+  insertion.cpp
+  neighbor_list.cpp
+  particles.cpp
+  simulation.cpp
+  spatial_order.cpp
+  time_step_check.cpp
+  wall.cpp
+  wall_contact_list.cpp
+  wall_motion.cpp
+  wall_shape.cpp)
+target_link_libraries(sdfdem_engine PUBLIC sdfdem_core sdfdem_contact_law sdfdem_scenario sdfdem_sdfgrid
+                                    Eigen3::Eigen TBB::tbb sdfdem_simd
+                                    PRIVATE OpenVDB::openvdb sdfdem_warnings)

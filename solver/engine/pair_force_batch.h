@@ -1,0 +1,216 @@
+// The spring–dashpot law of contact_law.h for several touching particle pairs at once, one pair
+// per SIMD lane (std::experimental::simd, shipped with GCC's standard library).
+//
+// Why: one contact is a long chain of dependent operations — √|d|, 1/|d|, the spring's rotation
+// into the tangent plane (a ÷ and a √), the Coulomb cap (a √ and a ÷) — and the divide/root
+// unit is the bottleneck of the pair loop. In lanes, kPairLanes contacts share each of those
+// instructions (4 with AVX2, two 2-wide halves with the SSE2 baseline), and each `if` of the
+// scalar law becomes a per-lane select; what no lane needs (the restitution damping's √m*
+// with absolute damping, the Coulomb cap when nothing slides, rolling resistance when μ_r = 0)
+// is skipped for the whole batch.
+//
+// Every lane performs exactly the IEEE operations of springDashpot() and of the pair geometry
+// in the same order, and the solver is compiled with -ffp-contract=off (no fused multiply–add
+// contraction), so a batched contact is bit for bit the scalar one on any SIMD width
+// (tests/pair_force_batch_test.cpp checks this against springDashpot()).
+//
+// Example (simulation.cpp fills lanes as it finds touching pairs):
+//   PairBatch batch;
+//   for each touching pair k of the batch: batch.set(k, x_i − x_j, r_i, r_j, …, &law);
+//   batch.padFrom(count);
+//   PairBatchResult r;
+//   pairForceBatch(batch, dt, r);   // r.fx[k] … is the force on i; r.sx[k] … the new spring
+#pragma once
+
+#include <cstdint>
+#include <experimental/simd>
+
+#include "solver/engine/contact_law.h"
+
+namespace sdfdem {
+
+constexpr int kPairLanes = 4;
+
+/// The inputs of kPairLanes touching pairs (i, j), struct-of-arrays.
+struct PairBatch {
+    alignas(32) double dx[kPairLanes], dy[kPairLanes], dz[kPairLanes];     ///< x_i − x_j, m
+    alignas(32) double ri[kPairLanes], rj[kPairLanes];                     ///< radii, m
+    alignas(32) double dvx[kPairLanes], dvy[kPairLanes], dvz[kPairLanes];  ///< v_i − v_j, m/s
+    alignas(32) double wix[kPairLanes], wiy[kPairLanes], wiz[kPairLanes];  ///< ω_i, rad/s
+    alignas(32) double wjx[kPairLanes], wjy[kPairLanes], wjz[kPairLanes];  ///< ω_j, rad/s
+    alignas(32) double sx[kPairLanes], sy[kPairLanes], sz[kPairLanes];     ///< spring ξ, m
+    alignas(32) double invMassSum[kPairLanes];                             ///< 1/m_i + 1/m_j, 1/kg
+    const PairLaw* law[kPairLanes];
+
+    /// Fills lane k.
+    void set(int k, const Vec3& d, double rI, double rJ, const Vec3& dv, const Vec3& wI,
+             const Vec3& wJ, const Vec3& spring, double invMassI, double invMassJ,
+             const PairLaw* pairLaw) {
+        dx[k] = d.x(), dy[k] = d.y(), dz[k] = d.z();
+        ri[k] = rI, rj[k] = rJ;
+        dvx[k] = dv.x(), dvy[k] = dv.y(), dvz[k] = dv.z();
+        wix[k] = wI.x(), wiy[k] = wI.y(), wiz[k] = wI.z();
+        wjx[k] = wJ.x(), wjy[k] = wJ.y(), wjz[k] = wJ.z();
+        sx[k] = spring.x(), sy[k] = spring.y(), sz[k] = spring.z();
+        invMassSum[k] = invMassI + invMassJ;
+        law[k] = pairLaw;
+    }
+
+    /// Copies lane 0 into lanes count … kPairLanes − 1, so that a partial batch computes on
+    /// real numbers (whose results are ignored).
+    void padFrom(int count) {
+        for (int k = count; k < kPairLanes; ++k) {
+            dx[k] = dx[0], dy[k] = dy[0], dz[k] = dz[0], ri[k] = ri[0], rj[k] = rj[0];
+            dvx[k] = dvx[0], dvy[k] = dvy[0], dvz[k] = dvz[0];
+            wix[k] = wix[0], wiy[k] = wiy[0], wiz[k] = wiz[0];
+            wjx[k] = wjx[0], wjy[k] = wjy[0], wjz[k] = wjz[0];
+            sx[k] = sx[0], sy[k] = sy[0], sz[k] = sz[0], invMassSum[k] = invMassSum[0];
+            law[k] = law[0];
+        }
+    }
+};
+
+/// Per lane: the force on i (j gets −f), the torques on i and j, the advanced spring, and the
+/// overlap δ with δ / min(r_i, r_j).
+struct PairBatchResult {
+    alignas(32) double fx[kPairLanes], fy[kPairLanes], fz[kPairLanes];
+    alignas(32) double tix[kPairLanes], tiy[kPairLanes], tiz[kPairLanes];
+    alignas(32) double tjx[kPairLanes], tjy[kPairLanes], tjz[kPairLanes];
+    alignas(32) double sx[kPairLanes], sy[kPairLanes], sz[kPairLanes];
+    alignas(32) double overlap[kPairLanes], overlapRatio[kPairLanes];
+};
+
+/// Evaluates the batch's kPairLanes contacts (all must touch: |d| < r_i + r_j).
+/// @param in   the pairs, every lane filled (padFrom for a partial batch)
+/// @param dt   time step, s
+/// @param out  per-lane results
+// flatten: the simd operations are small functions that -O2 would otherwise call.
+[[gnu::flatten]] inline void pairForceBatch(const PairBatch& in, double dt, PairBatchResult& out) {
+    namespace stdx = std::experimental;
+    using Lanes = stdx::fixed_size_simd<double, kPairLanes>;
+    using stdx::sqrt;
+    using stdx::where;
+    constexpr auto aligned = stdx::vector_aligned;
+    auto load = [&](const double* p) { return Lanes(p, aligned); };
+
+    // n = d / |d|, δ = r_i + r_j − |d|, lever arms a = r − δ/2 to the middle of the overlap
+    const Lanes dx = load(in.dx), dy = load(in.dy), dz = load(in.dz);
+    const Lanes ri = load(in.ri), rj = load(in.rj);
+    const Lanes reach = ri + rj;
+    const Lanes dist2 = dx * dx + dy * dy + dz * dz;
+    const Lanes dist = sqrt(dist2);
+    const Lanes inv = 1.0 / dist;
+    const Lanes nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const Lanes overlap = reach - dist;
+    const Lanes ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
+
+    // v_rel = v_i − v_j − (a_i ω_i + a_j ω_j) × n
+    const Lanes wix = load(in.wix), wiy = load(in.wiy), wiz = load(in.wiz);
+    const Lanes wjx = load(in.wjx), wjy = load(in.wjy), wjz = load(in.wjz);
+    const Lanes sx = ai * wix + aj * wjx, sy = ai * wiy + aj * wjy, sz = ai * wiz + aj * wjz;
+    const Lanes cx = sy * nz - sz * ny, cy = sz * nx - sx * nz, cz = sx * ny - sy * nx;
+    const Lanes vx = load(in.dvx) - cx, vy = load(in.dvy) - cy, vz = load(in.dvz) - cz;
+
+    // The pair's law, broadcast when every lane has the same one (one material: always).
+    bool oneLaw = true;
+    for (int k = 1; k < kPairLanes; ++k) oneLaw = oneLaw && in.law[k] == in.law[0];
+    auto param = [&](double PairLaw::*field) {
+        return oneLaw ? Lanes(in.law[0]->*field)
+                      : Lanes([&](auto k) { return in.law[static_cast<int>(k)]->*field; });
+    };
+    const Lanes kn = param(&PairLaw::kn), kt = param(&PairLaw::kt), mu = param(&PairLaw::mu);
+    const Lanes muRoll = param(&PairLaw::muRoll);
+    const auto absolute = Lanes([&](auto k) {
+                              return in.law[static_cast<int>(k)]->absoluteDamping ? 1.0 : 0.0;
+                          }) != 0.0;
+
+    // η = β √(m* k) with m* = 1 / (1/m_i + 1/m_j), or the scenario's absolute η.
+    Lanes etaN = param(&PairLaw::etaN), etaT = param(&PairLaw::etaT);
+    if (!stdx::all_of(absolute)) {
+        const Lanes sqrtM = sqrt(1.0 / load(in.invMassSum));
+        where(!absolute, etaN) = param(&PairLaw::betaSqrtKn) * sqrtM;
+        where(!absolute, etaT) = param(&PairLaw::betaSqrtKt) * sqrtM;
+    }
+
+    // F_n = k_n δ − η_n v_n,  v_t = v_rel − v_n n
+    const Lanes vn = vx * nx + vy * ny + vz * nz;
+    const Lanes fn = kn * overlap - etaN * vn;
+    const Lanes vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
+
+    // ξ rotated into the tangent plane with its length kept, then ξ ← ξ + v_t Δt
+    Lanes xix = load(in.sx), xiy = load(in.sy), xiz = load(in.sz);
+    {
+        const Lanes springNorm2 = xix * xix + xiy * xiy + xiz * xiz;
+        const auto rotate = springNorm2 > 0.0;
+        if (stdx::any_of(rotate)) {
+            const Lanes along = xix * nx + xiy * ny + xiz * nz;
+            const Lanes rx = xix - along * nx, ry = xiy - along * ny, rz = xiz - along * nz;
+            const Lanes rotatedNorm2 = rx * rx + ry * ry + rz * rz;
+            where(rotate, xix) = rx;
+            where(rotate, xiy) = ry;
+            where(rotate, xiz) = rz;
+            const auto rescale = rotate && rotatedNorm2 > 0.0;
+            const Lanes factor = sqrt(springNorm2 / rotatedNorm2);
+            where(rescale, xix) = xix * factor;
+            where(rescale, xiy) = xiy * factor;
+            where(rescale, xiz) = xiz * factor;
+        }
+    }
+    xix = xix + vtx * dt;
+    xiy = xiy + vty * dt;
+    xiz = xiz + vtz * dt;
+
+    // F_t = −k_t ξ − η_t v_t, capped at μ |F_n| (the spring then holds the capped force)
+    const Lanes minusKt = -kt;
+    Lanes ftx = minusKt * xix - etaT * vtx, fty = minusKt * xiy - etaT * vty,
+          ftz = minusKt * xiz - etaT * vtz;
+    const Lanes limit = mu * stdx::abs(fn);
+    const Lanes ftNorm2 = ftx * ftx + fty * fty + ftz * ftz;
+    const auto slide = ftNorm2 > limit * limit;
+    if (stdx::any_of(slide)) {
+        const Lanes cap = limit / sqrt(ftNorm2);
+        where(slide, ftx) = ftx * cap;
+        where(slide, fty) = fty * cap;
+        where(slide, ftz) = ftz * cap;
+        const auto reset = slide && kt > 0.0;
+        where(reset, xix) = -(ftx + etaT * vtx) / kt;
+        where(reset, xiy) = -(fty + etaT * vty) / kt;
+        where(reset, xiz) = -(ftz + etaT * vtz) / kt;
+    }
+
+    // Rolling resistance M_r = −μ_r R* |F_n| ω̂_rel, R* = r_i r_j / (r_i + r_j)
+    Lanes mrx = 0.0, mry = 0.0, mrz = 0.0;
+    if (stdx::any_of(muRoll > 0.0)) {
+        const Lanes wrx = wix - wjx, wry = wiy - wjy, wrz = wiz - wjz;
+        const Lanes wNorm = sqrt(wrx * wrx + wry * wry + wrz * wrz);
+        const auto roll = muRoll > 0.0 && wNorm > 0.0;
+        const Lanes rEff = ri * rj / reach;
+        const Lanes scale = -muRoll * rEff * stdx::abs(fn) / wNorm;
+        where(roll, mrx) = scale * wrx;
+        where(roll, mry) = scale * wry;
+        where(roll, mrz) = scale * wrz;
+    }
+
+    // F = F_n n + F_t on i, −F on j. The torques are taken about each centre at the contact
+    // point c: T_i = (c − x_i) × F_t + M_r with c − x_i = −a_i n, and
+    // T_j = (c − x_j) × (−F_t) − M_r with c − x_j = a_j n, i.e. −a_j n × F_t − M_r.
+    const Lanes fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+    const Lanes qx = ny * ftz - nz * fty, qy = nz * ftx - nx * ftz, qz = nx * fty - ny * ftx;
+    const Lanes mai = -ai, maj = -aj;
+    fx.copy_to(out.fx, aligned);
+    fy.copy_to(out.fy, aligned);
+    fz.copy_to(out.fz, aligned);
+    (mai * qx + mrx).copy_to(out.tix, aligned);
+    (mai * qy + mry).copy_to(out.tiy, aligned);
+    (mai * qz + mrz).copy_to(out.tiz, aligned);
+    (maj * qx - mrx).copy_to(out.tjx, aligned);
+    (maj * qy - mry).copy_to(out.tjy, aligned);
+    (maj * qz - mrz).copy_to(out.tjz, aligned);
+    xix.copy_to(out.sx, aligned);
+    xiy.copy_to(out.sy, aligned);
+    xiz.copy_to(out.sz, aligned);
+    overlap.copy_to(out.overlap, aligned);
+    (overlap / stdx::min(ri, rj)).copy_to(out.overlapRatio, aligned);
+}
+
+}  // namespace sdfdem

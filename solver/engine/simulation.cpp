@@ -1,0 +1,590 @@
+#include "solver/engine/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/sha256.h"
+#include "sdfgrid/grid_validation.h"
+#include "solver/engine/insertion.h"
+#include "solver/engine/pair_force_batch.h"
+#include "solver/engine/spatial_order.h"
+#include "solver/engine/time_step_check.h"
+
+namespace sdfdem {
+
+namespace {
+
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
+
+std::uint32_t blockCountOf(std::size_t n) {
+    return static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
+}
+
+/// True when x lies outside the box [lo, hi] (the domain: particles there are removed).
+bool outsideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
+    return (x.array() < lo.array()).any() || (x.array() > hi.array()).any();
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& scenario, std::function<void(const std::string&)> warn)
+    : scenario_(scenario), warn_(std::move(warn)), table_(scenario) {
+    const SimulationSpec& sim = scenario_.simulation;
+    dt_ = sim.timeStep;
+    gravity_ = toVec(sim.gravity);
+    domainMin_ = toVec(scenario_.domain.min);
+    domainMax_ = toVec(scenario_.domain.max);
+    arena_ = sim.threads > 0 ? std::make_unique<tbb::task_arena>(sim.threads)
+                             : std::make_unique<tbb::task_arena>();
+
+    double dMax = 0.0;
+    for (const InsertionSpec& ins : scenario_.insertions) {
+        insertionMaterial_.push_back(table_.materialIndex(ins.material, ins.where));
+        dMax = std::max(dMax, largestDiameter(ins.diameter));
+        if ((toVec(ins.regionMin).array() < domainMin_.array()).any() ||
+            (toVec(ins.regionMax).array() > domainMax_.array()).any()) {
+            if (ins.pattern != InsertionSpec::Pattern::List)
+                throw UsageError(fmt::format("{}: the insertion region is not inside the domain "
+                                             "{}",
+                                             ins.where, scenario_.domain.where),
+                                 "enlarge [domain] or move the region into it");
+        }
+        for (const Vec3Spec& p : ins.positions)
+            if ((toVec(p).array() < domainMin_.array()).any() ||
+                (toVec(p).array() > domainMax_.array()).any())
+                throw UsageError(fmt::format("{}: position [{}, {}, {}] is outside the domain",
+                                             ins.where, p[0], p[1], p[2]),
+                                 "enlarge [domain] or move the particle into it");
+    }
+    skin_ = sim.skin >= 0.0 ? sim.skin : 0.1 * dMax;
+    if (!(skin_ > 0.0)) skin_ = 1e-5;  // no particles yet: any positive skin works
+
+    const TimeStepReport ts = checkTimeStep(scenario_, table_, warn_);
+    contactTime_ = ts.contactTime;
+
+    for (const WallSpec& spec : scenario_.walls) {
+        Wall wall;
+        wall.name = spec.name;
+        wall.material = table_.materialIndex(spec.material, spec.where);
+        wall.motion = WallMotion(spec.pose, spec.motion);
+        if (spec.kind == WallSpec::Kind::Plane) {
+            const Vec3 normal = toVec(spec.planeNormal);
+            wall.shape = WallShape::plane(toVec(spec.planePoint), normal);
+        } else {
+            WallGridRequirements need;
+            need.minExteriorBandM = 0.5 * dMax + skin_;
+            need.purpose = fmt::format("particles of radius {:.4g} mm plus the skin {:.4g} mm",
+                                       0.5 * dMax * 1e3, skin_ * 1e3);
+            try {
+                WallGrid grid = loadWallGrid(spec.gridFile, spec.gridName, need);
+                for (const std::string& w : grid.warnings)
+                    if (warn_) warn_(fmt::format("wall '{}': {}", spec.name, w));
+                wall.shape = WallShape::fromGrid(grid);
+            } catch (const InputError& e) {
+                throw UsageError(fmt::format("{}: {}", spec.whereGrid, e.what()), e.hint());
+            }
+        }
+        walls_.push_back(std::move(wall));
+    }
+    wallNow_.resize(walls_.size());
+    wallAtRebuild_.resize(walls_.size());
+    insertionDone_.assign(scenario_.insertions.size(), 0);
+}
+
+Simulation::~Simulation() = default;
+
+WallKinematics Simulation::wallKinematics(std::size_t w) const {
+    return walls_[w].motion.at(time_);
+}
+
+void Simulation::initialize() {
+    arena_->execute([&] {
+        for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(0.0);
+        insertDue(0.5 * dt_);
+        rebuildNow(true);
+        computeForces();
+    });
+}
+
+void Simulation::insertDue(double upToTime) {
+    for (std::size_t k = 0; k < scenario_.insertions.size(); ++k) {
+        const InsertionSpec& ins = scenario_.insertions[k];
+        if (insertionDone_[k] || ins.time > upToTime) continue;
+        const MaterialSpec& mat = scenario_.materials[insertionMaterial_[k]];
+        InsertionObstacles obstacles;
+        obstacles.positions = &particles_.position;
+        obstacles.radii = &particles_.radius;
+        if (!walls_.empty())
+            obstacles.wallDistance = [&](const Vec3& x) {
+                double phi = std::numeric_limits<double>::infinity();
+                for (std::size_t w = 0; w < walls_.size(); ++w) {
+                    WallSample s;
+                    if (walls_[w].shape.sample(wallNow_[w].pose.toWall(x), s))
+                        phi = std::min(phi, s.phi);
+                }
+                return phi;
+            };
+        const auto placed =
+            placeInsertion(ins, scenario_.simulation.seed, k, mat.density, obstacles);
+        for (const NewParticle& p : placed)
+            particles_.add(nextId_++, p.position, toVec(ins.velocity), toVec(ins.angularVelocity),
+                           p.radius, mat.density, insertionMaterial_[k]);
+        insertionDone_[k] = 1;
+    }
+}
+
+void Simulation::takeHistory() {
+    if (historyTaken_) return;
+    pendingPairHistory_ = pairs_.history(particles_.id);
+    pendingWallHistory_ = wallContacts_.history(particles_.id);
+    historyTaken_ = true;
+}
+
+void Simulation::rebuild(bool reorder, const std::vector<Vec3>* listPositions) {
+    // Springs are carried by particle ids, so reordering and list changes keep them. They are
+    // taken while the old lists still match the slots.
+    takeHistory();
+    if (reorder && particles_.size() > 1) {
+        // Blocks are subtrees of a k-d tree, in Morton order of their cells inside.
+        const double rMax = *std::max_element(particles_.radius.begin(), particles_.radius.end());
+        particles_.permute(kdTreeOrder(particles_.position, kBlockSize, 2.0 * rMax + skin_));
+    }
+    const std::vector<Vec3>& x = listPositions ? *listPositions : particles_.position;
+    pairs_.build(x, particles_.radius, particles_.id, skin_, pendingPairHistory_);
+    wallContacts_.build(x, particles_.radius, particles_.id, skin_, walls_, wallAtRebuild_,
+                        pendingWallHistory_);
+    pendingPairHistory_.clear();
+    pendingWallHistory_.clear();
+    historyTaken_ = false;
+    referencePositions_ = x;
+    crossForces_.resize(pairs_.cross.size());
+    blockStats_.resize(pairs_.blockCount());
+}
+
+void Simulation::rebuildNow(bool reorder) {
+    wallAtRebuild_ = wallNow_;
+    rebuildTime_ = time_;
+    ++rebuilds_;
+    rebuild(reorder, nullptr);
+}
+
+double Simulation::wallDisplacementSinceRebuild() const {
+    double d = 0.0;
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+        d = std::max(d, walls_[w].displacementBetween(wallNow_[w], wallAtRebuild_[w]));
+    return d;
+}
+
+void Simulation::computeForces() {
+    const std::uint32_t blocks = blockCountOf(particles_.size());
+    blockStats_.assign(blocks, BlockStats{});
+    Particles& P = particles_;
+    const double dt = dt_;
+    const Vec3 g = gravity_;
+
+    // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
+    // contacts, and the cross pairs it owns (into the buffer).
+    //
+    // The loops read the arrays through raw pointers held in locals of the block's task:
+    // Eigen's vector stores may alias anything, so data reached through references (P's
+    // vectors, members) would be reloaded from memory after every store.
+    scheduler_.run(blocks, [&](std::uint32_t b) {
+        const Vec3* const x = P.position.data();
+        const Vec3* const v = P.velocity.data();
+        const Vec3* const w = P.angularVelocity.data();
+        Vec3* const force = P.force.data();
+        Vec3* const torque = P.torque.data();
+        const double* const radius = P.radius.data();
+        const double* const mass = P.mass.data();
+        const double* const invMass = P.invMass.data();
+        const std::uint32_t* const material = P.material.data();
+        const PairLaw* const laws = table_.laws();
+        const std::uint32_t materials = table_.materialCount();
+        BlockStats st;
+        const std::uint32_t first = b * kBlockSize;
+        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+        for (std::uint32_t k = first; k < last; ++k) {
+            force[k] = mass[k] * g;
+            torque[k].setZero();
+        }
+        // Pairs are tested in list order; the touching ones are gathered kPairLanes at a time
+        // and evaluated together (pair_force_batch.h), and their results are applied in list
+        // order, so every particle sums its forces in the same order as one pair at a time.
+        // Two batches alternate: a full batch is evaluated only once the next one is full, so
+        // that its lanes, stored one number at a time, are read back as vectors long after
+        // (a vector load right behind the narrow stores it reads waits for them to retire).
+        PairBatch batches[2];
+        std::uint32_t lanePairs[2][kPairLanes];
+        PairBatchResult res;
+        auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
+                                    std::uint32_t begin, std::uint32_t end, auto&& apply) {
+            int cur = 0, n = 0;
+            bool previousFull = false;
+            auto evaluate = [&](int which, int count) {
+                batches[which].padFrom(count);
+                pairForceBatch(batches[which], dt, res);
+                for (int l = 0; l < count; ++l) {
+                    const std::uint32_t p = lanePairs[which][l];
+                    springs[p] = Vec3(res.sx[l], res.sy[l], res.sz[l]);
+                    touching[p] = 1;
+                    ++st.pairContacts;
+                    st.pair.offer(res.overlapRatio[l], list[p].i, list[p].j);
+                    apply(p, l);
+                }
+            };
+            for (std::uint32_t p = begin; p < end; ++p) {
+                const std::uint32_t i = list[p].i, j = list[p].j;
+                const Vec3 d = x[i] - x[j];
+                const double ri = radius[i], rj = radius[j];
+                const double reach = ri + rj;
+                if (d.squaredNorm() < reach * reach) {
+                    batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
+                                     invMass[j], &laws[material[i] * materials + material[j]]);
+                    lanePairs[cur][n] = p;
+                    if (++n == kPairLanes) {
+                        if (previousFull) evaluate(cur ^ 1, kPairLanes);
+                        previousFull = true;
+                        cur ^= 1;
+                        n = 0;
+                    }
+                } else if (touching[p]) {
+                    // Apart: the contact and its history end. The flag keeps the springs of
+                    // the many distant pairs out of the cache.
+                    springs[p].setZero();
+                    touching[p] = 0;
+                }
+            }
+            if (previousFull) evaluate(cur ^ 1, kPairLanes);
+            if (n > 0) evaluate(cur, n);
+        };
+        const PairContact* const within = pairs_.within.data();
+        forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
+                         pairs_.withinStart[b], pairs_.withinStart[b + 1],
+                         [&](std::uint32_t p, int l) {
+                             const std::uint32_t i = within[p].i, j = within[p].j;
+                             const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
+                             force[i] += f;
+                             force[j] -= f;
+                             torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
+                             torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
+                         });
+        std::uint32_t lastInside = ~0u;
+        for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1];
+             ++k) {
+            WallContact& c = wallContacts_.contacts[k];
+            const std::uint32_t i = c.particle;
+            const WallKinematics& kin = wallNow_[c.wall];
+            WallSample s;
+            const double r = radius[i];
+            if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.cells[k], s) ||
+                s.phi >= r) {
+                c.spring.setZero();
+                continue;
+            }
+            if (s.phi < 0.0 && lastInside != i) {
+                ++st.inside;
+                lastInside = i;
+            }
+            const double gradNorm = s.gradient.norm();
+            if (!(gradNorm > 1e-6)) {
+                // Deep inside the wall's material, where the grid holds a constant: there is no
+                // direction to push. The particle is counted as inside and gets no force.
+                c.spring.setZero();
+                continue;
+            }
+            // Contact with the wall: δ = r − φ, n = R ∇φ/|∇φ| (out of the wall, into i).
+            const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
+            const double overlap = r - s.phi;
+            const double a = r - 0.5 * overlap;
+            const Vec3 contactPoint = x[i] - a * n;
+            const Vec3 vRel = v[i] - (a * w[i]).cross(n) - kin.velocityAt(contactPoint);
+            const ContactForce cf =
+                springDashpot(laws[material[i] * materials + walls_[c.wall].material], mass[i], n,
+                              overlap, vRel, w[i], r, dt, c.spring);
+            force[i] += cf.force;
+            torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
+            ++st.wallContacts;
+            st.wall.offer(overlap / r, i, c.wall);
+        }
+        // Only touching cross pairs get a buffer entry: pass 2 reads their flags.
+        CrossForce* const crossOut = crossForces_.data();
+        forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(),
+                         pairs_.crossTouching.data(), pairs_.crossStart[b],
+                         pairs_.crossStart[b + 1], [&](std::uint32_t p, int l) {
+                             crossOut[p] = CrossForce{Vec3(res.fx[l], res.fy[l], res.fz[l]),
+                                                      Vec3(res.tix[l], res.tiy[l], res.tiz[l]),
+                                                      Vec3(res.tjx[l], res.tjy[l], res.tjz[l])};
+                         });
+        blockStats_[b] = st;
+    });
+
+    // The cross pairs' second half, adding their forces to the other block, is left to the
+    // next pass over the particles (addCrossForces).
+    crossPending_ = true;
+
+    stats_ = StepStatistics{};
+    for (const BlockStats& st : blockStats_) {
+        stats_.pairContacts += st.pairContacts;
+        stats_.wallContacts += st.wallContacts;
+        stats_.insideWalls += st.inside;
+        stats_.maxPairOverlap.offer(st.pair.ratio, st.pair.slot, st.pair.other);
+        stats_.maxWallOverlap.offer(st.wall.ratio, st.wall.slot, st.wall.other);
+    }
+    stats_.maxOverlapRatio = std::max(stats_.maxPairOverlap.ratio, stats_.maxWallOverlap.ratio);
+}
+
+template <typename Add>
+void Simulation::forEachCrossForceOn(std::uint32_t b, const Add& add) const {
+    const std::uint32_t* const incidence = pairs_.incidence.data();
+    const CrossForce* const crossIn = crossForces_.data();
+    const PairContact* const cross = pairs_.cross.data();
+    const std::uint8_t* const touching = pairs_.crossTouching.data();
+    const std::uint32_t end = pairs_.incidenceStart[b + 1];
+    for (std::uint32_t e = pairs_.incidenceStart[b]; e < end; ++e) {
+        const std::uint32_t entry = incidence[e];
+        if (!touching[entry >> 1]) continue;  // no force: skipping it changes no sum
+        const CrossForce& cf = crossIn[entry >> 1];
+        const PairContact c = cross[entry >> 1];
+        if (entry & 1u)
+            add(c.j, -cf.force, cf.torqueJ);
+        else
+            add(c.i, cf.force, cf.torqueI);
+    }
+}
+
+void Simulation::addCrossForces(std::uint32_t b) const {
+    // Pass 2 of a force evaluation, for block b: the cross pairs touching it, in ascending pair
+    // order, so every particle sums its forces in the same order whichever block owns a pair.
+    Vec3* const force = particles_.force.data();
+    Vec3* const torque = particles_.torque.data();
+    forEachCrossForceOn(b, [=](std::uint32_t k, const Vec3& f, const Vec3& t) {
+        force[k] += f;
+        torque[k] += t;
+    });
+}
+
+void Simulation::kickAndDrift() {
+    Particles& P = particles_;
+    const double half = 0.5 * dt_, dt = dt_;
+    const std::uint32_t n = static_cast<std::uint32_t>(P.size());
+    const std::uint32_t blocks = blockCountOf(n);
+    const bool haveReference = referencePositions_.size() == n;
+    const bool pending = kickPending_;
+    const bool cross = crossPending_;
+    kickPending_ = false;
+    crossPending_ = false;
+    // Raw pointers and local bounds, captured by value: Eigen's vector stores may alias
+    // anything, so everything reachable through a reference (members, captured-by-reference
+    // locals) was reloaded from memory for every particle.
+    Vec3* const x = P.position.data();
+    Vec3* const v = P.velocity.data();
+    Vec3* const w = P.angularVelocity.data();
+    const Vec3* const f = P.force.data();
+    const Vec3* const t = P.torque.data();
+    const double* const invMass = P.invMass.data();
+    const double* const invInertia = P.invInertia.data();
+    const Vec3* const reference = haveReference ? referencePositions_.data() : nullptr;
+    const Vec3 lo = domainMin_, hi = domainMax_;
+    // Max displacement since the last rebuild, and whether anyone left the domain, per block:
+    // a max and an "or" are exact in any order, so their reduction is deterministic.
+    drift_.assign(blocks, Drift{});
+    Drift* const drift = drift_.data();
+    scheduler_.run(blocks, [=](std::uint32_t b) {
+        // The last force evaluation's second pass, fused into this one: the block's forces are
+        // complete before its particles are kicked, and they are still in the cache.
+        if (cross) addCrossForces(b);
+        double m = 0.0;
+        bool out = false;
+        const std::uint32_t first = b * kBlockSize;
+        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
+        for (std::uint32_t k = first; k < last; ++k) {
+            const double a = half * invMass[k], alpha = half * invInertia[k];
+            Vec3 vk = v[k], wk = w[k];
+            // The last step's second half-kick, added on its own as finishKick() would: a
+            // restart that took it there continues bit-identically.
+            if (pending) {
+                vk += a * f[k];
+                wk += alpha * t[k];
+            }
+            vk += a * f[k];
+            wk += alpha * t[k];
+            v[k] = vk;
+            w[k] = wk;
+            const Vec3 xk = x[k] + dt * vk;
+            x[k] = xk;
+            out = out | outsideBox(xk, lo, hi);
+            if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
+        }
+        drift[b] = Drift{m, out};
+    });
+    Drift total;
+    for (const Drift& d : drift_) {
+        total.maxDisplacement2 = std::max(total.maxDisplacement2, d.maxDisplacement2);
+        total.anyOutside = total.anyOutside || d.anyOutside;
+    }
+    maxDisplacement_ = std::sqrt(total.maxDisplacement2);
+    anyOutside_ = total.anyOutside;
+}
+
+void Simulation::finishKick() const {
+    if (!kickPending_ && !crossPending_) return;
+    Particles& P = particles_;
+    const double half = 0.5 * dt_;
+    const bool kick = kickPending_, cross = crossPending_;
+    arena_->execute([&] {
+        scheduler_.run(blockCountOf(P.size()), [&](std::uint32_t b) {
+            if (cross) addCrossForces(b);
+            if (!kick) return;
+            const std::uint32_t first = b * kBlockSize;
+            const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+            for (std::uint32_t k = first; k < last; ++k) {
+                P.velocity[k] += (half * P.invMass[k]) * P.force[k];
+                P.angularVelocity[k] += (half * P.invInertia[k]) * P.torque[k];
+            }
+        });
+    });
+    kickPending_ = false;
+    crossPending_ = false;
+}
+
+Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
+    const Particles& P = particles_;
+    Vec3 v = P.velocity[slot];
+    if (kickPending_) {
+        // The same operations finishKick() would do for this particle: the same bits.
+        Vec3 f = P.force[slot];
+        if (crossPending_)
+            forEachCrossForceOn(slot / kBlockSize,
+                                [&](std::uint32_t k, const Vec3& fk, const Vec3&) {
+                                    if (k == slot) f += fk;
+                                });
+        v += (0.5 * dt_ * P.invMass[slot]) * f;
+    }
+    return {P.id[slot], P.position[slot], v};
+}
+
+void Simulation::removeLost() {
+    takeHistory();
+    std::vector<char> keep(particles_.size(), 1);
+    for (std::size_t k = 0; k < particles_.size(); ++k) {
+        if (!outsideBox(particles_.position[k], domainMin_, domainMax_)) continue;
+        keep[k] = 0;
+        lost_.push_back({particles_.id[k], time_, particles_.position[k]});
+    }
+    particles_.compact(keep);
+}
+
+void Simulation::step() {
+    arena_->execute([&] {
+        kickAndDrift();
+        ++step_;
+        time_ = static_cast<double>(step_) * dt_;
+        for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(time_);
+        bool mustRebuild = false;
+        if (anyOutside_) {
+            removeLost();
+            mustRebuild = true;
+        }
+        const std::size_t before = particles_.size();
+        insertDue(time_ + 0.5 * dt_);
+        if (particles_.size() != before) mustRebuild = true;
+        // Two particles approach by at most twice the largest displacement; a particle and a
+        // wall by the particle's displacement plus the wall's.
+        if (2.0 * maxDisplacement_ > skin_ ||
+            maxDisplacement_ + wallDisplacementSinceRebuild() > skin_)
+            mustRebuild = true;
+        if (mustRebuild) {
+            const int every = std::max(1, scenario_.simulation.reorderEvery);
+            rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
+        }
+        computeForces();
+        kickPending_ = true;
+    });
+}
+
+void Simulation::setWallMotion(std::size_t w, const MotionSpec& motion) {
+    walls_[w].motion = WallMotion(scenario_.walls[w].pose, motion);
+    wallNow_[w] = walls_[w].motion.at(time_);
+}
+
+SimulationState Simulation::state() const {
+    finishKick();
+    SimulationState s;
+    s.time = time_;
+    s.step = step_;
+    s.nextId = nextId_;
+    s.rebuilds = rebuilds_;
+    s.rebuildTime = rebuildTime_;
+    s.particles = particles_;
+    s.referencePositions = referencePositions_;
+    s.pairHistory = pairs_.history(particles_.id);
+    s.wallHistory = wallContacts_.history(particles_.id);
+    s.insertionDone = insertionDone_;
+    s.lost = lost_;
+    return s;
+}
+
+void Simulation::restore(const SimulationState& s) {
+    arena_->execute([&] {
+        time_ = s.time;
+        step_ = s.step;
+        nextId_ = s.nextId;
+        rebuilds_ = s.rebuilds;
+        rebuildTime_ = s.rebuildTime;
+        particles_ = s.particles;
+        kickPending_ = false;
+        crossPending_ = false;
+        insertionDone_ = s.insertionDone;
+        lost_ = s.lost;
+        for (std::size_t w = 0; w < walls_.size(); ++w) {
+            wallNow_[w] = walls_[w].motion.at(time_);
+            wallAtRebuild_[w] = walls_[w].motion.at(rebuildTime_);
+        }
+        // The lists are rebuilt from the positions of the last rebuild, in the same slot order,
+        // so they are the lists the interrupted run had; the springs are the current ones.
+        pendingPairHistory_ = s.pairHistory;
+        pendingWallHistory_ = s.wallHistory;
+        historyTaken_ = true;
+        rebuild(false, &s.referencePositions);
+        // Statistics of the state's last force evaluation are not stored; recompute them
+        // without touching forces or springs is not possible cheaply, so they start at zero.
+        stats_ = StepStatistics{};
+    });
+}
+
+std::string Simulation::stateHash() const {
+    finishKick();
+    std::vector<std::uint32_t> order(particles_.size());
+    for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return particles_.id[a] < particles_.id[b];
+    });
+    std::string bytes;
+    auto put = [&](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
+    put(&time_, sizeof time_);
+    for (std::uint32_t k : order) {
+        put(&particles_.id[k], sizeof(std::uint64_t));
+        put(particles_.position[k].data(), 3 * sizeof(double));
+        put(particles_.velocity[k].data(), 3 * sizeof(double));
+        put(particles_.angularVelocity[k].data(), 3 * sizeof(double));
+    }
+    for (const PairHistory& h : pairs_.history(particles_.id)) {
+        put(&h.idLow, sizeof h.idLow);
+        put(&h.idHigh, sizeof h.idHigh);
+        put(h.spring.data(), 3 * sizeof(double));
+    }
+    for (const WallHistory& h : wallContacts_.history(particles_.id)) {
+        put(&h.id, sizeof h.id);
+        put(&h.wall, sizeof h.wall);
+        put(h.spring.data(), 3 * sizeof(double));
+    }
+    return sha256Hex(bytes);
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,196 @@
+// One DEM run in memory: particles, walls, neighbour lists, and the time step that advances
+// them. The run loop (run_job.h) owns outputs, progress and checkpoints; this class owns the
+// physics and nothing else.
+//
+// Time integration is velocity Verlet, the scheme LIGGGHTS' nve/sphere uses, chosen because it
+// is second order, symplectic for conservative forces (energy does not drift when e = 1, μ = 0)
+// and needs one force evaluation per step:
+//   v ← v + ½Δt F/m,  ω ← ω + ½Δt T/I,  x ← x + Δt v,  F, T ← forces(x, v),  v ← v + ½Δt F/m, …
+// Velocity-dependent forces (dashpots, friction) see the half-step velocity, as in LIGGGHTS.
+//
+// Example:
+//   Simulation sim(scenario);
+//   sim.initialize();
+//   while (sim.time() < scenario.simulation.endTime) sim.step();
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "solver/engine/block_scheduler.h"
+#include "solver/engine/contact_table.h"
+#include "solver/engine/neighbor_list.h"
+#include "solver/engine/particles.h"
+#include "solver/scenario/scenario.h"
+#include "solver/engine/wall.h"
+#include "solver/engine/wall_contact_list.h"
+
+namespace sdfdem {
+
+struct LostParticle {
+    std::uint64_t id;
+    double time;
+    Vec3 position;
+};
+
+/// The contact with the largest overlap of one kind: δ / r (r the smaller radius of a pair)
+/// and who touches. `slot` is kNoSlot when there was no such contact.
+struct OverlapExtreme {
+    static constexpr std::uint32_t kNoSlot = ~0u;
+    double ratio = 0.0;
+    std::uint32_t slot = kNoSlot;   ///< particle i
+    std::uint32_t other = kNoSlot;  ///< particle j of a pair, or the wall's index
+    /// Keeps the larger; on a tie the earlier (lower block) one, so the result is the same
+    /// for any thread count.
+    void offer(double r, std::uint32_t i, std::uint32_t o) {
+        if (r > ratio) *this = {r, i, o};
+    }
+};
+
+/// Figures of the last force evaluation.
+struct StepStatistics {
+    std::uint64_t pairContacts = 0;
+    std::uint64_t wallContacts = 0;
+    double maxOverlapRatio = 0.0;   ///< max δ / r over all contacts
+    std::uint64_t insideWalls = 0;  ///< particles whose centre is inside a wall (φ < 0)
+    OverlapExtreme maxPairOverlap;  ///< other = particle j's slot
+    OverlapExtreme maxWallOverlap;  ///< other = the wall's index
+};
+
+/// Everything a restart needs to continue bit-identically (checkpoint.h writes it).
+struct SimulationState {
+    double time = 0.0;
+    std::uint64_t step = 0;
+    std::uint64_t nextId = 0;
+    std::uint64_t rebuilds = 0;
+    double rebuildTime = 0.0;  ///< when the neighbour lists were last built
+    Particles particles;
+    std::vector<Vec3> referencePositions;  ///< positions at the last rebuild (slot order)
+    std::vector<PairHistory> pairHistory;
+    std::vector<WallHistory> wallHistory;
+    std::vector<char> insertionDone;
+    std::vector<LostParticle> lost;
+};
+
+class Simulation {
+  public:
+    /// Loads the walls, checks the time step and the insertions. Throws UsageError naming the
+    /// scenario's file/line/key on anything unusable. `warn` receives warnings (may be empty).
+    explicit Simulation(const Scenario& scenario,
+                        std::function<void(const std::string&)> warn = {});
+    ~Simulation();
+
+    /// Inserts the particles due at t = 0, builds the lists and evaluates the first forces.
+    void initialize();
+    /// Continues from a checkpointed state instead of initialize().
+    void restore(const SimulationState& state);
+
+    void step();
+
+    double time() const { return time_; }
+    std::uint64_t stepCount() const { return step_; }
+    double timeStep() const { return dt_; }
+    double contactTime() const { return contactTime_; }
+    double skin() const { return skin_; }
+    std::uint64_t rebuildCount() const { return rebuilds_; }
+    /// The particles at the end of the last step (velocities at full step).
+    const Particles& particles() const {
+        finishKick();
+        return particles_;
+    }
+    /// One particle at the end of the last step, without the pass over all particles that
+    /// particles() may make to complete their velocities (for reporting one contact).
+    struct ParticleAt {
+        std::uint64_t id;
+        Vec3 position, velocity;
+    };
+    ParticleAt particleAt(std::uint32_t slot) const;
+    const std::vector<Wall>& walls() const { return walls_; }
+    WallKinematics wallKinematics(std::size_t wall) const;
+    const ContactTable& contactTable() const { return table_; }
+    const StepStatistics& statistics() const { return stats_; }
+    const std::vector<LostParticle>& lost() const { return lost_; }
+    std::uint64_t insertedCount() const { return nextId_; }
+    const Scenario& scenario() const { return scenario_; }
+
+    SimulationState state() const;
+
+    /// Replaces a wall's prescribed motion (relative to its initial pose), e.g. to start the
+    /// shoe when the powder has settled. The pose must not jump: the new motion should give
+    /// the current pose at the current time.
+    void setWallMotion(std::size_t wall, const MotionSpec& motion);
+
+    /// SHA-256 of the state (ids, positions, velocities, angular velocities, springs) in id
+    /// order: equal hashes mean bit-identical runs.
+    std::string stateHash() const;
+
+  private:
+    void insertDue(double upToTime);
+    void takeHistory();
+    void rebuild(bool reorder, const std::vector<Vec3>* listPositions);
+    void rebuildNow(bool reorder);
+    void computeForces();
+    void kickAndDrift();
+    void finishKick() const;
+    /// Calls add(slot, force, torque) for every touching cross pair's force on a particle of
+    /// block b, in ascending pair order.
+    template <typename Add>
+    void forEachCrossForceOn(std::uint32_t b, const Add& add) const;
+    void addCrossForces(std::uint32_t b) const;
+    void removeLost();
+    double wallDisplacementSinceRebuild() const;
+
+    Scenario scenario_;
+    std::function<void(const std::string&)> warn_;
+    ContactTable table_;
+    std::vector<Wall> walls_;
+    std::vector<WallKinematics> wallNow_, wallAtRebuild_;
+    std::vector<std::uint32_t> insertionMaterial_;
+    // The second half-kick of a step is deferred and fused with the next step's first
+    // half-kick and drift (one pass over the particles instead of two). Anything that looks at
+    // velocities applies it first (finishKick); the arithmetic is the same either way, so the
+    // results are bit-identical whether or not someone looked.
+    mutable Particles particles_;
+    mutable bool kickPending_ = false;
+    // Likewise the second pass of a force evaluation (adding the cross pairs' forces to the
+    // block that does not own them) is fused with the next kick; anything that looks at forces
+    // or velocities completes it first.
+    mutable bool crossPending_ = false;
+    NeighborList pairs_;
+    WallContactList wallContacts_;
+    std::vector<Vec3> referencePositions_;
+    std::vector<PairHistory> pendingPairHistory_;
+    std::vector<WallHistory> pendingWallHistory_;
+    bool historyTaken_ = false;
+    std::vector<char> insertionDone_;
+    std::vector<LostParticle> lost_;
+    struct CrossForce {
+        Vec3 force, torqueI, torqueJ;
+    };
+    std::vector<CrossForce> crossForces_;
+    struct BlockStats {
+        std::uint64_t pairContacts = 0, wallContacts = 0, inside = 0;
+        OverlapExtreme pair, wall;
+    };
+    std::vector<BlockStats> blockStats_;
+    struct Drift {
+        double maxDisplacement2 = 0.0;
+        bool anyOutside = false;
+    };
+    std::vector<Drift> drift_;
+    mutable BlockScheduler scheduler_;
+    StepStatistics stats_;
+    Vec3 gravity_;
+    Vec3 domainMin_, domainMax_;
+    double dt_ = 0.0, time_ = 0.0, skin_ = 0.0, contactTime_ = 0.0, rebuildTime_ = 0.0;
+    double maxDisplacement_ = 0.0;
+    bool anyOutside_ = false;
+    std::uint64_t step_ = 0, nextId_ = 0, rebuilds_ = 0;
+    std::unique_ptr<tbb::task_arena> arena_;
+};
+
+}  // namespace sdfdem

@@ -1,0 +1,21 @@
+// A wall of the run: its shape in its own frame, its prescribed motion, its material.
+#pragma once
+
+#include <string>
+
+#include "solver/engine/wall_motion.h"
+#include "solver/engine/wall_shape.h"
+
+namespace sdfdem {
+
+struct Wall {
+    std::string name;
+    WallShape shape;
+    WallMotion motion;
+    std::uint32_t material = 0;
+    /// The largest distance any point of the wall's bounding box moves between two poses, for
+    /// the neighbour-list rebuild test (infinite for a moving plane).
+    double displacementBetween(const WallKinematics& a, const WallKinematics& b) const;
+};
+
+}  // namespace sdfdem

@@ -1,0 +1,49 @@
+// Candidate particle–wall contacts: the (particle, wall) pairs that may touch before the next
+// neighbour-list rebuild, grouped by particle block like the pair list (neighbor_list.h), with
+// their tangential springs.
+//
+// A particle is a candidate for a wall when φ < r + skin at build time. Particles outside the
+// grid's bounding box (by more than r + skin) are skipped without a lookup, and so are those in
+// the grid's inactive exterior, where φ is the background value ≥ the band ≥ r + skin. The
+// rebuild test in Simulation adds the wall's own displacement to the particles'. Each candidate
+// keeps the interpolant of the voxel cell it was last looked up in (wall_shape.h's WallCell).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "solver/engine/wall.h"
+
+namespace sdfdem {
+
+struct WallContact {
+    std::uint32_t particle;  ///< slot
+    std::uint32_t wall;
+    Vec3 spring;  ///< tangential history ξ, m
+};
+
+struct WallHistory {
+    std::uint64_t id;
+    std::uint32_t wall;
+    Vec3 spring;
+};
+
+class WallContactList {
+  public:
+    /// @param kinematics  each wall's pose at build time
+    /// @param history     springs to carry over, sorted by (id, wall)
+    void build(const std::vector<Vec3>& positions, const std::vector<double>& radius,
+               const std::vector<std::uint64_t>& ids, double skin, const std::vector<Wall>& walls,
+               const std::vector<WallKinematics>& kinematics,
+               const std::vector<WallHistory>& history);
+
+    std::vector<WallHistory> history(const std::vector<std::uint64_t>& ids) const;
+
+    // Candidates of block b (neighbor_list.h's blocks): contacts[blockStart[b] .. [b+1]).
+    std::vector<WallContact> contacts;
+    /// Per contact, the cell its particle was last looked up in (wall_shape.h).
+    std::vector<WallCell> cells;
+    std::vector<std::uint32_t> blockStart;
+};
+
+}  // namespace sdfdem

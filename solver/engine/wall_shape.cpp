@@ -1,0 +1,188 @@
+#include "solver/engine/wall_shape.h"
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+#include <nanovdb/NanoVDB.h>
+#include <nanovdb/util/GridHandle.h>
+#include <nanovdb/util/OpenToNanoVDB.h>
+#include <openvdb/openvdb.h>
+
+#include "core/error.h"
+#include "sdfgrid/grid_validation.h"
+
+namespace sdfdem {
+
+struct WallShape::Grid {
+    nanovdb::GridHandle<nanovdb::HostBuffer> handle;
+    const nanovdb::NanoGrid<float>* grid = nullptr;
+    /// Unique for the process's lifetime, unlike the address (a freed grid's memory can hold
+    /// the next one), so per-thread accessor caches can tell grids apart.
+    std::uint64_t serial = 0;
+};
+
+namespace {
+std::atomic<std::uint64_t> gNextGridSerial{1};
+}
+
+WallShape WallShape::plane(const Vec3& point, const Vec3& normal) {
+    WallShape s;
+    s.isPlane_ = true;
+    s.planePoint_ = point;
+    s.planeNormal_ = normal.normalized();
+    const double inf = std::numeric_limits<double>::infinity();
+    s.boundsMin_ = Vec3::Constant(-inf);
+    s.boundsMax_ = Vec3::Constant(inf);
+    return s;
+}
+
+WallShape WallShape::fromGrid(const WallGrid& wall) {
+    const openvdb::FloatGrid& g = *wall.grid;
+    const openvdb::math::Transform& xf = g.transform();
+    const openvdb::Vec3d o = xf.indexToWorld(openvdb::Vec3d(0, 0, 0));
+    const double h = wall.voxelM;
+    // The sampler maps wall-frame points to index space by (x − origin)/h, so the grid must
+    // have an axis-aligned uniform transform; sdfgrid has checked the voxels are uniform.
+    for (int axis = 0; axis < 3; ++axis) {
+        openvdb::Vec3d e(0, 0, 0);
+        e[axis] = 1.0;
+        const openvdb::Vec3d d = xf.indexToWorld(e) - o;
+        for (int c = 0; c < 3; ++c) {
+            const double want = c == axis ? h : 0.0;
+            if (!xf.isLinear() || std::abs(d[c] - want) > 1e-9 * h)
+                throw UsageError(
+                    fmt::format("{} grid '{}': its index space is rotated or sheared relative to "
+                                "its world frame; sdfdem needs an axis-aligned voxel grid",
+                                wall.file, wall.name),
+                    "regenerate it with mesh2sdf, and rotate the wall with the scenario's "
+                    "rotation key instead");
+        }
+    }
+    auto data = std::make_shared<Grid>();
+    data->handle = nanovdb::openToNanoVDB(g);
+    data->grid = data->handle.grid<float>();
+    data->serial = gNextGridSerial++;
+    SDFDEM_ASSERT(data->grid != nullptr, "openToNanoVDB of a FloatGrid gives a float grid");
+
+    WallShape s;
+    s.isPlane_ = false;
+    s.voxel_ = h;
+    s.invVoxel_ = 1.0 / h;
+    s.exteriorBand_ = wall.exteriorBandM;
+    s.origin_ = Vec3(o[0], o[1], o[2]);
+    const openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
+    // One voxel of margin: trilinear stencils at the box's edge still see active values.
+    s.boundsMin_ = s.origin_ + h * Vec3(box.min().x() - 1, box.min().y() - 1, box.min().z() - 1);
+    s.boundsMax_ = s.origin_ + h * Vec3(box.max().x() + 1, box.max().y() + 1, box.max().z() + 1);
+    s.grid_ = std::move(data);
+    return s;
+}
+
+bool WallShape::farOutside(const Vec3& p, double margin) const {
+    if (isPlane_) return false;
+    return (p.array() < boundsMin_.array() - margin).any() ||
+           (p.array() > boundsMax_.array() + margin).any();
+}
+
+bool WallShape::sample(const Vec3& p, WallSample& out) const {
+    WallCell cell;
+    return sample(p, cell, out);
+}
+
+bool WallShape::sample(const Vec3& p, WallCell& cell, WallSample& out) const {
+    if (isPlane_) {
+        // φ = (x − p0) · n̂: exact, and its gradient is n̂ everywhere.
+        out.phi = (p - planePoint_).dot(planeNormal_);
+        out.gradient = planeNormal_;
+        return true;
+    }
+    if (farOutside(p, 0.0)) return false;
+    const Vec3 u = (p - origin_) * invVoxel_;
+    const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
+    const std::int32_t ijk[3] = {static_cast<std::int32_t>(fx), static_cast<std::int32_t>(fy),
+                                 static_cast<std::int32_t>(fz)};
+    if (!cell.valid || ijk[0] != cell.ijk[0] || ijk[1] != cell.ijk[1] || ijk[2] != cell.ijk[2])
+        loadCell(ijk, cell);
+    interpolate(cell, u.x() - fx, u.y() - fy, u.z() - fz, out);
+    return true;
+}
+
+void WallShape::loadCell(const std::int32_t (&ijk)[3], WallCell& cell) const {
+    // One accessor per thread and grid, kept between calls: its cached path to the last leaf
+    // makes the next particle's lookup (usually in the same leaf, particles being in Morton
+    // order) nearly free. It is a pure cache; the values read do not depend on it.
+    using Accessor = nanovdb::DefaultReadAccessor<float>;
+    thread_local std::uint64_t cachedSerial = 0;
+    thread_local std::optional<Accessor> cachedAccessor;
+    if (cachedSerial != grid_->serial) {
+        cachedAccessor.emplace(grid_->grid->getAccessor());
+        cachedSerial = grid_->serial;
+    }
+    Accessor& acc = *cachedAccessor;
+    auto read = [&](int a, int b, int c) {  // block index → grid value, a ∈ 0..5 ↔ ijk − 2 + a
+        return static_cast<double>(
+            acc.getValue(nanovdb::Coord(ijk[0] - 2 + a, ijk[1] - 2 + b, ijk[2] - 2 + c)));
+    };
+    // First the corners and their axis neighbours. When every corner is linear along every
+    // axis, no crease passes through the cell (one would put a kink within a voxel of some
+    // corner on the edge it crosses) and φ is linear in it: trilinear is exact.
+    CellBlock block;
+    for (int a = 1; a <= 4; ++a)
+        for (int b = 1; b <= 4; ++b)
+            for (int c = 1; c <= 4; ++c) block[a][b][c] = read(a, b, c);
+    bool linear = true;
+    for (int a = 2; a <= 3; ++a)
+        for (int b = 2; b <= 3; ++b)
+            for (int c = 2; c <= 3; ++c) {
+                cell.v[a - 2][b - 2][c - 2] = block[a][b][c];
+                linear = linear && nodeIsLinear(block, a, b, c, voxel_);
+            }
+    cell.planes = CellPlanes{};
+    if (!linear) {
+        // The shell around: the neighbours of the 4³ nodes whose planes may explain the cell.
+        for (int a = 0; a <= 5; ++a)
+            for (int b = 0; b <= 5; ++b)
+                for (int c = 0; c <= 5; ++c)
+                    if (a == 0 || a == 5 || b == 0 || b == 5 || c == 0 || c == 5)
+                        block[a][b][c] = read(a, b, c);
+        cell.planes = findCreasePlanes(block, voxel_);
+    }
+    cell.ijk[0] = ijk[0];
+    cell.ijk[1] = ijk[1];
+    cell.ijk[2] = ijk[2];
+    cell.valid = true;
+}
+
+void WallShape::interpolate(const WallCell& cell, double x, double y, double z,
+                            WallSample& out) const {
+    // Trilinear interpolation φ(x,y,z) = Σ v_abc · wa(x) wb(y) wc(z), and its exact partials.
+    const auto& v = cell.v;
+    const double x0 = 1.0 - x, y0 = 1.0 - y, z0 = 1.0 - z;
+    const double c00 = v[0][0][0] * z0 + v[0][0][1] * z, c01 = v[0][1][0] * z0 + v[0][1][1] * z;
+    const double c10 = v[1][0][0] * z0 + v[1][0][1] * z, c11 = v[1][1][0] * z0 + v[1][1][1] * z;
+    const double c0 = c00 * y0 + c01 * y, c1 = c10 * y0 + c11 * y;
+    out.phi = c0 * x0 + c1 * x;
+    const double dx = c1 - c0;
+    const double dy = (c01 - c00) * x0 + (c11 - c10) * x;
+    const double d00 = v[0][0][1] - v[0][0][0], d01 = v[0][1][1] - v[0][1][0];
+    const double d10 = v[1][0][1] - v[1][0][0], d11 = v[1][1][1] - v[1][1][0];
+    const double dz = (d00 * y0 + d01 * y) * x0 + (d10 * y0 + d11 * y) * x;
+    out.gradient = Vec3(dx, dy, dz) * invVoxel_;
+    if (cell.planes.count == 0) return;
+    // At a crease the faces' planes give the true distance, min_k φ_k, which the trilinear
+    // interpolant of a concave function never exceeds; taking the larger of the two keeps the
+    // trilinear value wherever the planes would undercut it (never adding overlap), and the
+    // gradient is that of whichever is taken.
+    int k;
+    const double m = cell.planes.minimum(x, y, z, k);
+    if (m > out.phi) {
+        out.phi = m;
+        const double* p = cell.planes.plane[k];
+        out.gradient = Vec3(p[0], p[1], p[2]) * invVoxel_;
+    }
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,596 @@
+#include "solver/output/hdf5_file.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstring>
+#include <type_traits>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/error.h"
+
+namespace sdfdem {
+namespace fs = std::filesystem;
+
+// The header keeps hdf5.h out of every file that includes it by storing the id as int64_t.
+static_assert(std::is_same_v<hid_t, std::int64_t>, "HDF5 >= 1.10 is required (64-bit hid_t)");
+
+namespace {
+
+// Closes an HDF5 identifier when it goes out of scope, so that no early return or exception
+// leaves an object open (an open object keeps the file open past H5Fclose).
+class Handle {
+public:
+    using Closer = herr_t (*)(hid_t);
+    Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+    ~Handle() {
+        if (id_ >= 0) closer_(id_);
+    }
+    Handle(Handle&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = -1; }
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    Handle& operator=(Handle&&) = delete;
+    hid_t get() const { return id_; }
+    bool valid() const { return id_ >= 0; }
+
+private:
+    hid_t id_;
+    Closer closer_;
+};
+
+// Errors are reported through exceptions; HDF5's own printing to stderr would only repeat
+// them in a form users cannot act on. Automatic printing is per process in serial builds.
+void silenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+// The innermost message of HDF5's error stack ("file signature not found", "object 'x'
+// doesn't exist"): the most specific, hence the most useful one. Clears the stack.
+std::string hdf5Detail() {
+    std::string detail;
+    H5Ewalk2(
+        H5E_DEFAULT, H5E_WALK_UPWARD,
+        [](unsigned n, const H5E_error2_t* err, void* out) -> herr_t {
+            if (n == 0 && err->desc != nullptr) *static_cast<std::string*>(out) = err->desc;
+            return 0;
+        },
+        &detail);
+    H5Eclear2(H5E_DEFAULT);
+    return detail;
+}
+
+// "a/b" and "/a/b/" both become "/a/b"; the root stays "/".
+std::string normalise(const std::string& path) {
+    std::string p = (path.empty() || path[0] != '/') ? "/" + path : path;
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    return p;
+}
+
+// Link creation that makes missing groups on the way ("/a/b/c" creates /a and /a/b).
+Handle makeLcpl() {
+    Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    if (lcpl.valid()) H5Pset_create_intermediate_group(lcpl.get(), 1);
+    return lcpl;
+}
+
+std::string joinShape(const Hdf5Shape& shape) {
+    return shape.empty() ? "scalar" : fmt::format("{}", fmt::join(shape, " × "));
+}
+
+}  // namespace
+
+// ---- files ---------------------------------------------------------------------------------
+
+Hdf5File Hdf5File::create(const fs::path& path) {
+    silenceHdf5();
+    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (id < 0) {
+        throw InputError(
+            fmt::format("cannot create HDF5 file '{}': {}", path.string(), hdf5Detail()));
+    }
+    return Hdf5File(path, id);
+}
+
+namespace {
+hid_t openExisting(const fs::path& path, unsigned flags) {
+    silenceHdf5();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+        throw InputError(fmt::format("'{}': no such file", path.string()));
+    }
+    if (fs::is_directory(path, ec)) {
+        throw InputError(fmt::format("'{}' is a directory, not an HDF5 file", path.string()));
+    }
+    // H5Fis_hdf5 reads only the signature, so a text file gets a message in plain words.
+    if (H5Fis_hdf5(path.c_str()) <= 0) {
+        hdf5Detail();
+        throw InputError(fmt::format("'{}' is not an HDF5 file", path.string()),
+                         "the file may be truncated or of another format");
+    }
+    const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
+    if (id < 0) {
+        throw InputError(fmt::format("cannot open HDF5 file '{}': {}", path.string(),
+                                     hdf5Detail()),
+                         "the file may be truncated, or open for writing by another program");
+    }
+    return id;
+}
+}  // namespace
+
+Hdf5File Hdf5File::openReadOnly(const fs::path& path) {
+    return Hdf5File(path, openExisting(path, H5F_ACC_RDONLY));
+}
+
+Hdf5File Hdf5File::openReadWrite(const fs::path& path) {
+    return Hdf5File(path, openExisting(path, H5F_ACC_RDWR));
+}
+
+Hdf5File::~Hdf5File() {
+    if (id_ >= 0) H5Fclose(id_);
+}
+
+Hdf5File::Hdf5File(Hdf5File&& other) noexcept
+    : path_(std::move(other.path_)), id_(other.id_) {
+    other.id_ = -1;
+}
+
+Hdf5File& Hdf5File::operator=(Hdf5File&& other) noexcept {
+    if (this != &other) {
+        if (id_ >= 0) H5Fclose(id_);
+        path_ = std::move(other.path_);
+        id_ = other.id_;
+        other.id_ = -1;
+    }
+    return *this;
+}
+
+void Hdf5File::close() {
+    if (id_ < 0) return;
+    const hid_t id = id_;
+    id_ = -1;
+    if (H5Fclose(id) < 0) {
+        throw InputError(fmt::format("cannot close HDF5 file '{}': {}", path_.string(),
+                                     hdf5Detail()));
+    }
+}
+
+void Hdf5File::notA(const char* kind, const std::string& object) const {
+    H5Eclear2(H5E_DEFAULT);  // HDF5's "not a dataset" would only repeat ours
+    throw InputError(fmt::format("'{}': '{}' is not a {}", path_.string(), object, kind));
+}
+
+void Hdf5File::requireOpen(const std::string& object) const {
+    silenceHdf5();
+    if (id_ < 0) {
+        throw InputError(fmt::format("'{}': file is closed (accessing '{}')", path_.string(),
+                                     object));
+    }
+}
+
+void Hdf5File::fail(const std::string& what, const std::string& object) const {
+    const std::string detail = hdf5Detail();
+    throw InputError(fmt::format("'{}': {} '{}'{}", path_.string(), what, object,
+                                 detail.empty() ? "" : ": " + detail));
+}
+
+namespace {
+
+// True if every link on the way to `p` exists. H5Lexists fails, rather than returning false,
+// when an intermediate group is missing, hence the walk.
+bool linkChainExists(hid_t file, const std::string& p) {
+    if (p == "/") return true;
+    std::size_t pos = 0;
+    while (pos != std::string::npos) {
+        pos = p.find('/', pos + 1);
+        const std::string prefix = p.substr(0, pos);
+        if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) {
+            H5Eclear2(H5E_DEFAULT);
+            return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+bool Hdf5File::exists(const std::string& path) const {
+    requireOpen(path);
+    const std::string p = normalise(path);
+    if (p == "/") return true;
+    if (!linkChainExists(id_, p)) return false;
+    // Resolves soft and external links: a dangling one is an error here, i.e. not there.
+    const htri_t found = H5Oexists_by_name(id_, p.c_str(), H5P_DEFAULT);
+    H5Eclear2(H5E_DEFAULT);
+    return found > 0;
+}
+
+std::vector<std::string> Hdf5File::children(const std::string& groupPath) const {
+    requireOpen(groupPath);
+    const std::string p = normalise(groupPath);
+    if (!exists(p)) fail("no group", p);
+    Handle group(H5Gopen2(id_, p.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!group.valid()) notA("group", p);
+    H5G_info_t info;
+    if (H5Gget_info(group.get(), &info) < 0) fail("cannot list group", p);
+    std::vector<std::string> names;
+    names.reserve(info.nlinks);
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+        const ssize_t size = H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i,
+                                                nullptr, 0, H5P_DEFAULT);
+        if (size < 0) fail("cannot list group", p);
+        std::string name(static_cast<std::size_t>(size) + 1, '\0');
+        H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
+                           name.size(), H5P_DEFAULT);
+        name.resize(static_cast<std::size_t>(size));
+        names.push_back(std::move(name));
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+void Hdf5File::createExternalLink(const std::string& linkPath, const std::string& targetFile,
+                                  const std::string& targetObjectPath) {
+    requireOpen(linkPath);
+    const std::string p = normalise(linkPath);
+    if (linkChainExists(id_, p) && H5Ldelete(id_, p.c_str(), H5P_DEFAULT) < 0) {
+        fail("cannot replace link", p);
+    }
+    Handle lcpl = makeLcpl();
+    if (H5Lcreate_external(targetFile.c_str(), targetObjectPath.c_str(), id_, p.c_str(),
+                           lcpl.get(), H5P_DEFAULT) < 0) {
+        fail(fmt::format("cannot create an external link to '{}:{}' at", targetFile,
+                         targetObjectPath),
+             p);
+    }
+}
+
+// ---- datasets ------------------------------------------------------------------------------
+
+namespace {
+
+Handle makeSpace(const Hdf5Shape& shape) {
+    if (shape.empty()) return Handle(H5Screate(H5S_SCALAR), H5Sclose);
+    const std::vector<hsize_t> dims(shape.begin(), shape.end());
+    return Handle(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                  H5Sclose);
+}
+
+std::uint64_t elementCount(const Hdf5Shape& shape) {
+    std::uint64_t n = 1;
+    for (std::uint64_t d : shape) n *= d;
+    return n;
+}
+
+}  // namespace
+
+void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType,
+                            std::int64_t fileType, const void* data, const Hdf5Shape& shape) {
+    requireOpen(path);
+    const std::string p = normalise(path);
+    if (p == "/") fail("cannot write a dataset at the root", p);
+    Handle space = makeSpace(shape);
+    if (!space.valid()) fail(fmt::format("cannot make a dataspace of {} for", joinShape(shape)), p);
+    if (linkChainExists(id_, p) && H5Ldelete(id_, p.c_str(), H5P_DEFAULT) < 0) {
+        fail("cannot replace dataset", p);
+    }
+    Handle lcpl = makeLcpl();
+    Handle dataset(
+        H5Dcreate2(id_, p.c_str(), fileType, space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Dclose);
+    if (!dataset.valid()) fail("cannot create dataset", p);
+    // An empty dataset needs no write, and H5Dwrite refuses a null buffer even for 0 values.
+    if (elementCount(shape) == 0) return;
+    if (data == nullptr) fail("no data given for dataset", p);
+    if (H5Dwrite(dataset.get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+        fail("cannot write dataset", p);
+    }
+}
+
+// Files store little-endian standard types, the same bytes on every machine we run on, and
+// what h5py and ParaView expect; memory uses the native types.
+void Hdf5File::writeDoubles(const std::string& path, const double* data,
+                            const Hdf5Shape& shape) {
+    writeNumbers(path, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, data, shape);
+}
+void Hdf5File::writeFloats(const std::string& path, const float* data, const Hdf5Shape& shape) {
+    writeNumbers(path, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, data, shape);
+}
+void Hdf5File::writeInt64s(const std::string& path, const std::int64_t* data,
+                           const Hdf5Shape& shape) {
+    writeNumbers(path, H5T_NATIVE_INT64, H5T_STD_I64LE, data, shape);
+}
+void Hdf5File::writeUInt64s(const std::string& path, const std::uint64_t* data,
+                            const Hdf5Shape& shape) {
+    writeNumbers(path, H5T_NATIVE_UINT64, H5T_STD_U64LE, data, shape);
+}
+void Hdf5File::writeUInt32s(const std::string& path, const std::uint32_t* data,
+                            const Hdf5Shape& shape) {
+    writeNumbers(path, H5T_NATIVE_UINT32, H5T_STD_U32LE, data, shape);
+}
+void Hdf5File::writeUInt8s(const std::string& path, const std::uint8_t* data,
+                           const Hdf5Shape& shape) {
+    writeNumbers(path, H5T_NATIVE_UINT8, H5T_STD_U8LE, data, shape);
+}
+
+namespace {
+
+// A fixed-length string type; NULLPAD so that a string filling the whole width needs no
+// terminator (h5py and ParaView read both paddings).
+Handle fixedStringType(std::size_t size) {
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), std::max<std::size_t>(size, 1));
+    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+    return type;
+}
+
+// Reads `count` strings of `type` (fixed or variable length) from a dataset or attribute.
+// `read` is H5Dread or H5Aread bound to the object.
+template <typename ReadFn>
+bool readStringValues(hid_t fileType, hid_t space, std::size_t count, ReadFn read,
+                      std::vector<std::string>& out) {
+    out.clear();
+    if (count == 0) return true;
+    if (H5Tis_variable_str(fileType) > 0) {
+        Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+        H5Tset_size(mem.get(), H5T_VARIABLE);
+        std::vector<char*> buffer(count, nullptr);
+        if (read(mem.get(), buffer.data()) < 0) return false;
+        for (const char* s : buffer) out.emplace_back(s != nullptr ? s : "");
+#if H5_VERSION_GE(1, 12, 0)
+        H5Treclaim(mem.get(), space, H5P_DEFAULT, buffer.data());
+#else
+        H5Dvlen_reclaim(mem.get(), space, H5P_DEFAULT, buffer.data());
+#endif
+        return true;
+    }
+    const std::size_t size = H5Tget_size(fileType);
+    Handle mem = fixedStringType(size);
+    std::vector<char> buffer(count * size, '\0');
+    if (read(mem.get(), buffer.data()) < 0) return false;
+    for (std::size_t i = 0; i < count; ++i) {
+        const char* s = buffer.data() + i * size;
+        out.emplace_back(s, strnlen(s, size));
+    }
+    return true;
+}
+
+}  // namespace
+
+void Hdf5File::writeStrings(const std::string& path, const std::vector<std::string>& values) {
+    requireOpen(path);
+    const std::string p = normalise(path);
+    std::size_t width = 1;
+    for (const std::string& v : values) width = std::max(width, v.size());
+    std::vector<char> buffer(values.size() * width, '\0');
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        std::memcpy(buffer.data() + i * width, values[i].data(), values[i].size());
+    }
+    Handle type = fixedStringType(width);
+    writeNumbers(p, type.get(), type.get(), buffer.data(), {values.size()});
+}
+
+namespace {
+
+// The dataset's dimensions into `shape`; false if its dataspace cannot be read.
+bool datasetDims(hid_t dataset, Hdf5Shape& shape) {
+    Handle space(H5Dget_space(dataset), H5Sclose);
+    if (!space.valid()) return false;
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 0) return false;
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0) {
+        return false;
+    }
+    shape.assign(dims.begin(), dims.end());
+    return true;
+}
+
+}  // namespace
+
+Hdf5Shape Hdf5File::datasetShape(const std::string& path) const {
+    requireOpen(path);
+    const std::string p = normalise(path);
+    if (!exists(p)) fail("no dataset", p);
+    Handle dataset(H5Dopen2(id_, p.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!dataset.valid()) notA("dataset", p);
+    Hdf5Shape shape;
+    if (!datasetDims(dataset.get(), shape)) fail("cannot read the shape of dataset", p);
+    return shape;
+}
+
+template <typename T>
+std::vector<T> Hdf5File::readAs(const std::string& path, std::int64_t memType, bool integer,
+                                Hdf5Shape* shapeOut) const {
+    requireOpen(path);
+    const std::string p = normalise(path);
+    if (!exists(p)) fail("no dataset", p);
+    Handle dataset(H5Dopen2(id_, p.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!dataset.valid()) notA("dataset", p);
+    Handle type(H5Dget_type(dataset.get()), H5Tclose);
+    const H5T_class_t typeClass = H5Tget_class(type.get());
+    const H5T_class_t wanted = integer ? H5T_INTEGER : H5T_FLOAT;
+    if (typeClass != wanted) {
+        fail(integer ? "expected integers in dataset" : "expected floating point in dataset", p);
+    }
+    Hdf5Shape shape;
+    if (!datasetDims(dataset.get(), shape)) fail("cannot read the shape of dataset", p);
+    std::vector<T> values(static_cast<std::size_t>(elementCount(shape)));
+    if (!values.empty() &&
+        H5Dread(dataset.get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+        fail("cannot read dataset", p);
+    }
+    if (shapeOut != nullptr) *shapeOut = std::move(shape);
+    return values;
+}
+
+std::vector<double> Hdf5File::readDoubles(const std::string& path, Hdf5Shape* shape) const {
+    return readAs<double>(path, H5T_NATIVE_DOUBLE, false, shape);
+}
+std::vector<float> Hdf5File::readFloats(const std::string& path, Hdf5Shape* shape) const {
+    return readAs<float>(path, H5T_NATIVE_FLOAT, false, shape);
+}
+std::vector<std::int64_t> Hdf5File::readInt64s(const std::string& path, Hdf5Shape* shape) const {
+    return readAs<std::int64_t>(path, H5T_NATIVE_INT64, true, shape);
+}
+std::vector<std::uint64_t> Hdf5File::readUInt64s(const std::string& path,
+                                                 Hdf5Shape* shape) const {
+    return readAs<std::uint64_t>(path, H5T_NATIVE_UINT64, true, shape);
+}
+std::vector<std::uint32_t> Hdf5File::readUInt32s(const std::string& path,
+                                                 Hdf5Shape* shape) const {
+    return readAs<std::uint32_t>(path, H5T_NATIVE_UINT32, true, shape);
+}
+std::vector<std::uint8_t> Hdf5File::readUInt8s(const std::string& path, Hdf5Shape* shape) const {
+    return readAs<std::uint8_t>(path, H5T_NATIVE_UINT8, true, shape);
+}
+
+std::vector<std::string> Hdf5File::readStrings(const std::string& path) const {
+    requireOpen(path);
+    const std::string p = normalise(path);
+    if (!exists(p)) fail("no dataset", p);
+    Handle dataset(H5Dopen2(id_, p.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!dataset.valid()) notA("dataset", p);
+    Handle type(H5Dget_type(dataset.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_STRING) fail("expected strings in dataset", p);
+    Hdf5Shape shape;
+    if (!datasetDims(dataset.get(), shape)) fail("cannot read the shape of dataset", p);
+    Handle space(H5Dget_space(dataset.get()), H5Sclose);
+    std::vector<std::string> values;
+    const hid_t ds = dataset.get();
+    auto read = [ds](hid_t mem, void* buf) {
+        return H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+    };
+    if (!readStringValues(type.get(), space.get(), elementCount(shape), read, values)) {
+        fail("cannot read dataset", p);
+    }
+    return values;
+}
+
+// ---- attributes ----------------------------------------------------------------------------
+
+namespace {
+
+// Opens the object carrying an attribute, creating a group there if nothing exists yet.
+hid_t openOrCreateObject(hid_t file, const std::string& p, bool create) {
+    if (create && !linkChainExists(file, p)) {
+        Handle lcpl = makeLcpl();
+        Handle group(H5Gcreate2(file, p.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+                     H5Gclose);
+        if (!group.valid()) return -1;
+    }
+    return H5Oopen(file, p.c_str(), H5P_DEFAULT);
+}
+
+}  // namespace
+
+void Hdf5File::writeScalarAttribute(const std::string& objectPath, const std::string& name,
+                                    std::int64_t memType, std::int64_t fileType,
+                                    const void* value) {
+    requireOpen(objectPath);
+    const std::string p = normalise(objectPath);
+    const std::string where = p + " @" + name;
+    Handle object(openOrCreateObject(id_, p, true), H5Oclose);
+    if (!object.valid()) fail("cannot open object", p);
+    if (H5Aexists(object.get(), name.c_str()) > 0 && H5Adelete(object.get(), name.c_str()) < 0) {
+        fail("cannot replace attribute", where);
+    }
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attribute(
+        H5Acreate2(object.get(), name.c_str(), fileType, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Aclose);
+    if (!attribute.valid()) fail("cannot create attribute", where);
+    if (H5Awrite(attribute.get(), memType, value) < 0) fail("cannot write attribute", where);
+}
+
+void Hdf5File::writeAttribute(const std::string& objectPath, const std::string& name,
+                              double value) {
+    writeScalarAttribute(objectPath, name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, &value);
+}
+void Hdf5File::writeAttribute(const std::string& objectPath, const std::string& name,
+                              std::int64_t value) {
+    writeScalarAttribute(objectPath, name, H5T_NATIVE_INT64, H5T_STD_I64LE, &value);
+}
+void Hdf5File::writeAttribute(const std::string& objectPath, const std::string& name,
+                              std::uint64_t value) {
+    writeScalarAttribute(objectPath, name, H5T_NATIVE_UINT64, H5T_STD_U64LE, &value);
+}
+void Hdf5File::writeAttribute(const std::string& objectPath, const std::string& name,
+                              const std::string& value) {
+    Handle type = fixedStringType(value.size());
+    std::vector<char> buffer(std::max<std::size_t>(value.size(), 1), '\0');
+    std::memcpy(buffer.data(), value.data(), value.size());
+    writeScalarAttribute(objectPath, name, type.get(), type.get(), buffer.data());
+}
+
+bool Hdf5File::hasAttribute(const std::string& objectPath, const std::string& name) const {
+    requireOpen(objectPath);
+    const std::string p = normalise(objectPath);
+    if (!exists(p)) return false;
+    Handle object(H5Oopen(id_, p.c_str(), H5P_DEFAULT), H5Oclose);
+    if (!object.valid()) fail("cannot open object", p);
+    const htri_t found = H5Aexists(object.get(), name.c_str());
+    if (found < 0) fail("cannot look up attribute", p + " @" + name);
+    return found > 0;
+}
+
+void Hdf5File::readScalarAttribute(const std::string& objectPath, const std::string& name,
+                                   std::int64_t memType, bool integer, void* value) const {
+    const std::string p = normalise(objectPath);
+    const std::string where = p + " @" + name;
+    if (!hasAttribute(p, name)) fail("no attribute", where);
+    Handle object(H5Oopen(id_, p.c_str(), H5P_DEFAULT), H5Oclose);
+    Handle attribute(H5Aopen(object.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
+    if (!attribute.valid()) fail("cannot open attribute", where);
+    Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != (integer ? H5T_INTEGER : H5T_FLOAT)) {
+        fail(integer ? "expected an integer in attribute" : "expected a number in attribute",
+             where);
+    }
+    Handle space(H5Aget_space(attribute.get()), H5Sclose);
+    if (H5Sget_simple_extent_npoints(space.get()) != 1) {
+        fail("expected a single value in attribute", where);
+    }
+    if (H5Aread(attribute.get(), memType, value) < 0) fail("cannot read attribute", where);
+}
+
+double Hdf5File::readAttributeDouble(const std::string& objectPath,
+                                     const std::string& name) const {
+    requireOpen(objectPath);
+    double value = 0;
+    readScalarAttribute(objectPath, name, H5T_NATIVE_DOUBLE, false, &value);
+    return value;
+}
+
+std::int64_t Hdf5File::readAttributeInt(const std::string& objectPath,
+                                        const std::string& name) const {
+    requireOpen(objectPath);
+    std::int64_t value = 0;
+    readScalarAttribute(objectPath, name, H5T_NATIVE_INT64, true, &value);
+    return value;
+}
+
+std::string Hdf5File::readAttributeString(const std::string& objectPath,
+                                          const std::string& name) const {
+    requireOpen(objectPath);
+    const std::string p = normalise(objectPath);
+    const std::string where = p + " @" + name;
+    if (!hasAttribute(p, name)) fail("no attribute", where);
+    Handle object(H5Oopen(id_, p.c_str(), H5P_DEFAULT), H5Oclose);
+    Handle attribute(H5Aopen(object.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
+    if (!attribute.valid()) fail("cannot open attribute", where);
+    Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_STRING) fail("expected a string in attribute", where);
+    Handle space(H5Aget_space(attribute.get()), H5Sclose);
+    if (H5Sget_simple_extent_npoints(space.get()) != 1) {
+        fail("expected a single string in attribute", where);
+    }
+    std::vector<std::string> values;
+    const hid_t a = attribute.get();
+    auto read = [a](hid_t mem, void* buf) { return H5Aread(a, mem, buf); };
+    if (!readStringValues(type.get(), space.get(), 1, read, values)) {
+        fail("cannot read attribute", where);
+    }
+    return values.front();
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,68 @@
+#include "solver/output/series_file.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace sdfdem {
+
+std::string SeriesFile::header(const std::string& extraHeader) {
+    std::string h =
+        "time_s,step,kinetic_energy_J,pair_contacts,wall_contacts,max_overlap_over_r,"
+        "particles,inserted,lost,inside_walls";
+    if (!extraHeader.empty()) h += "," + extraHeader;
+    return h;
+}
+
+SeriesFile SeriesFile::create(const std::filesystem::path& path, const std::string& extraHeader) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw UsageError(fmt::format("cannot write {}", path.string()), "check the -o folder");
+    std::fprintf(f, "%s\n", header(extraHeader).c_str());
+    std::fflush(f);
+    return SeriesFile(path, f);
+}
+
+SeriesFile SeriesFile::resume(const std::filesystem::path& path, std::uint64_t step,
+                              const std::string& extraHeader) {
+    std::ifstream in(path);
+    if (!in) return create(path, extraHeader);
+    std::string line, kept;
+    std::getline(in, line);
+    kept = header(extraHeader) + "\n";
+    while (std::getline(in, line)) {
+        std::stringstream row(line);
+        std::string t, s;
+        if (!std::getline(row, t, ',') || !std::getline(row, s, ',')) continue;
+        if (std::stoull(s) <= step) kept += line + "\n";
+    }
+    in.close();
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw UsageError(fmt::format("cannot write {}", path.string()), "check the -o folder");
+    std::fputs(kept.c_str(), f);
+    std::fflush(f);
+    return SeriesFile(path, f);
+}
+
+SeriesFile::~SeriesFile() {
+    if (file_) std::fclose(file_);
+}
+
+void SeriesFile::append(const Simulation& sim, const std::string& extraValues) {
+    const StepStatistics& st = sim.statistics();
+    // %.17g keeps every double exactly, so two runs' series can be compared byte for byte.
+    std::fprintf(file_, "%.17g,%llu,%.17g,%llu,%llu,%.17g,%zu,%llu,%zu,%llu", sim.time(),
+                 static_cast<unsigned long long>(sim.stepCount()),
+                 sim.particles().kineticEnergy(),
+                 static_cast<unsigned long long>(st.pairContacts),
+                 static_cast<unsigned long long>(st.wallContacts), st.maxOverlapRatio,
+                 sim.particles().size(), static_cast<unsigned long long>(sim.insertedCount()),
+                 sim.lost().size(), static_cast<unsigned long long>(st.insideWalls));
+    if (!extraValues.empty()) std::fprintf(file_, ",%s", extraValues.c_str());
+    std::fputc('\n', file_);
+    std::fflush(file_);
+}
+
+}  // namespace sdfdem

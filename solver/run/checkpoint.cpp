@@ -1,0 +1,180 @@
+#include "solver/run/checkpoint.h"
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "solver/output/hdf5_file.h"
+
+namespace sdfdem {
+
+namespace {
+
+constexpr const char* kFormat = "sdfdem-checkpoint/1";
+
+void writeVec3s(Hdf5File& f, const std::string& path, const std::vector<Vec3>& v) {
+    f.writeDoubles(path, v.empty() ? nullptr : v[0].data(), {v.size(), 3});
+}
+
+std::vector<Vec3> readVec3s(const Hdf5File& f, const std::string& path) {
+    Hdf5Shape shape;
+    const std::vector<double> d = f.readDoubles(path, &shape);
+    if (shape.size() != 2 || shape[1] != 3)
+        throw InputError(fmt::format("{}: dataset {} is not N×3", f.path().string(), path));
+    std::vector<Vec3> v(shape[0]);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = Vec3(d[3 * k], d[3 * k + 1], d[3 * k + 2]);
+    return v;
+}
+
+void writeSizes(Hdf5File& f, const std::string& path, const std::vector<double>& v) {
+    f.writeDoubles(path, v.data(), {v.size()});
+}
+
+}  // namespace
+
+void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
+    AtomicFile out(path);
+    {
+        Hdf5File f = Hdf5File::create(out.tempPath());
+        const SimulationState& s = c.state;
+        f.writeAttribute("/", "format", kFormat);
+        f.writeAttribute("/", "time", s.time);
+        f.writeAttribute("/", "step", s.step);
+        f.writeAttribute("/", "next_id", s.nextId);
+        f.writeAttribute("/", "rebuilds", s.rebuilds);
+        f.writeAttribute("/", "rebuild_time", s.rebuildTime);
+        f.writeAttribute("/", "end_time", c.endTime);
+        f.writeAttribute("/", "diefill_phase", static_cast<std::int64_t>(c.dieFill.phase));
+        f.writeAttribute("/", "diefill_stroke_start", c.dieFill.strokeStart);
+        f.writeAttribute("/", "diefill_bulk_density", c.dieFill.bulkDensity);
+        f.writeAttribute("/", "diefill_settled_time", c.dieFill.settledTime);
+        f.writeAttribute("/", "diefill_rest_time", c.dieFill.restTime);
+        f.writeAttribute("/", "next_snapshot", c.counters.nextSnapshot);
+        f.writeAttribute("/", "next_series", c.counters.nextSeries);
+        f.writeAttribute("/", "next_checkpoint", c.counters.nextCheckpoint);
+        f.writeAttribute("/", "last_snapshot_step", c.counters.lastSnapshotStep);
+        f.writeStrings("/scenario/file", {c.scenarioFile.string()});
+        f.writeStrings("/scenario/text", {c.scenarioText});
+
+        const Particles& p = s.particles;
+        writeVec3s(f, "/particles/position", p.position);
+        writeVec3s(f, "/particles/velocity", p.velocity);
+        writeVec3s(f, "/particles/angular_velocity", p.angularVelocity);
+        writeVec3s(f, "/particles/force", p.force);
+        writeVec3s(f, "/particles/torque", p.torque);
+        writeVec3s(f, "/particles/reference_position", s.referencePositions);
+        writeSizes(f, "/particles/radius", p.radius);
+        writeSizes(f, "/particles/mass", p.mass);
+        writeSizes(f, "/particles/inv_mass", p.invMass);
+        writeSizes(f, "/particles/inv_inertia", p.invInertia);
+        f.writeUInt64s("/particles/id", p.id.data(), {p.id.size()});
+        f.writeUInt32s("/particles/material", p.material.data(), {p.material.size()});
+
+        std::vector<std::uint64_t> lo, hi;
+        std::vector<Vec3> springs;
+        for (const PairHistory& h : s.pairHistory) {
+            lo.push_back(h.idLow);
+            hi.push_back(h.idHigh);
+            springs.push_back(h.spring);
+        }
+        f.writeUInt64s("/history/pairs/id_low", lo.data(), {lo.size()});
+        f.writeUInt64s("/history/pairs/id_high", hi.data(), {hi.size()});
+        writeVec3s(f, "/history/pairs/spring", springs);
+        std::vector<std::uint64_t> ids;
+        std::vector<std::uint32_t> walls;
+        springs.clear();
+        for (const WallHistory& h : s.wallHistory) {
+            ids.push_back(h.id);
+            walls.push_back(h.wall);
+            springs.push_back(h.spring);
+        }
+        f.writeUInt64s("/history/walls/id", ids.data(), {ids.size()});
+        f.writeUInt32s("/history/walls/wall", walls.data(), {walls.size()});
+        writeVec3s(f, "/history/walls/spring", springs);
+
+        std::vector<std::uint8_t> done(s.insertionDone.begin(), s.insertionDone.end());
+        f.writeUInt8s("/insertions/done", done.data(), {done.size()});
+        ids.clear();
+        std::vector<double> times;
+        std::vector<Vec3> where;
+        for (const LostParticle& l : s.lost) {
+            ids.push_back(l.id);
+            times.push_back(l.time);
+            where.push_back(l.position);
+        }
+        f.writeUInt64s("/lost/id", ids.data(), {ids.size()});
+        f.writeDoubles("/lost/time", times.data(), {times.size()});
+        writeVec3s(f, "/lost/position", where);
+        f.close();
+    }
+    out.commit();
+}
+
+Checkpoint readCheckpoint(const std::filesystem::path& path) {
+    Hdf5File f = Hdf5File::openReadOnly(path);
+    if (!f.hasAttribute("/", "format") || f.readAttributeString("/", "format") != kFormat)
+        throw InputError(fmt::format("{} is not an sdfdem checkpoint (no format attribute '{}')",
+                                     path.string(), kFormat),
+                         "pass the checkpoint.h5 of an sdfdem run");
+    Checkpoint c;
+    SimulationState& s = c.state;
+    s.time = f.readAttributeDouble("/", "time");
+    s.step = static_cast<std::uint64_t>(f.readAttributeInt("/", "step"));
+    s.nextId = static_cast<std::uint64_t>(f.readAttributeInt("/", "next_id"));
+    s.rebuilds = static_cast<std::uint64_t>(f.readAttributeInt("/", "rebuilds"));
+    s.rebuildTime = f.readAttributeDouble("/", "rebuild_time");
+    c.endTime = f.readAttributeDouble("/", "end_time");
+    c.dieFill.phase = static_cast<int>(f.readAttributeInt("/", "diefill_phase"));
+    c.dieFill.strokeStart = f.readAttributeDouble("/", "diefill_stroke_start");
+    c.dieFill.bulkDensity = f.readAttributeDouble("/", "diefill_bulk_density");
+    c.dieFill.settledTime = f.readAttributeDouble("/", "diefill_settled_time");
+    c.dieFill.restTime = f.readAttributeDouble("/", "diefill_rest_time");
+    c.counters.nextSnapshot = static_cast<std::uint64_t>(f.readAttributeInt("/", "next_snapshot"));
+    c.counters.nextSeries = static_cast<std::uint64_t>(f.readAttributeInt("/", "next_series"));
+    c.counters.nextCheckpoint =
+        static_cast<std::uint64_t>(f.readAttributeInt("/", "next_checkpoint"));
+    c.counters.lastSnapshotStep =
+        static_cast<std::uint64_t>(f.readAttributeInt("/", "last_snapshot_step"));
+    c.scenarioFile = f.readStrings("/scenario/file").at(0);
+    c.scenarioText = f.readStrings("/scenario/text").at(0);
+
+    Particles& p = s.particles;
+    p.position = readVec3s(f, "/particles/position");
+    p.velocity = readVec3s(f, "/particles/velocity");
+    p.angularVelocity = readVec3s(f, "/particles/angular_velocity");
+    p.force = readVec3s(f, "/particles/force");
+    p.torque = readVec3s(f, "/particles/torque");
+    s.referencePositions = readVec3s(f, "/particles/reference_position");
+    p.radius = f.readDoubles("/particles/radius");
+    p.mass = f.readDoubles("/particles/mass");
+    p.invMass = f.readDoubles("/particles/inv_mass");
+    p.invInertia = f.readDoubles("/particles/inv_inertia");
+    p.id = f.readUInt64s("/particles/id");
+    p.material = f.readUInt32s("/particles/material");
+    const std::size_t n = p.position.size();
+    for (std::size_t size : {p.velocity.size(), p.angularVelocity.size(), p.force.size(),
+                             p.torque.size(), p.radius.size(), p.mass.size(), p.invMass.size(),
+                             p.invInertia.size(), p.id.size(), p.material.size()})
+        if (size != n)
+            throw InputError(fmt::format("{}: particle arrays of different lengths",
+                                         path.string()));
+
+    const auto lo = f.readUInt64s("/history/pairs/id_low");
+    const auto hi = f.readUInt64s("/history/pairs/id_high");
+    const auto springs = readVec3s(f, "/history/pairs/spring");
+    for (std::size_t k = 0; k < lo.size(); ++k) s.pairHistory.push_back({lo[k], hi[k], springs.at(k)});
+    const auto ids = f.readUInt64s("/history/walls/id");
+    const auto walls = f.readUInt32s("/history/walls/wall");
+    const auto wallSprings = readVec3s(f, "/history/walls/spring");
+    for (std::size_t k = 0; k < ids.size(); ++k)
+        s.wallHistory.push_back({ids[k], walls.at(k), wallSprings.at(k)});
+    for (std::uint8_t d : f.readUInt8s("/insertions/done")) s.insertionDone.push_back(static_cast<char>(d));
+    const auto lostIds = f.readUInt64s("/lost/id");
+    const auto lostTimes = f.readDoubles("/lost/time");
+    const auto lostWhere = readVec3s(f, "/lost/position");
+    for (std::size_t k = 0; k < lostIds.size(); ++k)
+        s.lost.push_back({lostIds[k], lostTimes.at(k), lostWhere.at(k)});
+    return c;
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,45 @@
+// checkpoint.h5: the full state of a run, so that `sdfdem run --restart checkpoint.h5`
+// continues exactly as if the run had not stopped (DESIGN.md, "Determinism").
+//
+// Besides positions and velocities that means the forces of the last evaluation (the next
+// half-kick uses them), every tangential spring, the positions at the last neighbour rebuild
+// (the restarted run rebuilds the same lists from them, so forces are summed in the same order)
+// and the output counters. The scenario's text is embedded, so a checkpoint restarts on its own.
+//
+// Example:
+//   writeCheckpoint("out/run/checkpoint.h5", {sim.state(), counters, scenario});
+//   Checkpoint c = readCheckpoint("out/run/checkpoint.h5");
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "solver/diefill/die_fill.h"
+#include "solver/engine/simulation.h"
+
+namespace sdfdem {
+
+/// Where the outputs of a run stand, so a restart continues their numbering.
+struct OutputCounters {
+    std::uint64_t nextSnapshot = 0;    ///< index k of the next snapshot at k · interval
+    std::uint64_t nextSeries = 0;
+    std::uint64_t nextCheckpoint = 1;
+    std::uint64_t lastSnapshotStep = ~0ull;  ///< step of the last snapshot written
+};
+
+struct Checkpoint {
+    SimulationState state;
+    OutputCounters counters;
+    double endTime = 0.0;                ///< the run's end time (with --end-time applied)
+    DieFillState dieFill;                ///< the die-filling job's phase (when it has one)
+    std::filesystem::path scenarioFile;  ///< absolute
+    std::string scenarioText;
+};
+
+/// Writes atomically (temporary file, then rename).
+void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
+
+/// Throws InputError naming the file and dataset when it is not an sdfdem checkpoint.
+Checkpoint readCheckpoint(const std::filesystem::path& path);
+
+}  // namespace sdfdem
