@@ -95,3 +95,7 @@ add_executable(imaging_tests imaging_test.cpp)
 target_link_libraries(imaging_tests PRIVATE sdfdem_imaging ${STB_LIBRARY} GTest::gtest_main sdfdem_warnings)
 target_include_directories(imaging_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 gtest_discover_tests(imaging_tests DISCOVERY_TIMEOUT 60)
+
+# scripts/check-layout on a small project of its own: it must name an upward include and a
+# function over the limit (scripts/test runs it on this repository).
+add_test(NAME check_layout COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layout_test.sh ${PROJECT_SOURCE_DIR})
