@@ -22,7 +22,7 @@
 //   v.outlines.push_back(rectangleOutline(shoeX0, 0.0, shoeX1, 0.025, kBlack));
 //   SilhouetteMask mask = writeSphereViewPng(v, s, "out/images/front_0.25s.png");
 //   double area = projectedArea(mask);          // m²
-//   SurfaceProfile h = surfaceProfile(mask);    // h.v[i] at h.u[i], NaN over empty columns
+//   SurfaceProfile h = surfaceProfile(mask);    // h.h[i] at h.u[i], NaN over empty columns
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
-# sdfdem_sdfgrid: the .vdb file contract (DESIGN.md): read/write named level-set FloatGrids
-# with the sdf_ metadata, validation on load. OpenVDB only.
+# sdfdem_sdfgrid: the .vdb file contract (docs/grid-contract.md): read/write named level-set
+# FloatGrids with the sdf_ metadata, validation on load. OpenVDB only.
 add_library(sdfdem_sdfgrid STATIC
   grid_contract.cpp
   grid_io.cpp

@@ -1,4 +1,4 @@
-// The grid file contract's metadata (DESIGN.md, "The grid file contract").
+// The grid file contract's metadata (docs/grid-contract.md).
 //
 // Every wall grid mesh2sdf writes carries these sdf_ keys. A grid made by another tool lacks
 // them; readers then say which keys are missing and fall back to what the grid itself tells

@@ -64,7 +64,7 @@ target_link_libraries(pair_force_batch_baseline_tests PRIVATE sdfdem_contact_law
 target_compile_options(pair_force_batch_baseline_tests PRIVATE -ffp-contract=off)
 gtest_discover_tests(pair_force_batch_baseline_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "baseline.")
 
-# STEP and IGES through OpenCASCADE (issue 7): solids built with the OpenCASCADE API, written
+# STEP and IGES through OpenCASCADE (docs/mesh2sdf.md): solids built with the OpenCASCADE API, written
 # with its STEP/IGES writers, converted by mesh2sdf and compared with their analytic distance;
 # the gear die's STEP (geometries/make_step.cpp) against its STL. Only in builds that read CAD.
 if(SDFDEM_HAVE_OPENCASCADE)

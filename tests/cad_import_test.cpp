@@ -1,4 +1,4 @@
-// STEP and IGES in mesh2sdf (issue 7). Solids are built with the OpenCASCADE API and written
+// STEP and IGES in mesh2sdf (docs/mesh2sdf.md). Solids are built with the OpenCASCADE API and written
 // with its own STEP and IGES writers; mesh2sdf converts them as a user runs it, and the grid is
 // compared with the analytic signed distance of the solid — not of its tessellation — within
 // the chord error mesh2sdf reports + 1e-3 voxel. Then units (inch against mm), bad files and

@@ -1,4 +1,4 @@
-// The die-filling measurements against answers known independently (issue 6, "Must show" 3):
+// The die-filling measurements against answers known independently (docs/diefill.md):
 // counting the mass in the die against particles placed by hand, the cavity volume integrated
 // from the grid against the cavity's analytic volume, and the bulk density against lattice
 // packings of known fraction.

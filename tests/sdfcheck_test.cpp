@@ -86,7 +86,8 @@ TEST(SdfCheck, ComparesAGridWhoseLatticeIsShifted) {
     EXPECT_EQ(r.code, 0) << r.out;
 }
 
-// A good grid, then the four defects of the issue; each must be counted exactly and located.
+// A good grid, then four injected defects (flipped signs, shifted values, a NaN, a wrong tile);
+// each must be counted exactly and located.
 TEST(SdfCheck, InjectedDefectsAreFoundCountedAndLocated) {
     const auto dir = test::freshDirectory("check_defects");
     const fs::path obj = dir / "box.obj";

@@ -1,6 +1,7 @@
 // `sdfdem run` as users run it: determinism across thread counts and across a checkpoint and
-// restart (issue 5, "Must show" 7), and bad input (8): each a clear message naming the file,
-// line and key, exit code 2, and no output directory left behind.
+// restart (docs/design.md, "Threads, and why results are bit-identical"), and bad input: each
+// a clear message naming the file, line and key, exit code 2, and no output directory left
+// behind.
 #include <fstream>
 #include <regex>
 

@@ -1,4 +1,4 @@
-// The solver against analytic answers (issue 5, "Must show" 1–6): restitution and contact
+// The solver against analytic answers (docs/solver.md, "Validation"): restitution and contact
 // time, static overlap under load, rolling and sliding on an incline, energy and momentum
 // conservation, SDF wall against analytic plane, walls in motion. Every SDF wall here is a grid
 // that mesh2sdf made from a mesh, as users make them.

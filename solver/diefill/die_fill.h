@@ -1,5 +1,4 @@
-// The die-filling job (DESIGN.md, "Die-filling scenario"; docs/diefill.md): the phases of a
-// fill and what is measured on the way.
+// The die-filling job (docs/diefill.md): the phases of a fill and what is measured on the way.
 //
 //   pour    the insertion drops the powder into the shoe resting on the table left of the die
 //   settle  until the kinetic energy per particle falls below settled_kinetic_energy × m̄ g d̄
@@ -9,8 +8,8 @@
 //
 // Measured at every interval: the mass in the die (centre inside the cavity box, below the
 // table top, in free space), the fill ratio δ = die mass / (cavity volume × bulk density), and
-// the mass balance inserted = in shoe + on table + in die + lost (+ anything else, which is a
-// leak). The cavity volume is integrated from the die's grid.
+// the mass balance inserted = in shoe + on table + in die + off the table + lost (anything
+// elsewhere is a leak). The cavity volume is integrated from the die's grid.
 //
 // Example:
 //   DieFill fill(scenario, sim);          // integrates the cavity volume

@@ -1,5 +1,5 @@
 // The linear spring–dashpot contact law with Cundall–Strack tangential history, shared by
-// particle–particle and particle–wall contacts (DESIGN.md, "Solver").
+// particle–particle and particle–wall contacts (docs/solver.md, "Physics").
 //
 // Conventions: n is the unit normal pointing from the other body (particle j or the wall) into
 // particle i; δ > 0 the overlap; v_rel the velocity of i relative to the other body at the

@@ -7,8 +7,8 @@
 // "cross": its force is computed into a buffer (by the block of its lower slot) and applied
 // afterwards by each block in ascending pair order. Every particle therefore sums its forces in
 // one fixed order — within pairs, wall contacts, cross pairs, each ascending — whatever the
-// number of threads, with no atomics. After reordering particles by cell, blocks are compact
-// in space and few pairs are cross.
+// number of threads, with no atomics. The particles are kept in k-d tree order
+// (spatial_order.h), so blocks are compact in space and few pairs are cross.
 //
 // The list holds every pair closer than r_i + r_j + skin at build time; it stays valid until
 // some particle has moved more than skin/2 (two approaching particles close at most 2 × that).

@@ -1,6 +1,7 @@
 // The particles of a run as struct-of-arrays (Box2D v3 style): one contiguous array per field,
-// indexed by a particle's current slot. Slots change when particles are reordered by cell or
-// removed; `id` is the particle's identity for its whole life (outputs, history, restart).
+// indexed by a particle's current slot. Slots change when particles are reordered
+// (spatial_order.h) or removed; `id` is the particle's identity for its whole life (outputs,
+// history, restart).
 //
 // Hot state — what the force and integration loops touch every step — is position, velocity,
 // angular velocity, force, torque, radius and the inverse mass/inertia. Cold state (id,

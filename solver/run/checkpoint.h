@@ -1,5 +1,6 @@
 // checkpoint.h5: the full state of a run, so that `sdfdem run --restart checkpoint.h5`
-// continues exactly as if the run had not stopped (DESIGN.md, "Determinism").
+// continues exactly as if the run had not stopped (docs/design.md, "Threads, and why results
+// are bit-identical").
 //
 // Besides positions and velocities that means the forces of the last evaluation (the next
 // half-kick uses them), every tangential spring, the positions at the last neighbour rebuild
@@ -7,7 +8,9 @@
 // and the output counters. The scenario's text is embedded, so a checkpoint restarts on its own.
 //
 // Example:
-//   writeCheckpoint("out/run/checkpoint.h5", {sim.state(), counters, scenario});
+//   writeCheckpoint("out/run/checkpoint.h5",
+//                   {sim.state(), counters, scenario.simulation.endTime, DieFillState{},
+//                    std::filesystem::absolute(scenario.file), scenario.text});
 //   Checkpoint c = readCheckpoint("out/run/checkpoint.h5");
 #pragma once
 

@@ -6,8 +6,9 @@
 // user at the line to change.
 //
 // Example:
-//   Scenario s = loadScenarioFile("scenarios/drop.toml");
-//   Simulation sim(s, progress);
+//   Scenario s = loadScenarioFile("scenarios/validation_drop.toml");
+//   // solver/engine/simulation.h: the walls are loaded, the time step checked
+//   Simulation sim(s, [](const std::string& warning) { std::cerr << warning << "\n"; });
 #pragma once
 
 #include <array>
@@ -30,7 +31,7 @@ struct SimulationSpec {
     std::uint64_t seed = 1;
     int threads = 0;                     ///< 0: every core
     double skin = -1.0;                  ///< m; < 0: 0.1 × largest particle diameter
-    int reorderEvery = 20;               ///< neighbour rebuilds between reorderings by cell
+    int reorderEvery = 20;               ///< neighbour rebuilds between k-d tree reorderings
     std::string whereTimeStep;           ///< "file:line [simulation] time_step"
 };
 
@@ -144,8 +145,8 @@ struct OutputSpec {
     bool wallSurfaces = true;            ///< extract wall iso-surfaces for ParaView
 };
 
-/// The die-filling job (DESIGN.md, "Die-filling scenario"): pour into the shoe, settle, move
-/// the shoe across the die, stop, wait until the die's powder is at rest; measure as it goes.
+/// The die-filling job (docs/diefill.md): pour into the shoe, settle, move the shoe across the
+/// die, stop, wait until the die's powder is at rest; measure as it goes.
 struct DieFillSpec {
     bool enabled = false;
     std::string dieWall;              ///< the [[wall]] holding the cavity
