@@ -1,0 +1,116 @@
+// [contact], [[material]] and [[pair]] (material_sections.h; docs/scenario.md for the keys).
+#include "solver/scenario/material_sections.h"
+
+#include <algorithm>
+#include <map>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace sdfdem::scenario_toml {
+namespace {
+
+MaterialSpec readMaterial(const Section& s, Names& names) {
+    MaterialSpec m;
+    m.name = s.requiredString("name");
+    names.add(s, "name", m.name);
+    m.density = s.requiredNumber("density", Range::Positive);
+    m.restitution = s.number("restitution", m.restitution, Range::Restitution);
+    m.friction = s.number("friction", m.friction, Range::NonNegative);
+    m.rollingFriction = s.number("rolling_friction", m.rollingFriction, Range::NonNegative);
+    m.where = s.where();
+    return m;
+}
+
+/// "[[pair]] ['steel', 'glass']" when the materials can be read, else "[[pair]] #2".
+std::string pairLabel(const toml::table& t, std::size_t index) {
+    std::string label = fmt::format("[[pair]] #{}", index + 1);
+    if (const auto* m = t.get_as<toml::array>("materials");
+        m && m->size() == 2 && (*m)[0].is_string() && (*m)[1].is_string()) {
+        label = fmt::format("[[pair]] ['{}', '{}']", (*m)[0].as_string()->get(),
+                            (*m)[1].as_string()->get());
+    }
+    return label;
+}
+
+/// The pairs given so far (in name order) and the line of each.
+using PairsSeen = std::map<std::pair<std::string, std::string>, int>;
+
+PairSpec readPair(const Section& s, const Names& materials, PairsSeen& seen) {
+    PairSpec p;
+    const toml::array* names = s.array("materials", "an array of two material names");
+    if (!names) s.missing("materials");
+    if (names->size() != 2) {
+        s.fail("materials", fmt::format("expected two material names, got {}", names->size()));
+    }
+    p.materialA = materialRef(s, (*names)[0], s.path("materials[0]"), materials);
+    p.materialB = materialRef(s, (*names)[1], s.path("materials[1]"), materials);
+    const auto key = std::minmax(p.materialA, p.materialB);
+    const auto [it, inserted] = seen.emplace(key, s.lineOfKey("materials"));
+    if (!inserted) {
+        s.fail("materials", fmt::format("the pair '{}'/'{}' is already given at line {}", key.first,
+                                        key.second, it->second));
+    }
+    p.restitution = s.number("restitution", Range::Restitution);
+    p.friction = s.number("friction", Range::NonNegative);
+    p.rollingFriction = s.number("rolling_friction", Range::NonNegative);
+    p.where = s.where();
+    return p;
+}
+
+}  // namespace
+
+ContactSpec readContact(const SourceFile& f, const toml::table& t) {
+    const Section s(f, t, "[contact]", "",
+                    {"normal_stiffness", "tangential_stiffness", "damping", "normal_damping",
+                     "tangential_damping"});
+    ContactSpec c;
+    c.normalStiffness = s.requiredNumber("normal_stiffness", Range::Positive);
+    c.tangentialStiffness = s.number("tangential_stiffness", -1.0, Range::Positive);
+    const auto absolute = s.choice<bool>("damping", {{"restitution", false}, {"absolute", true}});
+    c.absoluteDamping = absolute.value_or(false);
+    s.rejectKeysNotFor("damping", c.absoluteDamping ? "absolute" : "restitution",
+                       absolute.has_value(),
+                       {{"normal_damping", {"absolute"}}, {"tangential_damping", {"absolute"}}});
+    if (c.absoluteDamping) {
+        c.normalDamping =
+            s.requiredNumber("normal_damping", Range::NonNegative, "damping = \"absolute\"");
+        c.tangentialDamping = s.number("tangential_damping", c.normalDamping, Range::NonNegative);
+    }
+    c.where = s.where();
+    return c;
+}
+
+std::vector<MaterialSpec> readMaterials(const SourceFile& f, const toml::table& root,
+                                        Names& names) {
+    std::vector<MaterialSpec> materials;
+    forEachElement(root, "material", [&](const toml::table& t, std::size_t i) {
+        materials.push_back(readMaterial(
+            Section(f, t, elementLabel("material", t, i), "",
+                    {"name", "density", "restitution", "friction", "rolling_friction"}),
+            names));
+    });
+    if (materials.empty()) {
+        throw UsageError(fmt::format("{}: no [[material]] section: define at least one", f.name),
+                         kDocsHint);
+    }
+    return materials;
+}
+
+std::vector<PairSpec> readPairs(const SourceFile& f, const toml::table& root,
+                                const Names& materials) {
+    std::vector<PairSpec> pairs;
+    PairsSeen seen;
+    forEachElement(root, "pair", [&](const toml::table& t, std::size_t i) {
+        pairs.push_back(
+            readPair(Section(f, t, pairLabel(t, i), "",
+                             {"materials", "restitution", "friction", "rolling_friction"}),
+                     materials, seen));
+    });
+    return pairs;
+}
+
+}  // namespace sdfdem::scenario_toml
