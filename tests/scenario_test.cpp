@@ -250,19 +250,34 @@ checkpoint_interval = 0.05
 wall_surfaces = false
 )";
 
-TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
-    write("walls/die.vdb", "stand-in: the parser only checks that the file exists");
-    write("stirrer.vdb", "stand-in");
-    const fs::path file = write("full.toml", kFull);
-    const Scenario s = loadScenarioFile(file);
-    const std::string name = file.string();
-    const auto where = [&](const std::string& marker) {
-        return fmt::format("{}:{}", name, lineOf(kFull, marker));
-    };
+/// kFull loaded from a file, with stand-ins for its two grids: each test below checks that one
+/// part of it lands in its fields.
+class FullScenario : public ScenarioFile {
+  protected:
+    void SetUp() override {
+        ScenarioFile::SetUp();
+        write("walls/die.vdb", "stand-in: the parser only checks that the file exists");
+        write("stirrer.vdb", "stand-in");
+        file_ = write("full.toml", kFull);
+        scenario_ = loadScenarioFile(file_);
+    }
 
-    EXPECT_EQ(s.file, file);
-    EXPECT_EQ(s.text, kFull);
+    /// "<file>:N", N the line of kFull's first line containing `marker`.
+    std::string where(const std::string& marker) const {
+        return fmt::format("{}:{}", file_.string(), lineOf(kFull, marker));
+    }
 
+    fs::path file_;
+    Scenario scenario_;
+};
+
+TEST_F(FullScenario, KeepsTheFileAndItsText) {
+    EXPECT_EQ(scenario_.file, file_);
+    EXPECT_EQ(scenario_.text, kFull);
+}
+
+TEST_F(FullScenario, SimulationKeys) {
+    const Scenario& s = scenario_;
     EXPECT_EQ(s.simulation.name, "full run");
     EXPECT_DOUBLE_EQ(s.simulation.timeStep, 2e-6);
     EXPECT_DOUBLE_EQ(s.simulation.endTime, 0.25);
@@ -272,7 +287,10 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_DOUBLE_EQ(s.simulation.skin, 1.5e-4);
     EXPECT_EQ(s.simulation.reorderEvery, 7);
     EXPECT_EQ(s.simulation.whereTimeStep, where("time_step") + " [simulation] time_step");
+}
 
+TEST_F(FullScenario, DomainAndContactKeys) {
+    const Scenario& s = scenario_;
     EXPECT_EQ(s.domain.min, (Vec3Spec{-0.05, -0.04, -0.01}));
     EXPECT_EQ(s.domain.max, (Vec3Spec{0.05, 0.04, 0.1}));
     EXPECT_EQ(s.domain.where, where("[domain]") + " [domain]");
@@ -283,7 +301,10 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_DOUBLE_EQ(s.contact.normalDamping, 0.02);
     EXPECT_DOUBLE_EQ(s.contact.tangentialDamping, 0.01);
     EXPECT_EQ(s.contact.where, where("[contact]") + " [contact]");
+}
 
+TEST_F(FullScenario, MaterialsAndPairs) {
+    const Scenario& s = scenario_;
     ASSERT_EQ(s.materials.size(), 2u);
     EXPECT_EQ(s.materials[0].name, "glass");
     EXPECT_DOUBLE_EQ(s.materials[0].density, 2500.0);
@@ -309,7 +330,11 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_FALSE(s.pairs[1].restitution.has_value());
     EXPECT_EQ(s.pairs[1].friction, 0.4);
     EXPECT_FALSE(s.pairs[1].rollingFriction.has_value());
+}
 
+TEST_F(FullScenario, GridWallWithVelocityMotion) {
+    const Scenario& s = scenario_;
+    const std::string name = file_.string();
     ASSERT_EQ(s.walls.size(), 3u);
     const WallSpec& die = s.walls[0];
     EXPECT_EQ(die.name, "die");
@@ -329,7 +354,11 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
               fmt::format("{}:{} [[wall]] 'die'", name, lineOf(kFull, "name = \"die\"") - 1));
     EXPECT_EQ(die.whereGrid, where("grid = \"walls") + " [[wall]] 'die' key grid");
     EXPECT_EQ(die.motion.where, where("[wall.motion]") + " [[wall]] 'die' key motion");
+}
 
+TEST_F(FullScenario, PlaneWallWithKeyframes) {
+    const Scenario& s = scenario_;
+    ASSERT_EQ(s.walls.size(), 3u);
     const WallSpec& floor = s.walls[1];
     EXPECT_EQ(floor.kind, WallSpec::Kind::Plane);
     EXPECT_TRUE(floor.gridFile.empty());
@@ -343,7 +372,11 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_EQ(floor.motion.positions,
               (std::vector<Vec3Spec>{{0, 0, 0}, {0.01, 0, 0}, {0.01, 0, 0.005}}));
     EXPECT_EQ(floor.motion.where, where("type = \"keyframes\"") + " [[wall]] 'floor' key motion");
+}
 
+TEST_F(FullScenario, GridWallWithRotation) {
+    const Scenario& s = scenario_;
+    ASSERT_EQ(s.walls.size(), 3u);
     const WallSpec& stirrer = s.walls[2];
     EXPECT_EQ(stirrer.gridFile, fs::absolute(dir_ / "stirrer.vdb").lexically_normal());
     EXPECT_TRUE(stirrer.gridName.empty());
@@ -354,7 +387,11 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_DOUBLE_EQ(stirrer.motion.angularVelocity, 3.14);
     EXPECT_DOUBLE_EQ(stirrer.motion.start, 0.1);
     EXPECT_TRUE(std::isinf(stirrer.motion.stop));
+}
 
+TEST_F(FullScenario, RandomInsertionWithNormalDiameters) {
+    const Scenario& s = scenario_;
+    const std::string name = file_.string();
     ASSERT_EQ(s.insertions.size(), 5u);
     const InsertionSpec& pour = s.insertions[0];
     EXPECT_EQ(pour.name, "pour");
@@ -378,7 +415,11 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_EQ(pour.angularVelocity, (Vec3Spec{1.0, 2.0, 3.0}));
     EXPECT_EQ(pour.where, fmt::format("{}:{} [[insertion]] 'pour'", name,
                                       lineOf(kFull, "name = \"pour\"") - 1));
+}
 
+TEST_F(FullScenario, LatticeMassFractionAndListInsertions) {
+    const Scenario& s = scenario_;
+    ASSERT_EQ(s.insertions.size(), 5u);
     const InsertionSpec& lattice = s.insertions[1];
     EXPECT_EQ(lattice.name, "insertion 2");
     EXPECT_EQ(lattice.diameter.distribution, DiameterSpec::Distribution::Uniform);
@@ -408,7 +449,10 @@ TEST_F(ScenarioFile, FullScenarioRoundTripsEveryField) {
     EXPECT_EQ(list.pattern, InsertionSpec::Pattern::List);
     EXPECT_DOUBLE_EQ(list.time, 0.2);
     EXPECT_EQ(list.positions, (std::vector<Vec3Spec>{{0, 0, 0.01}, {0.002, 0, 0.01}}));
+}
 
+TEST_F(FullScenario, OutputKeys) {
+    const Scenario& s = scenario_;
     EXPECT_DOUBLE_EQ(s.output.snapshotInterval, 0.01);
     EXPECT_DOUBLE_EQ(s.output.seriesInterval, 0.001);
     EXPECT_DOUBLE_EQ(s.output.checkpointInterval, 0.05);

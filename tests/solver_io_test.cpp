@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -550,104 +551,125 @@ void writeThreeFrames(SnapshotWriter& out) {
     out.write(c);
 }
 
-TEST(SnapshotWriter, WritesSnapshotsWallsAndIndexes) {
+// Each write leaves one snapshot file, named by its number, and nothing half-written.
+TEST(SnapshotWriter, WritesOneFilePerFrameAndNoTemporaries) {
     TempDir dir;
     SnapshotWriter out(dir.path(), testWalls(), {"steel", "glass"});
     EXPECT_EQ(out.count(), 0u);
     writeThreeFrames(out);
     EXPECT_EQ(out.count(), 3u);
 
-    // walls.h5: the surfaces in their wall frames.
-    {
-        const Hdf5File walls = Hdf5File::openReadOnly(dir / "walls.h5");
-        EXPECT_EQ(walls.children("/"), (std::vector<std::string>{"die", "punch"}));
-        Hdf5Shape shape;
-        EXPECT_EQ(walls.readFloats("/punch/vertices", &shape), testWalls()[1].second.vertices);
-        EXPECT_EQ(shape, (Hdf5Shape{4, 3}));
-        EXPECT_EQ(walls.readUInt32s("/punch/triangles", &shape),
-                  testWalls()[1].second.triangles);
-        EXPECT_EQ(shape, (Hdf5Shape{2, 3}));
-    }
     // The snapshot files.
     for (std::size_t k = 0; k < 3; ++k) {
         EXPECT_TRUE(fs::exists(SnapshotWriter::snapshotPath(dir.path(), k))) << k;
     }
     EXPECT_EQ(SnapshotWriter::snapshotPath(dir.path(), 2), dir / "snapshots/000002.h5");
-    {
-        const Hdf5File s = Hdf5File::openReadOnly(dir / "snapshots/000000.h5");
-        const SnapshotFrame a = makeFrame(0.0, 0, 3);
-        EXPECT_EQ(s.readAttributeDouble("/", "time"), 0.0);
-        EXPECT_EQ(s.readAttributeInt("/", "step"), 0);
-        Hdf5Shape shape;
-        EXPECT_EQ(s.readDoubles("/position", &shape), a.position);
-        EXPECT_EQ(shape, (Hdf5Shape{3, 3}));
-        EXPECT_EQ(s.readDoubles("/velocity"), a.velocity);
-        EXPECT_EQ(s.readDoubles("/angular_velocity"), a.angularVelocity);
-        EXPECT_EQ(s.readDoubles("/radius"), a.radius);
-        EXPECT_EQ(s.readUInt64s("/id"), a.id);
-        EXPECT_EQ(s.readUInt32s("/material"), a.material);
-        EXPECT_EQ(s.readDoubles("/speed"), (std::vector<double>{13, 26, 39}));
-        EXPECT_EQ(s.readUInt32s("/connectivity"), (std::vector<std::uint32_t>{0, 1, 2}));
-        EXPECT_EQ(s.readStrings("/material_names"), (std::vector<std::string>{"steel", "glass"}));
-        const std::array<double, 16> shoe = translation(1, 0, 0);
-        EXPECT_EQ(s.readDoubles("/walls/shoe/pose", &shape),
-                  std::vector<double>(shoe.begin(), shoe.end()));
-        EXPECT_EQ(shape, (Hdf5Shape{4, 4}));
-        // The fixed die is drawn from walls.h5; the moved punch from a copy in this file.
-        EXPECT_FALSE(s.exists("/walls/die/vertices"));
-        EXPECT_EQ(s.readAttributeString("/walls/die", "vertices"), "walls.h5:/die/vertices");
-        EXPECT_EQ(s.readAttributeString("/walls/punch", "vertices"),
-                  "snapshots/000000.h5:/walls/punch/vertices");
-        const std::vector<float> moved = s.readFloats("/walls/punch/vertices", &shape);
-        EXPECT_EQ(shape, (Hdf5Shape{4, 3}));
-        const std::vector<float> local = testWalls()[1].second.vertices;
-        for (std::size_t i = 0; i < moved.size(); ++i) {
-            EXPECT_FLOAT_EQ(moved[i], local[i] + (i % 3 == 2 ? 0.01f : 0.0f)) << i;
-        }
-        EXPECT_FALSE(s.exists("/walls/shoe/vertices"));
-    }
-    {
-        // No particles, an unchanged punch: nothing copied, the earlier copy referenced.
-        const Hdf5File s = Hdf5File::openReadOnly(dir / "snapshots/000001.h5");
-        Hdf5Shape shape;
-        EXPECT_TRUE(s.readDoubles("/position", &shape).empty());
-        EXPECT_EQ(shape, (Hdf5Shape{0, 3}));
-        EXPECT_TRUE(s.readUInt64s("/id", &shape).empty());
-        EXPECT_EQ(shape, (Hdf5Shape{0}));
-        EXPECT_FALSE(s.exists("/walls/punch/vertices"));
-        EXPECT_EQ(s.readAttributeString("/walls/punch", "vertices"),
-                  "snapshots/000000.h5:/walls/punch/vertices");
-        // "die" was not in this frame: drawn at the identity, its pose recorded as such.
-        EXPECT_EQ(s.readDoubles("/walls/die/pose"),
-                  std::vector<double>(kIdentityPose.begin(), kIdentityPose.end()));
-    }
-    {
-        const Hdf5File s = Hdf5File::openReadOnly(dir / "snapshots/000002.h5");
-        EXPECT_TRUE(s.exists("/walls/punch/vertices"));
-        EXPECT_EQ(s.readAttributeString("/walls/punch", "vertices"),
-                  "snapshots/000002.h5:/walls/punch/vertices");
-        EXPECT_FALSE(s.exists("/walls/shoe"));
+    expectNoTemporaries(dir.path());
+}
+
+// writeThreeFrames() into a fresh directory, the writer kept open while a test reads back one
+// of the files it wrote.
+class ThreeSnapshots : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        out_.emplace(dir_.path(), testWalls(), std::vector<std::string>{"steel", "glass"});
+        writeThreeFrames(*out_);
     }
 
-    // snapshots.h5: a link per snapshot, followed from another working directory.
-    {
-        const fs::path cwd = fs::current_path();
-        fs::current_path("/");
-        const Hdf5File index = Hdf5File::openReadOnly(dir / "snapshots.h5");
-        EXPECT_EQ(index.children("/"),
-                  (std::vector<std::string>{"material_names", "particle_count", "snapshot_000000",
-                                            "snapshot_000001", "snapshot_000002", "step",
-                                            "time"}));
-        EXPECT_EQ(index.readDoubles("/time"), (std::vector<double>{0.0, 0.5, 1.0}));
-        EXPECT_EQ(index.readUInt64s("/step"), (std::vector<std::uint64_t>{0, 100, 200}));
-        EXPECT_EQ(index.readUInt64s("/particle_count"), (std::vector<std::uint64_t>{3, 0, 5}));
-        EXPECT_EQ(index.readAttributeDouble("/snapshot_000001", "time"), 0.5);
-        EXPECT_EQ(index.readDoubles("/snapshot_000002/radius").size(), 5u);
-        fs::current_path(cwd);
-    }
+    TempDir dir_;
+    std::optional<SnapshotWriter> out_;
+};
 
-    // snapshots.xdmf: well formed, three time steps, only existing datasets referenced.
-    const std::string xml = readText(dir / "snapshots.xdmf");
+// walls.h5: the surfaces in their wall frames.
+TEST_F(ThreeSnapshots, WallsFileHoldsTheSurfacesInTheirWallFrames) {
+    const Hdf5File walls = Hdf5File::openReadOnly(dir_ / "walls.h5");
+    EXPECT_EQ(walls.children("/"), (std::vector<std::string>{"die", "punch"}));
+    Hdf5Shape shape;
+    EXPECT_EQ(walls.readFloats("/punch/vertices", &shape), testWalls()[1].second.vertices);
+    EXPECT_EQ(shape, (Hdf5Shape{4, 3}));
+    EXPECT_EQ(walls.readUInt32s("/punch/triangles", &shape), testWalls()[1].second.triangles);
+    EXPECT_EQ(shape, (Hdf5Shape{2, 3}));
+}
+
+// The first snapshot: every particle field, the poses, and a copy of the moved punch only.
+TEST_F(ThreeSnapshots, FirstSnapshotHoldsParticlesPosesAndMovedWalls) {
+    const Hdf5File s = Hdf5File::openReadOnly(dir_ / "snapshots/000000.h5");
+    const SnapshotFrame a = makeFrame(0.0, 0, 3);
+    EXPECT_EQ(s.readAttributeDouble("/", "time"), 0.0);
+    EXPECT_EQ(s.readAttributeInt("/", "step"), 0);
+    Hdf5Shape shape;
+    EXPECT_EQ(s.readDoubles("/position", &shape), a.position);
+    EXPECT_EQ(shape, (Hdf5Shape{3, 3}));
+    EXPECT_EQ(s.readDoubles("/velocity"), a.velocity);
+    EXPECT_EQ(s.readDoubles("/angular_velocity"), a.angularVelocity);
+    EXPECT_EQ(s.readDoubles("/radius"), a.radius);
+    EXPECT_EQ(s.readUInt64s("/id"), a.id);
+    EXPECT_EQ(s.readUInt32s("/material"), a.material);
+    EXPECT_EQ(s.readDoubles("/speed"), (std::vector<double>{13, 26, 39}));
+    EXPECT_EQ(s.readUInt32s("/connectivity"), (std::vector<std::uint32_t>{0, 1, 2}));
+    EXPECT_EQ(s.readStrings("/material_names"), (std::vector<std::string>{"steel", "glass"}));
+    const std::array<double, 16> shoe = translation(1, 0, 0);
+    EXPECT_EQ(s.readDoubles("/walls/shoe/pose", &shape),
+              std::vector<double>(shoe.begin(), shoe.end()));
+    EXPECT_EQ(shape, (Hdf5Shape{4, 4}));
+    // The fixed die is drawn from walls.h5; the moved punch from a copy in this file.
+    EXPECT_FALSE(s.exists("/walls/die/vertices"));
+    EXPECT_EQ(s.readAttributeString("/walls/die", "vertices"), "walls.h5:/die/vertices");
+    EXPECT_EQ(s.readAttributeString("/walls/punch", "vertices"),
+              "snapshots/000000.h5:/walls/punch/vertices");
+    const std::vector<float> moved = s.readFloats("/walls/punch/vertices", &shape);
+    EXPECT_EQ(shape, (Hdf5Shape{4, 3}));
+    const std::vector<float> local = testWalls()[1].second.vertices;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+        EXPECT_FLOAT_EQ(moved[i], local[i] + (i % 3 == 2 ? 0.01f : 0.0f)) << i;
+    }
+    EXPECT_FALSE(s.exists("/walls/shoe/vertices"));
+}
+
+// No particles, an unchanged punch: nothing copied, the earlier copy referenced.
+TEST_F(ThreeSnapshots, EmptySnapshotReferencesTheEarlierCopy) {
+    const Hdf5File s = Hdf5File::openReadOnly(dir_ / "snapshots/000001.h5");
+    Hdf5Shape shape;
+    EXPECT_TRUE(s.readDoubles("/position", &shape).empty());
+    EXPECT_EQ(shape, (Hdf5Shape{0, 3}));
+    EXPECT_TRUE(s.readUInt64s("/id", &shape).empty());
+    EXPECT_EQ(shape, (Hdf5Shape{0}));
+    EXPECT_FALSE(s.exists("/walls/punch/vertices"));
+    EXPECT_EQ(s.readAttributeString("/walls/punch", "vertices"),
+              "snapshots/000000.h5:/walls/punch/vertices");
+    // "die" was not in this frame: drawn at the identity, its pose recorded as such.
+    EXPECT_EQ(s.readDoubles("/walls/die/pose"),
+              std::vector<double>(kIdentityPose.begin(), kIdentityPose.end()));
+}
+
+// The punch moved again: a new copy in the third snapshot; the shoe is gone from it.
+TEST_F(ThreeSnapshots, WallMovedAgainIsCopiedAgain) {
+    const Hdf5File s = Hdf5File::openReadOnly(dir_ / "snapshots/000002.h5");
+    EXPECT_TRUE(s.exists("/walls/punch/vertices"));
+    EXPECT_EQ(s.readAttributeString("/walls/punch", "vertices"),
+              "snapshots/000002.h5:/walls/punch/vertices");
+    EXPECT_FALSE(s.exists("/walls/shoe"));
+}
+
+// snapshots.h5: a link per snapshot, followed from another working directory.
+TEST_F(ThreeSnapshots, IndexLinksEverySnapshot) {
+    const fs::path cwd = fs::current_path();
+    fs::current_path("/");
+    const Hdf5File index = Hdf5File::openReadOnly(dir_ / "snapshots.h5");
+    EXPECT_EQ(index.children("/"),
+              (std::vector<std::string>{"material_names", "particle_count", "snapshot_000000",
+                                        "snapshot_000001", "snapshot_000002", "step", "time"}));
+    EXPECT_EQ(index.readDoubles("/time"), (std::vector<double>{0.0, 0.5, 1.0}));
+    EXPECT_EQ(index.readUInt64s("/step"), (std::vector<std::uint64_t>{0, 100, 200}));
+    EXPECT_EQ(index.readUInt64s("/particle_count"), (std::vector<std::uint64_t>{3, 0, 5}));
+    EXPECT_EQ(index.readAttributeDouble("/snapshot_000001", "time"), 0.5);
+    EXPECT_EQ(index.readDoubles("/snapshot_000002/radius").size(), 5u);
+    fs::current_path(cwd);
+}
+
+// snapshots.xdmf: well formed, three time steps, only existing datasets referenced.
+TEST_F(ThreeSnapshots, XdmfReferencesOnlyExistingDatasets) {
+    const std::string xml = readText(dir_ / "snapshots.xdmf");
     expectWellFormed(xml);
     EXPECT_EQ(countOf(xml, "CollectionType=\"Temporal\""), 1u);
     EXPECT_EQ(countOf(xml, "CollectionType=\"Spatial\""), 3u);
@@ -657,11 +679,10 @@ TEST(SnapshotWriter, WritesSnapshotsWallsAndIndexes) {
     // No particle grid for the snapshot without particles.
     EXPECT_EQ(countOf(xml, "TopologyType=\"Polyvertex\""), 2u);
     EXPECT_EQ(countOf(xml, "TopologyType=\"Triangle\""), 6u);  // die and punch, each step
-    for (const char* name : {"radius", "velocity", "angular_velocity", "speed", "id",
-                             "material"}) {
+    for (const char* name : {"radius", "velocity", "angular_velocity", "speed", "id", "material"}) {
         EXPECT_EQ(countOf(xml, fmt::format("<Attribute Name=\"{}\"", name)), 2u) << name;
     }
-    const std::vector<std::string> refs = expectDataItemsExist(dir.path(), xml);
+    const std::vector<std::string> refs = expectDataItemsExist(dir_.path(), xml);
     EXPECT_EQ(countOf(xml, ">walls.h5:/die/vertices<"), 3u);
     EXPECT_EQ(countOf(xml, ">snapshots/000000.h5:/walls/punch/vertices<"), 2u);
     EXPECT_EQ(countOf(xml, ">snapshots/000002.h5:/walls/punch/vertices<"), 1u);
@@ -670,7 +691,6 @@ TEST(SnapshotWriter, WritesSnapshotsWallsAndIndexes) {
     EXPECT_EQ(countOf(xml, ">snapshots/000002.h5:/connectivity<"), 1u);
     // 2 particle grids × (connectivity, position, 6 attributes) + 3 × 2 walls × 2 items
     EXPECT_EQ(refs.size(), 2u * 8 + 3 * 2 * 2);
-    expectNoTemporaries(dir.path());
 }
 
 TEST(SnapshotWriter, ResumeKeepsEarlierSnapshotsAndContinuesNumbering) {
