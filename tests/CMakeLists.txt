@@ -37,6 +37,12 @@ add_executable(solver_io_tests solver_io_test.cpp)
 target_link_libraries(solver_io_tests PRIVATE sdfdem_output sdfdem_sdfgrid OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
 gtest_discover_tests(solver_io_tests DISCOVERY_TIMEOUT 60)
 
+# The engine's pieces against analytic answers: insertion's diameter distributions, wall
+# motion, the time-step check's thresholds.
+add_executable(engine_tests insertion_test.cpp wall_motion_test.cpp time_step_check_test.cpp)
+target_link_libraries(engine_tests PRIVATE sdfdem_engine GTest::gtest_main sdfdem_warnings)
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+
 # The solver's physics against analytic answers; its SDF walls are made by mesh2sdf.
 add_executable(solver_tests
   block_scheduler_test.cpp
