@@ -43,6 +43,17 @@ add_executable(engine_tests insertion_test.cpp wall_motion_test.cpp time_step_ch
 target_link_libraries(engine_tests PRIVATE sdfdem_engine GTest::gtest_main sdfdem_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
+# One fixed scenario's final state hash, the same from the engine at the build's SIMD level and
+# from the engine at the x86-64 baseline (sdfdem_engine_sse2, solver/engine/CMakeLists.txt).
+add_executable(determinism_tests determinism_test.cpp)
+target_link_libraries(determinism_tests PRIVATE sdfdem_engine GTest::gtest_main sdfdem_warnings)
+target_compile_definitions(determinism_tests PRIVATE SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(determinism_tests DISCOVERY_TIMEOUT 60)
+add_executable(determinism_sse2_tests determinism_test.cpp)
+target_link_libraries(determinism_sse2_tests PRIVATE sdfdem_engine_sse2 GTest::gtest_main sdfdem_warnings)
+target_compile_definitions(determinism_sse2_tests PRIVATE SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(determinism_sse2_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "sse2.")
+
 # The solver's physics against analytic answers; its SDF walls are made by mesh2sdf.
 add_executable(solver_tests
   block_scheduler_test.cpp
