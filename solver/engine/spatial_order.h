@@ -4,8 +4,8 @@
 // Why this order: the particles' slots are cut into blocks of kBlockSize for the force loops,
 // and the blocks into one contiguous share per thread (block_scheduler.h). Both cuts should be
 // compact regions of space: a block then has few pairs with other blocks, and a thread reads
-// few particles another core has written. A Morton (Z-curve) order of cells alone, used
-// before, makes compact blocks, but a cut at half the blocks falls inside one of its sub-cubes
+// few particles another core has written. A Morton (Z-curve) order of cells alone makes
+// compact blocks, but a cut at half the blocks falls inside one of its sub-cubes
 // unless the packing fills a power-of-two box, and the two halves then interlock: on the
 // benchmark lattice two threads spent 40–60 % more CPU time in the integration pass than one.
 // Splitting the particles between blocks across the longest side, and each part again, puts a
