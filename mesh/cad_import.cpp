@@ -96,41 +96,41 @@ void chooseBodies(const fs::path& path, const std::string& solid, std::vector<Ca
     }
 }
 
-ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std::string& unit,
-                               const CadImportOptions& options) {
-    auto start = std::chrono::steady_clock::now();
-    ImportedCad out;
-    CadReport& r = out.report;
-    r.format = cadFormatName(format);
-    const CadModel model = readCadModel(path, format);
-    r.schema = model.schema;
-    r.originatingSystem = model.originatingSystem;
-    r.curves = model.curves;
-
-    if (model.bodies.empty()) {
-        if (model.curves > 0) {
-            throw InputError(
-                fmt::format("'{}' holds only curves: {} edges (wireframe) and no surfaces or "
-                            "solids, so there is no surface to take a distance to",
-                            path.string(), model.curves),
-                fmt::format("export the part from its CAD tool as a solid or as surfaces ({})",
-                            format == CadFormat::Iges ? "IGES 186 manifold solid or 144 trimmed "
-                                                        "surfaces, not only curves"
-                                                      : "a B-rep solid or shell"));
-        }
-        throw InputError(fmt::format("'{}' holds no surfaces or solids", path.string()),
-                         "export the part from its CAD tool as a solid or as surfaces");
+// A file without a surface has no distance to take: say what it holds instead.
+void refuseModelWithoutSurfaces(const CadModel& model, const fs::path& path, CadFormat format) {
+    if (!model.bodies.empty()) return;
+    if (model.curves > 0) {
+        throw InputError(
+            fmt::format("'{}' holds only curves: {} edges (wireframe) and no surfaces or "
+                        "solids, so there is no surface to take a distance to",
+                        path.string(), model.curves),
+            fmt::format("export the part from its CAD tool as a solid or as surfaces ({})",
+                        format == CadFormat::Iges ? "IGES 186 manifold solid or 144 trimmed "
+                                                    "surfaces, not only curves"
+                                                  : "a B-rep solid or shell"));
     }
+    throw InputError(fmt::format("'{}' holds no surfaces or solids", path.string()),
+                     "export the part from its CAD tool as a solid or as surfaces");
+}
 
-    // Units. The readers give millimetres, converting each representation from its declared
-    // unit; an explicit unit reinterprets the file's numbers instead.
-    double shapeToM = 1e-3;
-    std::string unitList;
-    for (double mm : model.unitsMm) {
+// "mm, in": the units the file's representations declare, for messages.
+std::string listUnits(const std::vector<double>& unitsMm) {
+    std::string list;
+    for (double mm : unitsMm) {
         const std::string name = lengthUnitName(mm);
-        unitList +=
-            (unitList.empty() ? "" : ", ") + (name.empty() ? fmt::format("{:g} mm", mm) : name);
+        list += (list.empty() ? "" : ", ") + (name.empty() ? fmt::format("{:g} mm", mm) : name);
     }
+    return list;
+}
+
+// The unit the file's numbers are read in, and the factor from the reader's shape coordinates
+// to metres (returned). The readers give millimetres, converting each representation from its
+// declared unit; an explicit unit reinterprets the file's numbers instead.
+double resolveUnits(const CadModel& model, const fs::path& path, const std::string& unit,
+                    ImportedCad& out) {
+    CadReport& r = out.report;
+    double shapeToM = 1e-3;
+    const std::string unitList = listUnits(model.unitsMm);
     const bool mixed = model.unitsMm.size() > 1;
     if (model.unitsMm.size() == 1) {
         const double mm = model.unitsMm.front();
@@ -164,30 +164,29 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
                     "the file declares no length unit: --unit mm assumed (give "
                     "--unit to override)");
         }
-    } else {
-        if (mixed) {
-            throw UsageError(fmt::format("--unit {}: '{}' declares different length units for its "
-                                         "parts ({}), so one unit cannot replace them",
-                                         unit, path.string(), unitList),
-                             "omit --unit: each part is converted from its own unit");
-        }
-        const double s = unitToMetres(unit, "--unit");
-        out.unit = unit;
-        out.scaleToM = s;
-        if (model.unitsMm.empty()) {
-            shapeToM = s;
-        } else {
-            r.unitOverridden = true;
-            shapeToM = s / model.unitsMm.front();
-            out.warnings.push_back(fmt::format(
-                "'{}' declares its lengths in {} ({:g} m); --unit {} overrides that: the file's "
-                "numbers are read as {}, which scales the part by {:g}",
-                path.filename().string(), r.fileUnit, r.fileUnitToM, unit, unit,
-                s / r.fileUnitToM));
-        }
+        return shapeToM;
     }
+    if (mixed) {
+        throw UsageError(fmt::format("--unit {}: '{}' declares different length units for its "
+                                     "parts ({}), so one unit cannot replace them",
+                                     unit, path.string(), unitList),
+                         "omit --unit: each part is converted from its own unit");
+    }
+    const double s = unitToMetres(unit, "--unit");
+    out.unit = unit;
+    out.scaleToM = s;
+    if (model.unitsMm.empty()) return s;
+    r.unitOverridden = true;
+    out.warnings.push_back(fmt::format(
+        "'{}' declares its lengths in {} ({:g} m); --unit {} overrides that: the file's "
+        "numbers are read as {}, which scales the part by {:g}",
+        path.filename().string(), r.fileUnit, r.fileUnitToM, unit, unit, s / r.fileUnitToM));
+    return s / model.unitsMm.front();
+}
 
-    // Bodies.
+// The model's bodies as the report lists them: kind, names, faces, free edges.
+std::vector<CadBody> describeBodies(const CadModel& model, double shapeToM) {
+    std::vector<CadBody> bodies;
     for (std::size_t i = 0; i < model.bodies.size(); ++i) {
         const CadModelBody& mb = model.bodies[i];
         CadBody b;
@@ -201,11 +200,18 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
         b.freeEdgeSampleM[0] = sample.X() * shapeToM;
         b.freeEdgeSampleM[1] = sample.Y() * shapeToM;
         b.freeEdgeSampleM[2] = sample.Z() * shapeToM;
-        r.bodies.push_back(b);
+        bodies.push_back(b);
     }
-    chooseBodies(path, options.solid, r.bodies);
+    return bodies;
+}
+
+// The shapes of the bodies --solid chooses, with a warning for each open one and notes on the
+// choice, the ignored curves and the sewing.
+std::vector<TopoDS_Shape> chosenShapes(const CadModel& model, const fs::path& path,
+                                       const std::string& solid, ImportedCad& out) {
+    CadReport& r = out.report;
+    chooseBodies(path, solid, r.bodies);
     std::vector<TopoDS_Shape> chosen;
-    std::string usedList;
     for (const auto& b : r.bodies) {
         if (!b.used) continue;
         chosen.push_back(model.bodies[b.number - 1].shape);
@@ -218,10 +224,11 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
                 b.freeEdgeSampleM[2]));
         }
     }
-    if (!options.solid.empty()) {
+    if (!solid.empty()) {
+        std::string usedList;
         for (const auto& b : r.bodies)
             if (b.used) usedList += (usedList.empty() ? "" : ", ") + b.label();
-        out.notes.push_back(fmt::format("--solid {}: {}", options.solid, usedList));
+        out.notes.push_back(fmt::format("--solid {}: {}", solid, usedList));
     }
     if (model.curves > 0)
         out.notes.push_back(
@@ -229,12 +236,16 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
     if (model.sewingToleranceMm > 0)
         out.notes.push_back(
             fmt::format("IGES faces sewn into shells within {:g} mm", model.sewingToleranceMm));
+    return chosen;
+}
 
-    // The exact extent (from the surfaces, not a tessellation) sizes the default deflection.
+// The exact extent of the shapes (from the surfaces, not a tessellation), metres.
+BoundingBox exactBox(const std::vector<TopoDS_Shape>& shapes, double shapeToM,
+                     const fs::path& path) {
     BRep_Builder builder;
     TopoDS_Compound all;
     builder.MakeCompound(all);
-    for (const auto& s : chosen) builder.Add(all, s);
+    for (const auto& s : shapes) builder.Add(all, s);
     Bnd_Box box;
     try {
         BRepBndLib::AddOptimal(all, box, Standard_False, Standard_False);
@@ -247,12 +258,16 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
         throw InputError(fmt::format("'{}': its surfaces have no extent", path.string()));
     double x0, y0, z0, x1, y1, z1;
     box.Get(x0, y0, z0, x1, y1, z1);
-    r.exactBoxM.extend(Eigen::Vector3d(x0, y0, z0) * shapeToM);
-    r.exactBoxM.extend(Eigen::Vector3d(x1, y1, z1) * shapeToM);
-    r.readSeconds = secondsSince(start);
+    BoundingBox out;
+    out.extend(Eigen::Vector3d(x0, y0, z0) * shapeToM);
+    out.extend(Eigen::Vector3d(x1, y1, z1) * shapeToM);
+    return out;
+}
 
-    const double deflectionM = options.linearDeflection ? options.linearDeflection(r.exactBoxM)
-                                                        : r.exactBoxM.extent().maxCoeff() / 2000.0;
+// The chord error allowed (metres) for parts within `box`, checked with the angular deflection.
+double checkedLinearDeflection(const CadImportOptions& options, const BoundingBox& box) {
+    const double deflectionM = options.linearDeflection ? options.linearDeflection(box)
+                                                        : box.extent().maxCoeff() / 2000.0;
     if (!(deflectionM > 0) || !std::isfinite(deflectionM)) {
         throw UsageError(fmt::format("--deflection: the chord error allowed must be positive, not "
                                      "{:g} m",
@@ -261,7 +276,7 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
     }
     // A curve of length L needs about L / √(8 r δ) segments: below 1e-7 of the part's extent
     // the tessellation would run to billions of triangles.
-    const double extentM = r.exactBoxM.extent().maxCoeff();
+    const double extentM = box.extent().maxCoeff();
     if (deflectionM < 1e-7 * extentM) {
         throw UsageError(fmt::format("--deflection {:g} m is below 1e-7 of the part's extent "
                                      "({:g} m): the tessellation would not fit in memory",
@@ -273,13 +288,18 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
                                      options.angularDeflectionRad),
                          "give an angle, e.g. --angular-deflection 20deg");
     }
-    r.linearDeflectionM = deflectionM;
-    r.angularDeflectionRad = options.angularDeflectionRad;
+    return deflectionM;
+}
 
-    start = std::chrono::steady_clock::now();
+// The chosen shapes tessellated under the report's deflections into out.mesh, with the chord
+// error achieved and a warning for faces that could not be tessellated.
+void tessellate(const std::vector<TopoDS_Shape>& chosen, double shapeToM, const fs::path& path,
+                ImportedCad& out) {
+    CadReport& r = out.report;
+    const auto start = std::chrono::steady_clock::now();
     CadTessellation t;
     try {
-        t = tessellateBodies(chosen, deflectionM / shapeToM, options.angularDeflectionRad,
+        t = tessellateBodies(chosen, r.linearDeflectionM / shapeToM, r.angularDeflectionRad,
                              shapeToM);
     } catch (const Standard_Failure& e) {
         throw InputError(fmt::format("'{}': OpenCASCADE failed to tessellate it ({}: {})",
@@ -302,6 +322,30 @@ ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std
             "the file's surfaces are broken; repair them in the CAD tool");
     }
     out.mesh = std::move(t.mesh);
+}
+
+ImportedCad importCadUnguarded(const fs::path& path, CadFormat format, const std::string& unit,
+                               const CadImportOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    ImportedCad out;
+    CadReport& r = out.report;
+    r.format = cadFormatName(format);
+    const CadModel model = readCadModel(path, format);
+    r.schema = model.schema;
+    r.originatingSystem = model.originatingSystem;
+    r.curves = model.curves;
+    refuseModelWithoutSurfaces(model, path, format);
+
+    const double shapeToM = resolveUnits(model, path, unit, out);
+    r.bodies = describeBodies(model, shapeToM);
+    const std::vector<TopoDS_Shape> chosen = chosenShapes(model, path, options.solid, out);
+    // The exact extent sizes the default deflection.
+    r.exactBoxM = exactBox(chosen, shapeToM, path);
+    r.readSeconds = secondsSince(start);
+
+    r.linearDeflectionM = checkedLinearDeflection(options, r.exactBoxM);
+    r.angularDeflectionRad = options.angularDeflectionRad;
+    tessellate(chosen, shapeToM, path, out);
     return out;
 }
 

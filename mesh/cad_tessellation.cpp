@@ -137,11 +137,9 @@ bool isPlanar(const TopoDS_Face& f) {
     return BRepAdaptor_Surface(f, Standard_False).GetType() == GeomAbs_Plane;
 }
 
-}  // namespace
-
-CadTessellation tessellateBodies(const std::vector<TopoDS_Shape>& bodies, double linearDeflection,
-                                 double angularDeflection, double scale) {
-    CadTessellation result;
+// The bodies in one compound, meshed by BRepMesh: each face then holds its triangulation.
+TopoDS_Compound meshedCompound(const std::vector<TopoDS_Shape>& bodies, double linearDeflection,
+                               double angularDeflection) {
     BRep_Builder builder;
     TopoDS_Compound all;
     builder.MakeCompound(all);
@@ -157,77 +155,104 @@ CadTessellation tessellateBodies(const std::vector<TopoDS_Shape>& bodies, double
     parameters.InParallel = Standard_False;  // the same triangles on any machine
     parameters.ControlSurfaceDeflection = Standard_True;
     BRepMesh_IncrementalMesh mesher(all, parameters);
+    return all;
+}
 
-    TopologicalWeld weld(all, result.mesh, scale);
-    for (const auto& body : bodies) {
-        for (TopExp_Explorer fe(body, TopAbs_FACE); fe.More(); fe.Next()) {
-            const TopoDS_Face& face = TopoDS::Face(fe.Current());
-            ++result.faces;
-            TopLoc_Location location;
-            const Handle(Poly_Triangulation)& tri = BRep_Tool::Triangulation(face, location);
-            if (tri.IsNull() || tri->NbTriangles() == 0) {
-                ++result.failedFaces;
-                continue;
-            }
-            const gp_Trsf transform = location.Transformation();
-            auto node = [&](int i) { return tri->Node(i).Transformed(transform); };
-            if (!isPlanar(face)) {
-                result.chordError = std::max(result.chordError, tri->Deflection());
-                result.chordError = std::max(result.chordError, faceDeviation(face, *tri, node));
-            }
-
-            std::vector<std::uint32_t> ids(static_cast<std::size_t>(tri->NbNodes()) + 1, kUnset);
-            for (TopExp_Explorer ee(face, TopAbs_EDGE); ee.More(); ee.Next()) {
-                const TopoDS_Edge& edge = TopoDS::Edge(ee.Current());
-                const Handle(Poly_PolygonOnTriangulation)& polygon =
-                    BRep_Tool::PolygonOnTriangulation(edge, tri, location);
-                if (polygon.IsNull()) continue;
-                const int n = polygon->NbNodes();
-                if (!isStraight(edge) && polygon->HasParameters() && weld.firstVisit(edge))
-                    result.chordError =
-                        std::max(result.chordError, edgeSagitta(edge, *polygon, node));
-                TopoDS_Vertex first, last;  // at the edge curve's first and last parameter
-                TopExp::Vertices(edge, first, last);
-                const bool degenerate = BRep_Tool::Degenerated(edge);
-                // Every face lists the edge's nodes by the same parameters; order by them.
-                const bool reversed = polygon->HasParameters() && n > 1 &&
-                                      polygon->Parameter(1) > polygon->Parameter(n);
-                for (int k = 1; k <= n; ++k) {
-                    const int local = polygon->Node(k);
-                    const int position = reversed ? n + 1 - k : k;
-                    const gp_Pnt p = node(local);
-                    std::uint32_t id;
-                    if (degenerate && !first.IsNull())
-                        id = weld.vertex(first, p);
-                    else if (position == 1 && !first.IsNull())
-                        id = weld.vertex(first, p);
-                    else if (position == n && !last.IsNull())
-                        id = weld.vertex(last, p);
-                    else
-                        id = weld.edgeNode(edge, position, p);
-                    ids[static_cast<std::size_t>(local)] = id;
-                }
-            }
-            const bool flip = face.Orientation() == TopAbs_REVERSED;
-            for (int t = 1; t <= tri->NbTriangles(); ++t) {
-                int n1, n2, n3;
-                tri->Triangle(t).Get(n1, n2, n3);
-                if (flip) std::swap(n2, n3);
-                std::array<std::uint32_t, 3> corner{};
-                const int local[3] = {n1, n2, n3};
-                for (int c = 0; c < 3; ++c) {
-                    std::uint32_t& id = ids[static_cast<std::size_t>(local[c])];
-                    if (id == kUnset) id = weld.newVertex(node(local[c]));  // interior node
-                    corner[static_cast<std::size_t>(c)] = id;
-                }
-                if (corner[0] == corner[1] || corner[1] == corner[2] || corner[2] == corner[0]) {
-                    ++result.collapsedTriangles;
-                    continue;
-                }
-                result.mesh.triangles.push_back(corner);
-            }
+// The mesh vertices of a face's boundary nodes (ids, by the triangulation's node index), shared
+// with the faces across each edge; the chord error grows by the sagitta of each curved edge the
+// first time it is met.
+template <typename NodeAt>
+void weldBoundary(const TopoDS_Face& face, const Handle(Poly_Triangulation)& tri,
+                  const TopLoc_Location& location, const NodeAt& node, TopologicalWeld& weld,
+                  std::vector<std::uint32_t>& ids, double& chordError) {
+    for (TopExp_Explorer ee(face, TopAbs_EDGE); ee.More(); ee.Next()) {
+        const TopoDS_Edge& edge = TopoDS::Edge(ee.Current());
+        const Handle(Poly_PolygonOnTriangulation)& polygon =
+            BRep_Tool::PolygonOnTriangulation(edge, tri, location);
+        if (polygon.IsNull()) continue;
+        const int n = polygon->NbNodes();
+        if (!isStraight(edge) && polygon->HasParameters() && weld.firstVisit(edge))
+            chordError = std::max(chordError, edgeSagitta(edge, *polygon, node));
+        TopoDS_Vertex first, last;  // at the edge curve's first and last parameter
+        TopExp::Vertices(edge, first, last);
+        const bool degenerate = BRep_Tool::Degenerated(edge);
+        // Every face lists the edge's nodes by the same parameters; order by them.
+        const bool reversed = polygon->HasParameters() && n > 1 &&
+                              polygon->Parameter(1) > polygon->Parameter(n);
+        for (int k = 1; k <= n; ++k) {
+            const int local = polygon->Node(k);
+            const int position = reversed ? n + 1 - k : k;
+            const gp_Pnt p = node(local);
+            std::uint32_t id;
+            if (degenerate && !first.IsNull())
+                id = weld.vertex(first, p);
+            else if (position == 1 && !first.IsNull())
+                id = weld.vertex(first, p);
+            else if (position == n && !last.IsNull())
+                id = weld.vertex(last, p);
+            else
+                id = weld.edgeNode(edge, position, p);
+            ids[static_cast<std::size_t>(local)] = id;
         }
     }
+}
+
+// The face's triangles into result.mesh, oriented as the face is, interior nodes becoming new
+// vertices; triangles collapsed onto one vertex are dropped and counted.
+template <typename NodeAt>
+void addTriangles(const TopoDS_Face& face, const Poly_Triangulation& tri, const NodeAt& node,
+                  TopologicalWeld& weld, std::vector<std::uint32_t>& ids,
+                  CadTessellation& result) {
+    const bool flip = face.Orientation() == TopAbs_REVERSED;
+    for (int t = 1; t <= tri.NbTriangles(); ++t) {
+        int n1, n2, n3;
+        tri.Triangle(t).Get(n1, n2, n3);
+        if (flip) std::swap(n2, n3);
+        std::array<std::uint32_t, 3> corner{};
+        const int local[3] = {n1, n2, n3};
+        for (int c = 0; c < 3; ++c) {
+            std::uint32_t& id = ids[static_cast<std::size_t>(local[c])];
+            if (id == kUnset) id = weld.newVertex(node(local[c]));  // interior node
+            corner[static_cast<std::size_t>(c)] = id;
+        }
+        if (corner[0] == corner[1] || corner[1] == corner[2] || corner[2] == corner[0]) {
+            ++result.collapsedTriangles;
+            continue;
+        }
+        result.mesh.triangles.push_back(corner);
+    }
+}
+
+// One face's triangulation welded into result (a face BRepMesh left empty is counted failed).
+void addFace(const TopoDS_Face& face, TopologicalWeld& weld, CadTessellation& result) {
+    ++result.faces;
+    TopLoc_Location location;
+    const Handle(Poly_Triangulation)& tri = BRep_Tool::Triangulation(face, location);
+    if (tri.IsNull() || tri->NbTriangles() == 0) {
+        ++result.failedFaces;
+        return;
+    }
+    const gp_Trsf transform = location.Transformation();
+    auto node = [&](int i) { return tri->Node(i).Transformed(transform); };
+    if (!isPlanar(face)) {
+        result.chordError = std::max(result.chordError, tri->Deflection());
+        result.chordError = std::max(result.chordError, faceDeviation(face, *tri, node));
+    }
+    std::vector<std::uint32_t> ids(static_cast<std::size_t>(tri->NbNodes()) + 1, kUnset);
+    weldBoundary(face, tri, location, node, weld, ids, result.chordError);
+    addTriangles(face, *tri, node, weld, ids, result);
+}
+
+}  // namespace
+
+CadTessellation tessellateBodies(const std::vector<TopoDS_Shape>& bodies, double linearDeflection,
+                                 double angularDeflection, double scale) {
+    CadTessellation result;
+    const TopoDS_Compound all = meshedCompound(bodies, linearDeflection, angularDeflection);
+    TopologicalWeld weld(all, result.mesh, scale);
+    for (const auto& body : bodies)
+        for (TopExp_Explorer fe(body, TopAbs_FACE); fe.More(); fe.Next())
+            addFace(TopoDS::Face(fe.Current()), weld, result);
     return result;
 }
 

@@ -130,9 +130,8 @@ ImportedMesh importCadMesh(const fs::path& path, const CadSniff& sniff,
 #endif
 }
 
-}  // namespace
-
-ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) {
+// A path that can hold a mesh: it exists, is a file, and is not empty.
+void checkMeshFile(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         throw InputError(fmt::format("'{}': no such file", path.string()),
@@ -145,10 +144,12 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
         throw InputError(fmt::format("'{}' is empty (0 bytes)", path.string()),
                          "export the mesh again from its CAD tool");
     }
+}
 
-    // By content first: a STEP file named .txt is still STEP, an STL named .step is not.
-    const CadSniff sniff = sniffCadFormat(path);
-    if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
+// A mesh file named like STEP or IGES (an IFC file named .step excepted) is refused, and so is
+// --solid, which chooses a body of a CAD file.
+void checkMeshFileIsNoCad(const fs::path& path, const CadSniff& sniff,
+                          const MeshImportOptions& options) {
     if (sniff.extensionClaims != CadFormat::None && sniff.schema.rfind("IFC", 0) != 0) {
         const char* format = cadFormatName(sniff.extensionClaims);
         throw InputError(
@@ -166,9 +167,11 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
                                      options.cad.solid, path.string()),
                          "use --mesh NAME to choose a mesh of a mesh file");
     }
+}
 
-    ImportedMesh result;
-    const std::string ext = lowerExtension(path);
+// The unit the coordinates are read in: the one given, else metres for glTF (by its spec) and
+// millimetres for the rest.
+void chooseUnit(const std::string& ext, const MeshImportOptions& options, ImportedMesh& result) {
     result.unit = options.unit;
     if (result.unit.empty()) {
         const bool gltf = ext == ".gltf" || ext == ".glb";
@@ -177,8 +180,10 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
                                          "--unit m assumed (give --unit to override)");
     }
     result.scaleToM = unitToMetres(result.unit, "--unit");
+}
 
-    Assimp::Importer importer;
+// The file's scene, triangulated; `importer` owns it.
+const aiScene* readScene(Assimp::Importer& importer, const fs::path& path) {
     // Normals, texture coordinates and colours play no part in a distance field; removing them
     // keeps the importer from splitting vertices on their account.
     importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
@@ -196,17 +201,25 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
                          "mesh2sdf reads the formats assimp reads (STL, OBJ, PLY, OFF, glTF, "
                          "3MF, ...); check that the file is complete and of such a format");
     }
-    // assimp picks its reader by content as well as by extension; name the format after the
-    // reader registered for the extension when there is one.
+    return scene;
+}
+
+// assimp picks its reader by content as well as by extension; the format is named after the
+// reader registered for the extension when there is one.
+std::string formatName(const Assimp::Importer& importer, const std::string& ext) {
+    std::string format;
     if (!ext.empty()) {
         const size_t index = importer.GetImporterIndex(ext.c_str());
         if (const aiImporterDesc* desc = importer.GetImporterInfo(index); desc)
-            result.format = desc->mName;
+            format = desc->mName;
     }
-    if (result.format.empty()) result.format = ext.empty() ? "unknown" : ext.substr(1);
-    for (unsigned i = 0; i < scene->mNumMeshes; ++i)
-        result.meshNames.push_back(scene->mMeshes[i]->mName.C_Str());
+    if (format.empty()) format = ext.empty() ? "unknown" : ext.substr(1);
+    return format;
+}
 
+// The scene's meshes (or the one named) merged and welded into result.mesh.
+void mergeMeshes(const aiScene* scene, const fs::path& path, const MeshImportOptions& options,
+                 ImportedMesh& result) {
     SceneWalker walker{scene, options.meshName, result.scaleToM, path, {}, {}, 0, 0, false};
     walker.walk(scene->mRootNode, aiMatrix4x4());
     if (!options.meshName.empty() && !walker.matched) {
@@ -227,6 +240,26 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
                         walker.dropped ? fmt::format(", {} points or lines", walker.dropped) : ""),
             "a signed distance needs a surface: export faces, not only points or curves");
     }
+}
+
+}  // namespace
+
+ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) {
+    checkMeshFile(path);
+    // By content first: a STEP file named .txt is still STEP, an STL named .step is not.
+    const CadSniff sniff = sniffCadFormat(path);
+    if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
+    checkMeshFileIsNoCad(path, sniff, options);
+
+    ImportedMesh result;
+    const std::string ext = lowerExtension(path);
+    chooseUnit(ext, options, result);
+    Assimp::Importer importer;
+    const aiScene* scene = readScene(importer, path);
+    result.format = formatName(importer, ext);
+    for (unsigned i = 0; i < scene->mNumMeshes; ++i)
+        result.meshNames.push_back(scene->mMeshes[i]->mName.C_Str());
+    mergeMeshes(scene, path, options, result);
     return result;
 }
 
