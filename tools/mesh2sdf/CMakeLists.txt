@@ -2,6 +2,12 @@
 # (sdfdem_sdfgrid), and a thin CLI over it.
 add_library(sdfdem_mesh2sdf STATIC
   narrow_band.cpp
+  memory_limit.cpp
+  mesh2sdf_settings.cpp
+  sign_choice.cpp
+  grid_metadata.cpp
+  mesh2sdf_summary.cpp
+  mesh2sdf_report.cpp
   mesh2sdf_job.cpp)
 target_link_libraries(sdfdem_mesh2sdf
   PUBLIC sdfdem_core sdfdem_mesh sdfdem_sdfgrid Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -25,6 +25,7 @@
 
 #include "core/progress.h"
 #include "mesh/mesh_diagnosis.h"
+#include "tools/mesh2sdf/memory_limit.h"  // parseByteSize, defaultMemoryLimit: --max-memory
 #include "tools/mesh2sdf/narrow_band.h"
 
 namespace sdfdem {
@@ -66,10 +67,5 @@ struct Mesh2SdfResult {
 /// Nothing is written unless the whole run succeeds.
 /// @param out  where the human-readable report goes (stdout in the program)
 Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& options, Progress& progress, std::ostream& out);
-
-/// Bytes from "8GiB", "512MiB", "2G", "1000000" (bytes); throws UsageError.
-std::size_t parseByteSize(const std::string& text, const std::string& what);
-/// 80% of the machine's physical memory.
-std::size_t defaultMemoryLimit();
 
 }  // namespace sdfdem
