@@ -5,6 +5,11 @@ add_library(sdfdem_sdfcheck STATIC
   thin_features.cpp
   mesh_comparison.cpp
   slice_image.cpp
+  mesh_reference.cpp
+  fitness_checks.cpp
+  mesh_checks.cpp
+  sdfcheck_table.cpp
+  sdfcheck_report.cpp
   sdfcheck_job.cpp)
 target_link_libraries(sdfdem_sdfcheck
   PUBLIC sdfdem_mesh sdfdem_sdfgrid nlohmann_json::nlohmann_json

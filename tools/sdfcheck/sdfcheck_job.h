@@ -2,6 +2,11 @@
 // the DEM fitness checks and, with a mesh, the comparison against its exact signed distance;
 // print the table, write the JSON report and the PNG slices. main.cpp only parses flags.
 //
+// The steps have files of their own: level_set_checks.h (grid), thin_features.h and
+// fitness_checks.h (fitness), mesh_reference.h, mesh_comparison.h and mesh_checks.h (mesh),
+// slice_image.h; what they found (sdfcheck_findings.h) makes the table (sdfcheck_table.h) and
+// the report (sdfcheck_report.h).
+//
 // Example:
 //   SdfCheckOptions o;
 //   o.grid = "die.vdb";  o.mesh = "die.stl";  o.particleDiameter = "1mm";
