@@ -4,6 +4,7 @@
 #include <bitset>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/error.h"
 #include "imaging/figure.h"
@@ -44,6 +45,113 @@ int pixelCount(double extent, double pixel) {
     return std::max(1, static_cast<int>(std::ceil(extent / pixel - 1e-6)));
 }
 
+// The sub-samples of pixel (i, j) the disc of centre (cx, cy), radius² R2 (pixels) covers.
+std::uint16_t discCoverage(int i, int j, double cx, double cy, double R2) {
+    // Whole pixels inside or outside the disc need no sub-samples.
+    const double nx = std::clamp(cx, double(i), i + 1.0) - cx;
+    const double ny = std::clamp(cy, double(j), j + 1.0) - cy;
+    if (nx * nx + ny * ny >= R2) return 0;
+    const double fx = std::max(std::abs(i - cx), std::abs(i + 1 - cx));
+    const double fy = std::max(std::abs(j - cy), std::abs(j + 1 - cy));
+    if (fx * fx + fy * fy <= R2) return kFull;
+    std::uint16_t m = 0;
+    for (int sy = 0; sy < kSub; ++sy) {
+        const double dy = j + (sy + 0.5) / kSub - cy;
+        for (int sx = 0; sx < kSub; ++sx) {
+            const double dx = i + (sx + 0.5) / kSub - cx;
+            if (dx * dx + dy * dy < R2) m |= std::uint16_t(1u << (sy * kSub + sx));
+        }
+    }
+    return m;
+}
+
+// Per pixel, the nearest sphere surface so far: its depth, the sphere, its shading.
+struct DepthBuffer {
+    std::vector<double> depth;
+    std::vector<std::int32_t> owner;
+    std::vector<float> shade;
+
+    explicit DepthBuffer(std::size_t pixels)
+        : depth(pixels, std::numeric_limits<double>::infinity()), owner(pixels, -1),
+          shade(pixels, 1.0f) {}
+};
+
+// Light from the upper left, towards the scene: balls read as balls and touching spheres of
+// one colour stay apart.
+const double kLightNorm = std::sqrt(0.35 * 0.35 + 0.45 * 0.45 + 1.0);
+const double kLightX = -0.35 / kLightNorm;
+const double kLightY = -0.45 / kLightNorm;
+const double kLightZ = 1.0 / kLightNorm;
+
+// Lambertian shading, 0.5 + 0.5 max(0, n·l), of a ball at offset (dx, dy) pixels from its
+// centre, radius R pixels.
+float ballShade(double dx, double dy, double R) {
+    const double inv = 1.0 / std::max(R, 1e-12);
+    double ex = dx * inv, ey = dy * inv;
+    const double e2 = ex * ex + ey * ey;
+    if (e2 > 1) ex /= std::sqrt(e2), ey /= std::sqrt(e2);
+    const double ez = std::sqrt(std::max(0.0, 1.0 - ex * ex - ey * ey));
+    const double diffuse = std::max(0.0, ex * kLightX + ey * kLightY + ez * kLightZ);
+    return static_cast<float>(0.5 + 0.5 * diffuse);
+}
+
+// Sphere k, projected to p, into the mask and (when given) the depth buffer. (cx, cy) and R:
+// its centre and radius in pixels.
+void drawSphere(std::size_t k, const Projected& p, double cx, double cy, double R,
+                double pixel, SilhouetteMask& mask, DepthBuffer* buffer) {
+    const int w = mask.width, h = mask.height;
+    const double R2 = R * R;
+    const int i0 = std::max(0, static_cast<int>(std::floor(cx - R)));
+    const int i1 = std::min(w - 1, static_cast<int>(std::floor(cx + R)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(cy - R)));
+    const int j1 = std::min(h - 1, static_cast<int>(std::floor(cy + R)));
+    for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+            const std::uint16_t m = discCoverage(i, j, cx, cy, R2);
+            if (!m) continue;
+            const std::size_t idx = std::size_t(j) * w + i;
+            mask.bits[idx] |= m;
+            if (!buffer) continue;
+            // Depth of the sphere's front surface at the pixel centre (its rim when the
+            // centre is outside the disc): a big sphere in front of a small one hides it
+            // where its surface is nearer, not merely where its centre is.
+            const double dx = i + 0.5 - cx, dy = j + 0.5 - cy;
+            const double s2 = std::min(dx * dx + dy * dy, R2);
+            const double depth = p.depth - std::sqrt(R2 - s2) * pixel;
+            if (depth >= buffer->depth[idx]) continue;
+            buffer->depth[idx] = depth;
+            buffer->owner[idx] = static_cast<std::int32_t>(k);
+            buffer->shade[idx] = ballShade(dx, dy, R);
+        }
+}
+
+// Each covered pixel in its sphere's colour (by value, or the one colour), shaded, darker with
+// depth (the depth cue over [dmin, dmax]) and blended with the background by its coverage.
+void colourPixels(const SphereViewSpec& spec, const SphereSet& spheres, const DepthBuffer& buffer,
+                  const std::vector<double>& centreDepth, double dmin, double dmax,
+                  SphereView& view) {
+    const SilhouetteMask& mask = view.mask;
+    const double depthSpan = dmax > dmin ? dmax - dmin : 1.0;
+    for (int j = 0; j < mask.height; ++j)
+        for (int i = 0; i < mask.width; ++i) {
+            const std::size_t idx = std::size_t(j) * mask.width + i;
+            const std::int32_t k = buffer.owner[idx];
+            if (k < 0) continue;
+            Rgb base = spec.sphereColour;
+            if (!spheres.values.empty()) {
+                const double value = spheres.values[std::size_t(k)];
+                base = std::isfinite(value)
+                           ? spec.map.at(ColourMap::normalise(value, spec.valueMin, spec.valueMax))
+                           : kNoDataColour;
+            }
+            const double cue =
+                1.0 - spec.depthCue * (centreDepth[std::size_t(k)] - dmin) / depthSpan;
+            const Rgb shaded = mix(kBlack, base, std::clamp(buffer.shade[idx] * cue, 0.0, 1.0));
+            const double cover = std::bitset<16>(mask.bits[idx]).count() / 16.0;
+            view.picture.set(i, j, mix(spec.background, shaded, cover));
+        }
+}
+
 SphereView render(const SphereViewSpec& spec, const SphereSet& spheres, bool withColour) {
     SDFDEM_ASSERT(spec.pixel > 0 && spec.u1 > spec.u0 && spec.v1 > spec.v0,
                   "a sphere view needs a window and a positive pixel size");
@@ -62,19 +170,8 @@ SphereView render(const SphereViewSpec& spec, const SphereSet& spheres, bool wit
     mask.v1 = spec.v1;
     mask.pixel = spec.pixel;
     mask.bits.assign(std::size_t(w) * h, 0);
-
-    std::vector<double> zbuf;
-    std::vector<std::int32_t> owner;
-    std::vector<float> shade;
-    if (withColour) {
-        zbuf.assign(mask.bits.size(), std::numeric_limits<double>::infinity());
-        owner.assign(mask.bits.size(), -1);
-        shade.assign(mask.bits.size(), 1.0f);
-    }
-    // Light from the upper left, towards the scene: balls read as balls and touching spheres
-    // of one colour stay apart.
-    const double ln = std::sqrt(0.35 * 0.35 + 0.45 * 0.45 + 1.0);
-    const double lx = -0.35 / ln, ly = -0.45 / ln, lz = 1.0 / ln;
+    std::optional<DepthBuffer> buffer;
+    if (withColour) buffer.emplace(mask.bits.size());
 
     std::vector<double> centreDepth(spheres.centres.size(), 0.0);
     double dmin = std::numeric_limits<double>::infinity(), dmax = -dmin;
@@ -92,74 +189,9 @@ SphereView render(const SphereViewSpec& spec, const SphereSet& spheres, bool wit
         ++view.drawn;
         centreDepth[k] = p.depth;
         dmin = std::min(dmin, p.depth), dmax = std::max(dmax, p.depth);
-        const double R2 = R * R;
-        const int i0 = std::max(0, static_cast<int>(std::floor(cx - R)));
-        const int i1 = std::min(w - 1, static_cast<int>(std::floor(cx + R)));
-        const int j0 = std::max(0, static_cast<int>(std::floor(cy - R)));
-        const int j1 = std::min(h - 1, static_cast<int>(std::floor(cy + R)));
-        for (int j = j0; j <= j1; ++j)
-            for (int i = i0; i <= i1; ++i) {
-                // Whole pixels inside or outside the disc need no sub-samples.
-                const double nx = std::clamp(cx, double(i), i + 1.0) - cx;
-                const double ny = std::clamp(cy, double(j), j + 1.0) - cy;
-                if (nx * nx + ny * ny >= R2) continue;
-                const double fx = std::max(std::abs(i - cx), std::abs(i + 1 - cx));
-                const double fy = std::max(std::abs(j - cy), std::abs(j + 1 - cy));
-                std::uint16_t m = 0;
-                if (fx * fx + fy * fy <= R2) {
-                    m = kFull;
-                } else {
-                    for (int sy = 0; sy < kSub; ++sy) {
-                        const double dy = j + (sy + 0.5) / kSub - cy;
-                        for (int sx = 0; sx < kSub; ++sx) {
-                            const double dx = i + (sx + 0.5) / kSub - cx;
-                            if (dx * dx + dy * dy < R2) m |= std::uint16_t(1u << (sy * kSub + sx));
-                        }
-                    }
-                }
-                if (!m) continue;
-                const std::size_t idx = std::size_t(j) * w + i;
-                mask.bits[idx] |= m;
-                if (!withColour) continue;
-                // Depth of the sphere's front surface at the pixel centre (its rim when the
-                // centre is outside the disc): a big sphere in front of a small one hides it
-                // where its surface is nearer, not merely where its centre is.
-                const double dx = i + 0.5 - cx, dy = j + 0.5 - cy;
-                const double s2 = std::min(dx * dx + dy * dy, R2);
-                const double depth = p.depth - std::sqrt(R2 - s2) * spec.pixel;
-                if (depth >= zbuf[idx]) continue;
-                zbuf[idx] = depth;
-                owner[idx] = static_cast<std::int32_t>(k);
-                const double inv = 1.0 / std::max(R, 1e-12);
-                double ex = dx * inv, ey = dy * inv;
-                const double e2 = ex * ex + ey * ey;
-                if (e2 > 1) ex /= std::sqrt(e2), ey /= std::sqrt(e2);
-                const double ez = std::sqrt(std::max(0.0, 1.0 - ex * ex - ey * ey));
-                const double diffuse = std::max(0.0, ex * lx + ey * ly + ez * lz);
-                shade[idx] = static_cast<float>(0.5 + 0.5 * diffuse);
-            }
+        drawSphere(k, p, cx, cy, R, spec.pixel, mask, buffer ? &*buffer : nullptr);
     }
-    if (!withColour) return view;
-
-    const double depthSpan = dmax > dmin ? dmax - dmin : 1.0;
-    for (int j = 0; j < h; ++j)
-        for (int i = 0; i < w; ++i) {
-            const std::size_t idx = std::size_t(j) * w + i;
-            const std::int32_t k = owner[idx];
-            if (k < 0) continue;
-            Rgb base = spec.sphereColour;
-            if (!spheres.values.empty()) {
-                const double value = spheres.values[std::size_t(k)];
-                base = std::isfinite(value)
-                           ? spec.map.at(ColourMap::normalise(value, spec.valueMin, spec.valueMax))
-                           : kNoDataColour;
-            }
-            const double cue =
-                1.0 - spec.depthCue * (centreDepth[std::size_t(k)] - dmin) / depthSpan;
-            const Rgb shaded = mix(kBlack, base, std::clamp(shade[idx] * cue, 0.0, 1.0));
-            const double cover = std::bitset<16>(mask.bits[idx]).count() / 16.0;
-            view.picture.set(i, j, mix(spec.background, shaded, cover));
-        }
+    if (withColour) colourPixels(spec, spheres, *buffer, centreDepth, dmin, dmax, view);
     return view;
 }
 
