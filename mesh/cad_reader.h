@@ -1,6 +1,6 @@
 // Reading a STEP or IGES file into OpenCASCADE B-rep bodies, in millimetres, with what the file
 // says about itself (its length units, schema, originating system, body names). Internal to
-// tools/mesh2sdf (cad_import.cpp); only compiled when the build has OpenCASCADE.
+// the mesh library (cad_import.cpp); only compiled when the build has OpenCASCADE.
 //
 // - STEP: STEPControl_Reader, every root transferred (an assembly becomes its located parts).
 //   The length unit of every representation context is read with STEPConstruct_UnitContext;

@@ -1,5 +1,5 @@
 // Tessellating B-rep bodies into one welded TriangleMesh under a stated chord error.
-// Internal to tools/mesh2sdf (cad_import.cpp); only compiled when the build has OpenCASCADE.
+// Internal to the mesh library (cad_import.cpp); only compiled when the build has OpenCASCADE.
 //
 // BRepMesh_IncrementalMesh meshes every face with the linear deflection (absolute: the largest
 // distance allowed between a triangle and its surface, and between a segment and its edge) and

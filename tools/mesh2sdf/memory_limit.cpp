@@ -16,11 +16,16 @@ std::size_t parseByteSize(const std::string& text, const std::string& what) {
     const double number = std::strtod(begin, &end);
     std::string unit(end);
     double scale = 0;
-    if (unit.empty() || unit == "B") scale = 1;
-    else if (unit == "K" || unit == "KiB" || unit == "k") scale = 1024.0;
-    else if (unit == "M" || unit == "MiB") scale = 1024.0 * 1024;
-    else if (unit == "G" || unit == "GiB") scale = 1024.0 * 1024 * 1024;
-    else if (unit == "T" || unit == "TiB") scale = 1024.0 * 1024 * 1024 * 1024;
+    if (unit.empty() || unit == "B")
+        scale = 1;
+    else if (unit == "K" || unit == "KiB" || unit == "k")
+        scale = 1024.0;
+    else if (unit == "M" || unit == "MiB")
+        scale = 1024.0 * 1024;
+    else if (unit == "G" || unit == "GiB")
+        scale = 1024.0 * 1024 * 1024;
+    else if (unit == "T" || unit == "TiB")
+        scale = 1024.0 * 1024 * 1024 * 1024;
     if (end == begin || scale == 0 || !(number > 0)) {
         throw UsageError(fmt::format("{}: '{}' is not a memory size", what, text),
                          "write e.g. 8GiB, 512MiB or 2G");

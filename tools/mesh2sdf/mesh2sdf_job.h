@@ -8,6 +8,10 @@
 // and the triangles are within the chord error of the CAD surfaces. The tessellation's
 // parameters go into the grid's metadata (sdf_cad_*) so that sdfcheck can tessellate alike.
 //
+// The steps have files of their own: mesh2sdf_settings.h (the options checked, voxel and bands
+// resolved), sign_choice.h, memory_limit.h, narrow_band.h, grid_metadata.h, and for what the
+// user reads mesh2sdf_summary.h (the printed lines) and mesh2sdf_report.h (the JSON report).
+//
 // Example:
 //   Mesh2SdfOptions o;
 //   o.input = "die.stl";  o.output = "die.vdb";  o.voxel = "0.05mm";  o.band = "1mm";

@@ -46,9 +46,9 @@ double resolveVoxel(const Mesh2SdfOptions& o, const BoundingBox& box) {
     } else {
         const LengthSpec v = parseLength(o.voxel, "--voxel");
         if (v.inVoxels)
-            throw UsageError(fmt::format("--voxel '{}': the voxel size cannot be given in voxels",
-                                         o.voxel),
-                             "give a length, e.g. --voxel 0.05mm");
+            throw UsageError(
+                fmt::format("--voxel '{}': the voxel size cannot be given in voxels", o.voxel),
+                "give a length, e.g. --voxel 0.05mm");
         voxel = v.value;
     }
     if (!(voxel > 0) || !std::isfinite(voxel)) {
@@ -79,7 +79,8 @@ GridLengths resolveBands(const Mesh2SdfOptions& o, double voxel) {
             throw UsageError(
                 fmt::format("{} '{}' is {:.4g} voxels, narrower than one voxel ({:.6g} m)", flag,
                             spec.text, value / r.voxel, r.voxel),
-                fmt::format("a narrow band needs at least one voxel on each side; use {} 3vox", flag));
+                fmt::format("a narrow band needs at least one voxel on each side; use {} 3vox",
+                            flag));
         }
     }
     return r;

@@ -25,11 +25,10 @@ void printMeshSource(std::ostream& out, const std::filesystem::path& input,
         return;
     }
     const CadReport& cad = *imported.cad;
-    out << fmt::format("mesh {} ({} {}{}, unit {})\n", input.string(), imported.format,
-                       cad.schema,
-                       cad.originatingSystem.empty() ? std::string()
-                                                     : " from '" + cad.originatingSystem + "'",
-                       imported.unit);
+    out << fmt::format(
+        "mesh {} ({} {}{}, unit {})\n", input.string(), imported.format, cad.schema,
+        cad.originatingSystem.empty() ? std::string() : " from '" + cad.originatingSystem + "'",
+        imported.unit);
 }
 
 void printCad(std::ostream& out, const CadReport& c, const std::string& unit, double scaleToM,
@@ -41,22 +40,22 @@ void printCad(std::ostream& out, const CadReport& c, const std::string& unit, do
                                c.bodies.size() - shown);
             break;
         }
-        out << fmt::format("  {:<18} {}: {} faces, {}{}\n", shown ? "" : "bodies", b.label(),
-                           b.faces,
-                           b.freeEdges ? fmt::format("open ({} free edges)", b.freeEdges)
-                                       : std::string("closed"),
-                           b.used ? "" : "  (not used: --solid)");
+        out << fmt::format(
+            "  {:<18} {}: {} faces, {}{}\n", shown ? "" : "bodies", b.label(), b.faces,
+            b.freeEdges ? fmt::format("open ({} free edges)", b.freeEdges) : std::string("closed"),
+            b.used ? "" : "  (not used: --solid)");
         ++shown;
     }
-    out << fmt::format("  tessellation       deflection {:.4g} {} ({:.3g} voxel), angular "
-                       "{:.3g}°, {:.2f} s\n",
-                       c.linearDeflectionM / scaleToM, unit, c.linearDeflectionM / voxel,
-                       c.angularDeflectionRad * 180.0 / M_PI, c.tessellateSeconds);
-    out << fmt::format("  chord error        {:.4g} {} ({:.3g} voxel), allowed {:.4g} {} ({:.3g} "
-                       "voxel){}\n",
-                       c.chordErrorM / scaleToM, unit, c.chordErrorM / voxel,
-                       maxChordError / scaleToM, unit, maxChordError / voxel,
-                       c.chordErrorM > maxChordError ? "  (exceeded)" : "");
+    out << fmt::format(
+        "  tessellation       deflection {:.4g} {} ({:.3g} voxel), angular "
+        "{:.3g}°, {:.2f} s\n",
+        c.linearDeflectionM / scaleToM, unit, c.linearDeflectionM / voxel,
+        c.angularDeflectionRad * 180.0 / M_PI, c.tessellateSeconds);
+    out << fmt::format(
+        "  chord error        {:.4g} {} ({:.3g} voxel), allowed {:.4g} {} ({:.3g} "
+        "voxel){}\n",
+        c.chordErrorM / scaleToM, unit, c.chordErrorM / voxel, maxChordError / scaleToM, unit,
+        maxChordError / voxel, c.chordErrorM > maxChordError ? "  (exceeded)" : "");
 }
 
 void printDiagnosis(std::ostream& out, const MeshDiagnosis& d, const std::string& unit,
@@ -88,17 +87,18 @@ void printSign(std::ostream& out, const SignChoice& sign) {
 }
 
 void printAutoVoxel(std::ostream& out, double voxel) {
-    out << fmt::format("  voxel              {:.6g} m (auto: longest extent / 200; set "
-                       "--voxel to choose)\n",
-                       voxel);
+    out << fmt::format(
+        "  voxel              {:.6g} m (auto: longest extent / 200; set "
+        "--voxel to choose)\n",
+        voxel);
 }
 
 void printGridPlan(std::ostream& out, const GridLengths& lengths, std::size_t estimatedBytes) {
-    out << fmt::format("  grid               voxel {:.6g} m, band +{:.6g}/−{:.6g} m ({:.3g}/{:.3g} "
-                       "voxels), memory estimate {:.1f} MiB\n",
-                       lengths.voxel, lengths.exterior, lengths.interior,
-                       lengths.exterior / lengths.voxel, lengths.interior / lengths.voxel,
-                       estimatedBytes / 1048576.0);
+    out << fmt::format(
+        "  grid               voxel {:.6g} m, band +{:.6g}/−{:.6g} m ({:.3g}/{:.3g} "
+        "voxels), memory estimate {:.1f} MiB\n",
+        lengths.voxel, lengths.exterior, lengths.interior, lengths.exterior / lengths.voxel,
+        lengths.interior / lengths.voxel, estimatedBytes / 1048576.0);
 }
 
 void printWritten(std::ostream& out, const std::filesystem::path& output,
