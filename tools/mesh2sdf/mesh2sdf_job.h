@@ -8,6 +8,10 @@
 // and the triangles are within the chord error of the CAD surfaces. The tessellation's
 // parameters go into the grid's metadata (sdf_cad_*) so that sdfcheck can tessellate alike.
 //
+// The steps have files of their own: mesh2sdf_settings.h (the options checked, voxel and bands
+// resolved), sign_choice.h, memory_limit.h, narrow_band.h, grid_metadata.h, and for what the
+// user reads mesh2sdf_summary.h (the printed lines) and mesh2sdf_report.h (the JSON report).
+//
 // Example:
 //   Mesh2SdfOptions o;
 //   o.input = "die.stl";  o.output = "die.vdb";  o.voxel = "0.05mm";  o.band = "1mm";
@@ -25,6 +29,7 @@
 
 #include "core/progress.h"
 #include "mesh/mesh_diagnosis.h"
+#include "tools/mesh2sdf/memory_limit.h"  // parseByteSize, defaultMemoryLimit: --max-memory
 #include "tools/mesh2sdf/narrow_band.h"
 
 namespace sdfdem {
@@ -66,10 +71,5 @@ struct Mesh2SdfResult {
 /// Nothing is written unless the whole run succeeds.
 /// @param out  where the human-readable report goes (stdout in the program)
 Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& options, Progress& progress, std::ostream& out);
-
-/// Bytes from "8GiB", "512MiB", "2G", "1000000" (bytes); throws UsageError.
-std::size_t parseByteSize(const std::string& text, const std::string& what);
-/// 80% of the machine's physical memory.
-std::size_t defaultMemoryLimit();
 
 }  // namespace sdfdem
