@@ -327,7 +327,12 @@ void Simulation::computeForces() {
     // The cross pairs' second half, adding their forces to the other block, is left to the
     // next pass over the particles (addCrossForces).
     crossPending_ = true;
+    reduceBlockStatistics();
+}
 
+// The step's statistics from the blocks', in block order: the same sums and maxima whatever
+// the thread count.
+void Simulation::reduceBlockStatistics() {
     stats_ = StepStatistics{};
     for (const BlockStats& st : blockStats_) {
         stats_.pairContacts += st.pairContacts;

@@ -134,6 +134,7 @@ class Simulation {
     void rebuild(bool reorder, const std::vector<Vec3>* listPositions);
     void rebuildNow(bool reorder);
     void computeForces();
+    void reduceBlockStatistics();
     void kickAndDrift();
     void finishKick() const;
     /// Calls add(slot, force, torque) for every touching cross pair's force on a particle of
