@@ -265,131 +265,118 @@ std::string formatSpeed(double v) {
     return fmt::format("{:.6g}", v);
 }
 
-}  // namespace
-
-CriticalVelocityFit fitCriticalVelocity(const std::vector<double>& speed,
-                                        const std::vector<double>& fill,
-                                        const CriticalVelocityFitOptions& options) {
-    validate(speed, fill);
-    const LogData d = toLogData(speed, fill);
-    const std::size_t m = d.x.size();
-
-    CriticalVelocityFit fit;
-    fit.dof = static_cast<int>(m) - 2;
-
-    // S₀: the law with no point above v_c (v_c ≥ fastest speed, or n = 0).
-    double s0 = 0.0;
-    for (double yi : d.y) s0 += yi * yi;
-
-    // One start per gap: within a gap S_p(a) has at most one minimum (see above), so LM from the
-    // best grid point of every gap reaches every local minimum.
+/// LM from the best grid point of every gap (within a gap S_p(a) has at most one minimum, see
+/// above, so this reaches every local minimum); the lowest S wins. Then, when LM ended a hair
+/// away from a data speed, the optimum is snapped onto that kink; `atDataSpeed` tells whether
+/// it is a true kink (δ > 1 there).
+Candidate searchOptimum(const LogData& d, const CriticalVelocityFitOptions& options,
+                        bool& atDataSpeed) {
     Candidate best;
     for (const Candidate& start : gridStarts(d, options)) {
         const Candidate c = levenbergMarquardt(d, start.a, start.n, options);
         if (c.sse < best.sse) best = c;
     }
-
-    // Snap onto a kink (see the header of this file): LM ends a hair away from a data speed.
-    if (std::isfinite(best.sse)) {
-        for (std::size_t k = 0; k < m; ++k) {
-            if (std::abs(best.a - d.x[k]) <= 1e-8 * (1.0 + std::abs(d.x[k]))) {
-                const double n = profileExponent(d, d.x[k]);
-                const double s = sumOfSquares(d, d.x[k], n);
-                if (n > 0.0 && s <= best.sse * (1.0 + 1e-9)) {
-                    best.a = d.x[k];
-                    best.n = n;
-                    best.sse = std::min(s, best.sse);
-                    fit.vcAtDataSpeed = d.y[k] > 0.0;
-                }
+    if (!std::isfinite(best.sse)) return best;
+    for (std::size_t k = 0; k < d.x.size(); ++k) {
+        if (std::abs(best.a - d.x[k]) <= 1e-8 * (1.0 + std::abs(d.x[k]))) {
+            const double n = profileExponent(d, d.x[k]);
+            const double s = sumOfSquares(d, d.x[k], n);
+            if (n > 0.0 && s <= best.sse * (1.0 + 1e-9)) {
+                best.a = d.x[k];
+                best.n = n;
+                best.sse = std::min(s, best.sse);
+                atDataSpeed = d.y[k] > 0.0;
             }
         }
     }
+    return best;
+}
 
-    // The flat limit (2) above: ln δ = ȳ.
-    const double yMean = std::accumulate(d.y.begin(), d.y.end(), 0.0) / static_cast<double>(m);
-    double sFlat = 0.0;
-    for (double yi : d.y) sFlat += (yi - yMean) * (yi - yMean);
+/// The two limits of the law that a fit has to beat (see the top of this file).
+struct Limits {
+    double s0 = 0.0;       ///< S with no point above v_c: Σ y²
+    double yMean = 0.0;    ///< ȳ, the flat limit's ln δ
+    double sFlat = 0.0;    ///< S of the flat limit: Σ (y − ȳ)²
+    bool allFull = false;  ///< every δ ≥ 1
+};
 
-    const bool allFull = std::all_of(d.y.begin(), d.y.end(), [](double yi) { return yi >= 0.0; });
-    const int above = std::isfinite(best.sse) && best.sse < s0 * (1.0 - 1e-12)
-                          ? static_cast<int>(std::count_if(d.x.begin(), d.x.end(),
-                                                           [&](double xi) { return xi > best.a; }))
-                          : 0;
-    fit.pointsAboveVc = above;
-    fit.iterations = best.iterations;
+Limits limitsOf(const LogData& d) {
+    Limits l;
+    for (double yi : d.y) l.s0 += yi * yi;
+    l.yMean = std::accumulate(d.y.begin(), d.y.end(), 0.0) / static_cast<double>(d.y.size());
+    for (double yi : d.y) l.sFlat += (yi - l.yMean) * (yi - l.yMean);
+    l.allFull = std::all_of(d.y.begin(), d.y.end(), [](double yi) { return yi >= 0.0; });
+    return l;
+}
 
-    // "Not the law", with or without numbers: vc, n and their errors are cleared.
-    const auto notTheLaw = [&](const std::string& why) {
-        fit.status = CriticalVelocityFitStatus::NotTheLaw;
-        fit.vc = fit.n = fit.vcStdError = fit.nStdError = CriticalVelocityFit::kNaN;
-        fit.lnVcStdError = fit.correlation = CriticalVelocityFit::kNaN;
-        fit.vcLower = 0.0;
-        fit.vcUpper = std::numeric_limits<double>::infinity();
-        fit.nLower = 0.0;
-        fit.vcAtDataSpeed = false;
-        fit.pointsAboveVc = 0;
-        fit.message = fmt::format(
-            "{}; the data do not show the critical-velocity law (check the full-die mass used "
-            "for δ, or extend the sweep to slower and faster speeds)",
-            why);
-        return fit;
-    };
-    // Nothing beats a full die. Either δ scatters around 1 (v_c beyond the sweep) or it sits
-    // clearly below 1 at every speed without falling — then the law's best is the flat limit (2)
-    // and there is no bound on v_c. "Clearly" is ȳ more than 2 standard errors below 0.
-    if (above == 0 && !allFull) {
-        const double sd = std::sqrt(sFlat / static_cast<double>(m - 1));
-        if (-yMean > 2.0 * sd / std::sqrt(static_cast<double>(m))) {
-            fit.residualRms = std::sqrt(sFlat / static_cast<double>(m));
+/// "Not the law", with or without numbers: vc, n, their errors and the bounds are cleared.
+CriticalVelocityFit notTheLaw(CriticalVelocityFit fit, const std::string& why) {
+    fit.status = CriticalVelocityFitStatus::NotTheLaw;
+    fit.vc = fit.n = fit.vcStdError = fit.nStdError = CriticalVelocityFit::kNaN;
+    fit.lnVcStdError = fit.correlation = CriticalVelocityFit::kNaN;
+    fit.vcLower = 0.0;
+    fit.vcUpper = std::numeric_limits<double>::infinity();
+    fit.nLower = 0.0;
+    fit.vcAtDataSpeed = false;
+    fit.pointsAboveVc = 0;
+    fit.message = fmt::format(
+        "{}; the data do not show the critical-velocity law (check the full-die mass used "
+        "for δ, or extend the sweep to slower and faster speeds)",
+        why);
+    return fit;
+}
+
+/// Nothing beats a full die. Either δ scatters around 1 (v_c beyond the sweep) or it sits
+/// clearly below 1 at every speed without falling — then the law's best is the flat limit (2)
+/// and there is no bound on v_c. "Clearly" is ȳ more than 2 standard errors below 0.
+CriticalVelocityFit noPointAboveVc(CriticalVelocityFit fit, const LogData& d, const Limits& l) {
+    const double m = static_cast<double>(d.x.size());
+    if (!l.allFull) {
+        const double sd = std::sqrt(l.sFlat / (m - 1.0));
+        if (-l.yMean > 2.0 * sd / std::sqrt(m)) {
+            fit.residualRms = std::sqrt(l.sFlat / m);
             return notTheLaw(
+                fit,
                 fmt::format("δ (mean {:.4g}) stays below a full die and does not fall with speed",
-                            std::exp(yMean)));
+                            std::exp(l.yMean)));
         }
     }
-    if (above == 0) {
-        fit.status = CriticalVelocityFitStatus::NoPointAboveVc;
-        fit.residualRms = std::sqrt(s0 / static_cast<double>(m));
-        fit.vcLower = d.v.back();
-        fit.vcUpper = std::numeric_limits<double>::infinity();
-        fit.vcAtDataSpeed = false;
-        fit.message = allFull
-                          ? fmt::format("all points at δ ≥ 1: v_c ≥ max speed {}, n undetermined",
-                                        formatSpeed(d.v.back()))
-                          : fmt::format(
-                                "δ does not fall with speed beyond its scatter around 1: v_c ≥ "
-                                "max speed {}, n undetermined",
-                                formatSpeed(d.v.back()));
-        return fit;
-    }
+    fit.status = CriticalVelocityFitStatus::NoPointAboveVc;
+    fit.residualRms = std::sqrt(l.s0 / m);
+    fit.vcLower = d.v.back();
+    fit.vcUpper = std::numeric_limits<double>::infinity();
+    fit.vcAtDataSpeed = false;
+    fit.message = l.allFull ? fmt::format("all points at δ ≥ 1: v_c ≥ max speed {}, n undetermined",
+                                          formatSpeed(d.v.back()))
+                            : fmt::format(
+                                  "δ does not fall with speed beyond its scatter around 1: v_c ≥ "
+                                  "max speed {}, n undetermined",
+                                  formatSpeed(d.v.back()));
+    return fit;
+}
 
-    if (best.sse >= sFlat * (1.0 - 1e-9)) {
-        fit.residualRms = std::sqrt(sFlat / static_cast<double>(m));
-        return notTheLaw(
-            fmt::format("δ stays below a full die without the law's fall (mean δ {:.4g}): "
-                        "the best fit runs off to v_c → 0, n → 0",
-                        std::exp(yMean)));
-    }
+/// Only the fastest point is below a full die: y_m = −n (x_m − a) for any a in [x_{m−1}, x_m),
+/// so v_c is bracketed by the two fastest speeds and n is at least the slope that puts v_c at
+/// the second fastest.
+CriticalVelocityFit onePointAboveVc(CriticalVelocityFit fit, const LogData& d) {
+    const std::size_t m = d.x.size();
+    fit.status = CriticalVelocityFitStatus::OnePointAboveVc;
+    fit.vcLower = d.v[m - 2];
+    fit.vcUpper = d.v[m - 1];
+    fit.nLower = -d.y[m - 1] / (d.x[m - 1] - d.x[m - 2]);
+    fit.vcAtDataSpeed = false;
+    fit.message = fmt::format(
+        "fewer than 2 points above v_c: n and v_c not separable; only a bound: "
+        "{} ≤ v_c < {}, n ≥ {:.4g} (add speeds between these two)",
+        formatSpeed(fit.vcLower), formatSpeed(fit.vcUpper), fit.nLower);
+    return fit;
+}
 
-    fit.residualRms = std::sqrt(best.sse / static_cast<double>(m));
-    if (above == 1) {
-        // Only the fastest point is below a full die: y_m = −n (x_m − a) for any a in
-        // [x_{m−1}, x_m), so v_c is bracketed by the two fastest speeds and n is at least the
-        // slope that puts v_c at the second fastest.
-        fit.status = CriticalVelocityFitStatus::OnePointAboveVc;
-        fit.vcLower = d.v[m - 2];
-        fit.vcUpper = d.v[m - 1];
-        fit.nLower = -d.y[m - 1] / (d.x[m - 1] - d.x[m - 2]);
-        fit.vcAtDataSpeed = false;
-        fit.message = fmt::format(
-            "fewer than 2 points above v_c: n and v_c not separable; only a bound: "
-            "{} ≤ v_c < {}, n ≥ {:.4g} (add speeds between these two)",
-            formatSpeed(fit.vcLower), formatSpeed(fit.vcUpper), fit.nLower);
-        return fit;
-    }
-
+/// v_c, n and their covariance s² (JᵀJ)⁻¹ at the optimum; the strict [x_i > a] makes a kink
+/// one-sided.
+void setEstimates(CriticalVelocityFit& fit, const LogData& d, const Candidate& best) {
     fit.vc = std::exp(best.a);
     fit.n = best.n;
-    // Covariance s² (JᵀJ)⁻¹ at the optimum; the strict [x_i > a] makes a kink one-sided.
     Eigen::VectorXd r;
     Eigen::MatrixX2d jac;
     residuals(d, best.a, best.n, r, jac);
@@ -401,17 +388,22 @@ CriticalVelocityFit fitCriticalVelocity(const std::vector<double>& speed,
     fit.vcStdError = fit.vc * fit.lnVcStdError;
     const double denom = fit.lnVcStdError * fit.nStdError;
     fit.correlation = denom > 0.0 ? cov(0, 1) / denom : 0.0;
+}
 
+/// Two or more points above v_c: the estimates with their errors, if n is significant.
+CriticalVelocityFit fitWithErrors(CriticalVelocityFit fit, const LogData& d,
+                                  const Candidate& best) {
+    setEstimates(fit, d, best);
     // A fall of δ with speed within its own scatter is no evidence of the law: the fit would
     // then come with an arbitrary v_c (the line through nearly flat data hits δ = 1 anywhere).
     // 2σ is a lenient test of n > 0 (Student's t with N − 2 dof is wider), so this only catches
     // data with no trend at all.
     constexpr double kSignificance = 2.0;
     if (!(fit.n > kSignificance * fit.nStdError)) {
-        return notTheLaw(
-            fmt::format("n = {:.3g} ± {:.2g} is not significantly > 0 (v_c would be "
-                        "{:.3g}): δ does not fall with speed beyond its scatter",
-                        fit.n, fit.nStdError, fit.vc));
+        return notTheLaw(fit,
+                         fmt::format("n = {:.3g} ± {:.2g} is not significantly > 0 (v_c would "
+                                     "be {:.3g}): δ does not fall with speed beyond its scatter",
+                                     fit.n, fit.nStdError, fit.vc));
     }
 
     // Neighbouring speeds bracket v_c.
@@ -419,11 +411,12 @@ CriticalVelocityFit fitCriticalVelocity(const std::vector<double>& speed,
     fit.vcUpper = *firstAbove;  // above ≥ 2, so there is one
     fit.vcLower = firstAbove == d.v.begin() ? 0.0 : *(firstAbove - 1);
 
+    const std::size_t m = d.x.size();
     const std::string values = fmt::format(
         "v_c = {:.6g} ± {:.2g}, n = {:.6g} ± {:.2g}, {} of {} points above v_c, "
         "rms(ln δ) = {:.3g}",
-        fit.vc, fit.vcStdError, fit.n, fit.nStdError, above, m, fit.residualRms);
-    if (above == static_cast<int>(m)) {
+        fit.vc, fit.vcStdError, fit.n, fit.nStdError, fit.pointsAboveVc, m, fit.residualRms);
+    if (fit.pointsAboveVc == static_cast<int>(m)) {
         fit.status = CriticalVelocityFitStatus::VcBelowSlowest;
         fit.message = fmt::format(
             "{}; every point is above v_c, so v_c is extrapolated below the "
@@ -439,6 +432,39 @@ CriticalVelocityFit fitCriticalVelocity(const std::vector<double>& speed,
                           : values;
     }
     return fit;
+}
+
+}  // namespace
+
+CriticalVelocityFit fitCriticalVelocity(const std::vector<double>& speed,
+                                        const std::vector<double>& fill,
+                                        const CriticalVelocityFitOptions& options) {
+    validate(speed, fill);
+    const LogData d = toLogData(speed, fill);
+    const std::size_t m = d.x.size();
+
+    CriticalVelocityFit fit;
+    fit.dof = static_cast<int>(m) - 2;
+    const Candidate best = searchOptimum(d, options, fit.vcAtDataSpeed);
+    const Limits limits = limitsOf(d);
+    // Limit (1): a fit must beat S₀ to put any point above v_c.
+    const int above = std::isfinite(best.sse) && best.sse < limits.s0 * (1.0 - 1e-12)
+                          ? static_cast<int>(std::count_if(d.x.begin(), d.x.end(),
+                                                           [&](double xi) { return xi > best.a; }))
+                          : 0;
+    fit.pointsAboveVc = above;
+    fit.iterations = best.iterations;
+    if (above == 0) return noPointAboveVc(fit, d, limits);
+    // Limit (2): no finite (a, n) beats the flat line.
+    if (best.sse >= limits.sFlat * (1.0 - 1e-9)) {
+        fit.residualRms = std::sqrt(limits.sFlat / static_cast<double>(m));
+        return notTheLaw(fit, fmt::format("δ stays below a full die without the law's fall (mean "
+                                          "δ {:.4g}): the best fit runs off to v_c → 0, n → 0",
+                                          std::exp(limits.yMean)));
+    }
+    fit.residualRms = std::sqrt(best.sse / static_cast<double>(m));
+    if (above == 1) return onePointAboveVc(fit, d);
+    return fitWithErrors(fit, d, best);
 }
 
 }  // namespace sdfdem
