@@ -1,9 +1,11 @@
 # sdfdem_diefill: the die-fill job. Its phases and measurements (mass in the die, δ, bulk
-# density, projected area, PIV field, fill maps), their record and pictures, and the sweep
-# over shoe speeds with the critical-velocity fit.
+# density, projected area, PIV field, fill maps), their record and pictures, what a run does for
+# them after each step (the observer), and the sweep over shoe speeds with the
+# critical-velocity fit.
 add_library(sdfdem_diefill STATIC
   critical_velocity_fit.cpp
   die_fill.cpp
+  die_fill_observer.cpp
   die_fill_fields.cpp
   die_fill_pictures.cpp
   die_fill_record.cpp

@@ -1,11 +1,14 @@
 // `sdfdem run`: a scenario from file to finished output directory.
 //
-// Order of work, so that bad input never leaves a half-written directory: read the scenario,
-// load and check every wall, check the time step, do the t = 0 insertions — all before the
-// output directory is touched. Then outputs, the step loop with series rows, snapshots and
-// checkpoints at their intervals, and at the end a last snapshot, checkpoint.h5 and
-// summary.json (written atomically). Ctrl-C stops at the end of the current step, writes a
-// checkpoint and the summary, and the program exits with 130.
+// Order of work, so that bad input never leaves a half-written directory: resolve the inputs
+// (run_config.h: the scenario or the checkpoint read, the overrides checked), load and check
+// every wall, check the time step, do the t = 0 insertions (or restore the checkpoint's state)
+// and integrate a die fill's cavity volume — all before the output directory is touched. Then
+// the outputs (run_outputs.h), the step loop with series rows, snapshots and checkpoints when
+// they are due (output_cadence.h) and a die fill's front views (die_fill_observer.h), and at
+// the end a last snapshot, a die fill's pictures, checkpoint.h5 and summary.json (run_summary.h,
+// written atomically). Ctrl-C stops at the end of the current step, writes a checkpoint and the
+// summary (no pictures), and the program exits with 130.
 //
 // Example:
 //   RunOptions o;

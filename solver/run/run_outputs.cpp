@@ -1,0 +1,152 @@
+#include "solver/run/run_outputs.h"
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/atomic_file.h"
+#include "sdfgrid/grid_validation.h"
+#include "solver/diefill/die_fill_observer.h"
+
+namespace sdfdem {
+
+namespace {
+
+std::array<double, 16> poseMatrix(const RigidPose& p) {
+    std::array<double, 16> m{};
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) m[4 * r + c] = p.rotation(r, c);
+        m[4 * r + 3] = p.translation[r];
+    }
+    m[15] = 1.0;
+    return m;
+}
+
+SnapshotFrame makeFrame(const Simulation& sim) {
+    SnapshotFrame f;
+    f.time = sim.time();
+    f.step = sim.stepCount();
+    const Particles& p = sim.particles();
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            f.position.push_back(p.position[k][c]);
+            f.velocity.push_back(p.velocity[k][c]);
+            f.angularVelocity.push_back(p.angularVelocity[k][c]);
+        }
+    }
+    f.radius = p.radius;
+    f.id = p.id;
+    f.material = p.material;
+    for (std::size_t w = 0; w < sim.walls().size(); ++w)
+        f.walls.push_back({sim.walls()[w].name, poseMatrix(sim.wallKinematics(w).pose)});
+    return f;
+}
+
+/// The walls' surfaces for ParaView: a square of the domain's half-diagonal for a plane, the
+/// zero iso-surface of a grid.
+NamedWallSurfaces wallSurfaces(const Scenario& s) {
+    NamedWallSurfaces out;
+    if (!s.output.wallSurfaces) return out;
+    const double size = 0.5 * std::sqrt(std::pow(s.domain.max[0] - s.domain.min[0], 2) +
+                                        std::pow(s.domain.max[1] - s.domain.min[1], 2) +
+                                        std::pow(s.domain.max[2] - s.domain.min[2], 2));
+    for (const WallSpec& w : s.walls) {
+        if (w.kind == WallSpec::Kind::Plane) {
+            out.emplace_back(w.name, planeSurface(w.planePoint, w.planeNormal, size));
+        } else {
+            WallGrid grid = loadWallGrid(w.gridFile, w.gridName);
+            out.emplace_back(w.name, extractWallSurface(*grid.grid));
+        }
+    }
+    return out;
+}
+
+/// The output files a run writes, removed before a fresh run so nothing stale is mixed in.
+void clearPreviousRun(const std::filesystem::path& dir) {
+    for (const char* name : {"snapshots.h5", "snapshots.xdmf", "walls.h5", "series.csv",
+                             "summary.json", "checkpoint.h5", "diefill.h5"})
+        std::filesystem::remove(dir / name);
+    std::filesystem::remove_all(dir / "snapshots");
+    // The pictures of an earlier run, whose front views are named by their times and would
+    // otherwise stand beside the new ones; anything else in images/ is left alone.
+    std::error_code ec;
+    const std::filesystem::path images = dir / "images";
+    if (std::filesystem::is_directory(images, ec)) {
+        std::vector<std::filesystem::path> ours;
+        for (const auto& e : std::filesystem::directory_iterator(images, ec)) {
+            const std::string name = e.path().filename().string();
+            const bool png = e.path().extension() == ".png";
+            if (png && (name.rfind("front_", 0) == 0 || name.rfind("fill_map_", 0) == 0 ||
+                        name == "piv_midstroke.png" || name == "fill_ratio.png" ||
+                        name == "projected_area.png"))
+                ours.push_back(e.path());
+        }
+        for (const auto& p : ours) std::filesystem::remove(p, ec);
+    }
+}
+
+}  // namespace
+
+RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint64_t endStep,
+                       DieFillObserver* dieFill)
+    : scenario_(config.scenario),
+      dir_(config.outputDir),
+      dieFill_(dieFill),
+      cadence_(config.scenario, sim.timeStep(), endStep,
+               config.checkpoint ? config.checkpoint->counters : OutputCounters{}) {
+    std::filesystem::create_directories(dir_);
+    checkWritableDestination(dir_ / "summary.json", "-o");
+    const NamedWallSurfaces surfaces = wallSurfaces(scenario_);
+    const std::string extraHeader = dieFill_ ? DieFillObserver::seriesHeader() : "";
+    if (config.checkpoint) {
+        snapshots_.emplace(SnapshotWriter::resume(dir_, sim.time(), sim.stepCount(), surfaces,
+                                                  sim.contactTable().names()));
+        series_.emplace(SeriesFile::resume(dir_ / "series.csv", sim.stepCount(), extraHeader));
+        return;
+    }
+    clearPreviousRun(dir_);
+    snapshots_.emplace(dir_, surfaces, sim.contactTable().names());
+    series_.emplace(SeriesFile::create(dir_ / "series.csv", extraHeader));
+    appendSeries(sim);
+    writeSnapshot(sim);
+    cadence_.startFresh();
+}
+
+void RunOutputs::afterStep(const Simulation& sim) {
+    if (cadence_.seriesDue(sim.time(), sim.stepCount())) {
+        appendSeries(sim);
+        cadence_.seriesWritten(sim.time());
+    }
+    if (cadence_.snapshotDue(sim.time())) {
+        writeSnapshot(sim);
+        cadence_.advanceSnapshots(sim.time());
+    }
+    if (cadence_.checkpointDue(sim.time(), sim.stepCount())) {
+        cadence_.advanceCheckpoints(sim.time());
+        saveCheckpoint(sim);
+    }
+}
+
+void RunOutputs::writeLastSnapshot(const Simulation& sim) {
+    if (!cadence_.hasSnapshotOf(sim.stepCount())) writeSnapshot(sim);
+}
+
+void RunOutputs::saveCheckpoint(const Simulation& sim) {
+    if (dieFill_) dieFill_->saveRecord();
+    writeCheckpoint(dir_ / "checkpoint.h5",
+                    {sim.state(), cadence_.counters(), scenario_.simulation.endTime,
+                     dieFill_ ? dieFill_->job().state() : DieFillState{},
+                     std::filesystem::absolute(scenario_.file), scenario_.text});
+}
+
+void RunOutputs::appendSeries(const Simulation& sim) {
+    series_->append(sim, dieFill_ ? dieFill_->measure(sim) : std::string());
+}
+
+void RunOutputs::writeSnapshot(const Simulation& sim) {
+    snapshots_->write(makeFrame(sim));
+    cadence_.snapshotWritten(sim.stepCount());
+}
+
+}  // namespace sdfdem

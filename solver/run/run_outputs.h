@@ -1,0 +1,65 @@
+// The files a run writes as it goes: snapshots (snapshots.h5, snapshots.xdmf, walls.h5 with the
+// walls' surfaces, snapshot_file.h), series.csv, checkpoint.h5, and for a die fill diefill.h5
+// (die_fill_observer.h) — each when OutputCadence says it is due.
+//
+// A fresh run first removes the files an earlier run left in the directory (so that nothing
+// stale is mixed in), then starts every file with the t = 0 series row and snapshot. A restart
+// resumes them instead: series.csv and the snapshots keep what was written up to the checkpoint.
+//
+// Example:
+//   RunOutputs outputs(config, sim, endStep, nullptr);   // creates config.outputDir
+//   while (sim.stepCount() < endStep) {
+//       sim.step();
+//       outputs.afterStep(sim);
+//   }
+//   outputs.writeLastSnapshot(sim);
+//   outputs.saveCheckpoint(sim);
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "solver/output/series_file.h"
+#include "solver/output/snapshot_file.h"
+#include "solver/run/output_cadence.h"
+#include "solver/run/run_config.h"
+
+namespace sdfdem {
+
+class DieFillObserver;
+
+class RunOutputs {
+  public:
+    /// Creates the output directory and checks it is writable, extracts the walls' surfaces, and
+    /// starts or resumes snapshots and series.csv. `config` and `dieFill` must outlive this.
+    /// @param config   the run's scenario, checkpoint (restart) and output directory
+    /// @param sim      initialised or restored
+    /// @param endStep  the run's last step (no interval checkpoint is taken there)
+    /// @param dieFill  the die fill's observer, whose columns the series rows get; may be null
+    /// @throws UsageError when the directory cannot be written, InputError from the files
+    RunOutputs(const RunConfig& config, const Simulation& sim, std::uint64_t endStep,
+               DieFillObserver* dieFill);
+
+    /// After a step: the series row, snapshot and checkpoint that are due, in this order.
+    void afterStep(const Simulation& sim);
+    /// The state of the last step, unless it has its snapshot already.
+    void writeLastSnapshot(const Simulation& sim);
+    /// checkpoint.h5 (and diefill.h5) of the state now.
+    void saveCheckpoint(const Simulation& sim);
+
+    const std::filesystem::path& directory() const { return dir_; }
+
+  private:
+    void appendSeries(const Simulation& sim);
+    void writeSnapshot(const Simulation& sim);
+
+    const Scenario& scenario_;
+    std::filesystem::path dir_;
+    DieFillObserver* dieFill_;
+    OutputCadence cadence_;
+    std::optional<SnapshotWriter> snapshots_;
+    std::optional<SeriesFile> series_;
+};
+
+}  // namespace sdfdem

@@ -1,0 +1,126 @@
+#include "solver/run/run_summary.h"
+
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "solver/diefill/die_fill_observer.h"
+#include "solver/run/overlap_record.h"
+
+namespace sdfdem {
+
+namespace {
+
+nlohmann::json inputs(const Scenario& scenario, const Simulation& sim,
+                      const std::filesystem::path& restartedFrom) {
+    const double dt = sim.timeStep();
+    return {{"time_step", dt},
+            {"end_time", scenario.simulation.endTime},
+            {"contact_time", sim.contactTime()},
+            {"time_step_over_contact_time", dt / sim.contactTime()},
+            {"skin", sim.skin()},
+            {"threads", scenario.simulation.threads},
+            {"seed", scenario.simulation.seed},
+            {"walls", sim.walls().size()},
+            {"restarted_from", restartedFrom.string()}};
+}
+
+nlohmann::json finalState(const Simulation& sim, const OverlapRecord& overlaps) {
+    const StepStatistics& st = sim.statistics();
+    nlohmann::json lostIds = nlohmann::json::array();
+    nlohmann::json lostWhere = nlohmann::json::array();
+    for (const LostParticle& l : sim.lost()) {
+        lostIds.push_back(l.id);
+        lostWhere.push_back({{"id", l.id},
+                             {"time", l.time},
+                             {"position", {l.position.x(), l.position.y(), l.position.z()}}});
+    }
+    return {{"time", sim.time()},
+            {"step", sim.stepCount()},
+            {"kinetic_energy", sim.particles().kineticEnergy()},
+            {"particles", sim.particles().size()},
+            {"inserted", sim.insertedCount()},
+            {"lost", sim.lost().size()},
+            {"lost_ids", lostIds},
+            {"lost_particles", lostWhere},
+            {"inside_walls", st.insideWalls},
+            {"pair_contacts", st.pairContacts},
+            {"wall_contacts", st.wallContacts},
+            {"max_overlap_over_r", st.maxOverlapRatio},
+            {"max_overlap_over_r_during_run", overlaps.maxOverR()},
+            {"state_sha256", sim.stateHash()}};
+}
+
+nlohmann::json dieFillSummary(const Scenario& scenario, const Simulation& sim,
+                              const DieFillObserver& dieFill) {
+    const DieFill& job = dieFill.job();
+    const MassBalance b = job.massBalance(sim);
+    const DieFillState& ds = job.state();
+    const std::uint64_t inside = sim.statistics().insideWalls;
+    // The frontal projected area at the sample nearest mid-stroke (the figure that compares
+    // dies); −1 before the stroke reached its middle.
+    const DieFillSample* mid = dieFill.midStrokeSample();
+    return {{"phase", phaseName(job.phase())},
+            {"shoe_speed", scenario.dieFill.shoeSpeed},
+            {"cavity_volume_m3", job.cavityVolume()},
+            {"settled_time", ds.settledTime},
+            {"stroke_start", ds.strokeStart},
+            {"stroke_end", ds.strokeStart >= 0.0 ? ds.strokeStart + scenario.dieFill.stroke /
+                                                                        scenario.dieFill.shoeSpeed
+                                                 : -1.0},
+            {"rest_time", ds.restTime},
+            {"projected_area_mid_stroke_m2", mid ? mid->projectedArea : -1.0},
+            {"bulk_density", ds.bulkDensity},
+            {"die_mass_kg", b.dieMass},
+            {"fill_ratio", job.fillRatio(sim)},
+            {"mass_balance",
+             {{"inserted", b.inserted},
+              {"in_die", b.inDie},
+              {"in_shoe", b.inShoe},
+              {"on_table", b.onTable},
+              {"off_table", b.offTable},
+              {"lost", b.lost},
+              {"elsewhere", b.elsewhere},
+              {"inside_walls", inside},
+              {"exact", b.exact() && inside == 0}}}};
+}
+
+}  // namespace
+
+nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const RunFacts& facts,
+                          const OverlapRecord& overlaps, const DieFillObserver* dieFill) {
+    const double seconds = facts.loopSeconds;
+    const double steps = static_cast<double>(facts.steps);
+    nlohmann::json summary;
+    summary["scenario"] = {{"file", std::filesystem::absolute(scenario.file).string()},
+                           {"name", scenario.simulation.name},
+                           {"text", scenario.text}};
+    summary["inputs"] = inputs(scenario, sim, facts.restartedFrom);
+    summary["interrupted"] = facts.interrupted;
+    summary["wall_clock_s"] = seconds;
+    summary["total_wall_clock_s"] = facts.totalSeconds;
+    summary["steps"] = facts.steps;
+    summary["particles"] = sim.particles().size();
+    summary["steps_per_s"] = seconds > 0 ? steps / seconds : 0.0;
+    summary["particle_steps_per_s"] =
+        seconds > 0 ? steps * static_cast<double>(sim.particles().size()) / seconds : 0.0;
+    summary["neighbour_rebuilds"] = sim.rebuildCount();
+    summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
+    summary["final"] = finalState(sim, overlaps);
+    summary["overlap"] = overlaps.toJson();
+    if (dieFill) summary["die_fill"] = dieFillSummary(scenario, sim, *dieFill);
+    return summary;
+}
+
+void writeRunSummary(const std::filesystem::path& path, const nlohmann::json& summary) {
+    AtomicFile file(path);
+    std::ofstream o(file.tempPath());
+    o << summary.dump(2) << "\n";
+    o.close();
+    if (!o) throw UsageError(fmt::format("cannot write {}", path.string()));
+    file.commit();
+}
+
+}  // namespace sdfdem
