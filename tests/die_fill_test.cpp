@@ -5,7 +5,11 @@
 #include <cmath>
 
 #include <fstream>
+#include <limits>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -308,6 +312,84 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     EXPECT_DOUBLE_EQ(largest, overlap["max_over_r"].get<double>());
 }
 
+/// One row of sweep.csv: shoe_speed_m_s, fill_ratio, die_mass_kg, wall_clock_s, ok,
+/// law_fill_ratio (the fitted law at that speed; NaN without a fit).
+struct SweepRow {
+    double speed = 0.0, fill = 0.0, law = 0.0;
+    bool ok = false;
+};
+
+std::vector<SweepRow> readSweepCsv(const std::filesystem::path& path) {
+    std::ifstream csv(path);
+    std::string line;
+    std::getline(csv, line);  // the header
+    std::vector<SweepRow> rows;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> cells;
+        std::stringstream in(line);
+        for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+        EXPECT_EQ(cells.size(), 6u) << line;
+        if (cells.size() != 6) continue;
+        rows.push_back(
+            {std::stod(cells[0]), std::stod(cells[1]), std::stod(cells[5]), cells[4] == "1"});
+    }
+    return rows;
+}
+
+/// δ(v) = min(1, (v_c / v)^n) fitted to points (v_i, δ_i), ascending in v, by least squares of
+/// ln δ — solved exactly, by another route than the program's (a start grid and
+/// Levenberg–Marquardt). With the k fastest points above v_c, ln δ = n ln v_c − n ln v is a
+/// straight line in ln v: ordinary least squares over those k points gives n and v_c, valid when
+/// n > 0 and v_c lies between the k-th fastest speed and the next slower one; the points below
+/// v_c add (ln δ)² whatever n and v_c. Where a line's v_c falls outside its gap, the best law
+/// with that k has v_c at the gap's end, a data speed: those are tried too (n then in closed
+/// form). The smallest sum of squares wins.
+struct LawFit {
+    double vc = std::nan(""), n = std::nan("");
+    double sse = std::numeric_limits<double>::infinity();
+};
+
+LawFit leastSquaresLaw(const std::vector<double>& v, const std::vector<double>& fill) {
+    const std::size_t m = v.size();
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < m; ++i) {
+        x.push_back(std::log(v[i]));
+        y.push_back(std::log(fill[i]));
+    }
+    auto sse = [&](double vc, double n) {
+        double s = 0.0;
+        for (std::size_t i = 0; i < m; ++i) {
+            const double r = y[i] + n * std::max(x[i] - std::log(vc), 0.0);
+            s += r * r;
+        }
+        return s;
+    };
+    LawFit best;
+    auto offer = [&](double vc, double n) {
+        if (n > 0.0 && sse(vc, n) < best.sse) best = {vc, n, sse(vc, n)};
+    };
+    for (std::size_t k = 2; k <= m; ++k) {  // the k fastest points above v_c
+        const double count = static_cast<double>(k);
+        double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+        for (std::size_t i = m - k; i < m; ++i) {
+            sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
+        }
+        const double slope = (count * sxy - sx * sy) / (count * sxx - sx * sx);
+        const double n = -slope;
+        const double vc = std::exp((sy - slope * sx) / count / n);  // intercept = n ln v_c
+        if (vc < v[m - k] && (k == m || vc >= v[m - k - 1])) offer(vc, n);
+    }
+    for (std::size_t j = 0; j < m; ++j) {  // v_c at a data speed
+        double yd = 0.0, dd = 0.0;
+        for (std::size_t i = j + 1; i < m; ++i) {
+            yd += y[i] * (x[i] - x[j]);
+            dd += (x[i] - x[j]) * (x[i] - x[j]);
+        }
+        if (dd > 0.0) offer(v[j], -yd / dd);
+    }
+    return best;
+}
+
 TEST(DieFillSweep, RunsEachSpeedWritesSweepCsvAndPlotAndFits) {
     const auto dir = test::freshDirectory("die_fill_sweep");
     std::ofstream(dir / "fill.toml") << smallFillScenario();
@@ -316,19 +398,36 @@ TEST(DieFillSweep, RunsEachSpeedWritesSweepCsvAndPlotAndFits) {
                                      " -q --shoe-speed 0.4,0.1,0.2 -o " + (dir / "sweep").string(),
                                  dir);
     ASSERT_EQ(r.code, 0) << r.err << r.out;
-    std::ifstream csv(dir / "sweep" / "sweep.csv");
-    std::string line;
-    std::getline(csv, line);
-    std::vector<double> speeds;
-    while (std::getline(csv, line)) {
-        speeds.push_back(std::stod(line.substr(0, line.find(','))));
-        EXPECT_NE(line.find(",1,"), std::string::npos) << "a run failed: " << line;
+    const std::vector<SweepRow> rows = readSweepCsv(dir / "sweep" / "sweep.csv");
+    std::vector<double> speeds, fills;
+    for (const SweepRow& row : rows) {
+        EXPECT_TRUE(row.ok) << "the run at " << row.speed << " m/s failed";
+        speeds.push_back(row.speed);
+        fills.push_back(row.fill);
     }
-    EXPECT_EQ(speeds, (std::vector<double>{0.1, 0.2, 0.4}));
+    ASSERT_EQ(speeds, (std::vector<double>{0.1, 0.2, 0.4}));
     EXPECT_TRUE(std::filesystem::exists(dir / "sweep" / "sweep.png"));
     EXPECT_TRUE(std::filesystem::exists(dir / "sweep" / "v_0.2" / "summary.json"));
-    // Three points: the fit reports v_c and n, or says why it cannot.
-    EXPECT_FALSE(r.out.find("fill ratio") == std::string::npos) << r.out;
+
+    // The fitted law at each speed is the least-squares law of the points, found here
+    // independently. δ falls from 0.1 to 0.4 m/s in this die, so there is a fit: the two faster
+    // points are above v_c. The tolerance is far above what a sum of squares resolves in double
+    // precision (residuals of about √(ε S) ≈ 1e-9) and far below any error of the fit.
+    const LawFit expected = leastSquaresLaw(speeds, fills);
+    ASSERT_TRUE(std::isfinite(expected.vc))
+        << "δ = " << fills[0] << ", " << fills[1] << ", " << fills[2];
+    ASSERT_LT(expected.vc, 0.2);
+    for (const SweepRow& row : rows) {
+        ASSERT_TRUE(std::isfinite(row.law)) << "no fit reported: " << r.out;
+        const double law =
+            row.speed <= expected.vc ? 1.0 : std::pow(expected.vc / row.speed, expected.n);
+        EXPECT_NEAR(row.law, law, 1e-6 * law) << "at " << row.speed << " m/s";
+    }
+    // v_c and n as the reported law implies them, from its values at the two faster speeds.
+    const double n = -std::log(rows[2].law / rows[1].law) / std::log(rows[2].speed / rows[1].speed);
+    const double vc = rows[2].speed * std::pow(rows[2].law, 1.0 / n);
+    EXPECT_NEAR(n, expected.n, 1e-6 * expected.n);
+    EXPECT_NEAR(vc, expected.vc, 1e-6 * expected.vc);
 }
 
 }  // namespace
