@@ -49,7 +49,7 @@ AtomicFile::AtomicFile(fs::path destination) : destination_(std::move(destinatio
             .string();
     const int fd = ::mkstemp(pattern.data());
     if (fd < 0) {
-        throw InputError(fmt::format("cannot create a temporary file next to '{}': {}",
+        throw FileError(fmt::format("cannot create a temporary file next to '{}': {}",
                                      destination_.string(), std::strerror(errno)));
     }
     ::close(fd);
@@ -71,7 +71,7 @@ void AtomicFile::commit() {
     std::error_code ec;
     fs::rename(temp_, destination_, ec);
     if (ec) {
-        throw InputError(fmt::format("cannot move '{}' to '{}': {}", temp_.string(),
+        throw FileError(fmt::format("cannot move '{}' to '{}': {}", temp_.string(),
                                      destination_.string(), ec.message()));
     }
     committed_ = true;

@@ -31,7 +31,7 @@ std::string sha256Hex(const std::string& bytes) {
 
 std::string sha256OfFile(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("cannot read '{}' to hash it", path.string()));
+    if (!in) throw FileError(fmt::format("cannot read '{}' to hash it", path.string()));
     std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
     EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
     std::vector<char> buffer(1 << 16);

@@ -12,7 +12,7 @@ void writePng(const Canvas& canvas, const std::filesystem::path& path) {
     AtomicFile out(path);
     if (!stbi_write_png(out.tempPath().c_str(), canvas.width(), canvas.height(), 3,
                         canvas.pixels().data(), canvas.width() * 3))
-        throw InputError(fmt::format("cannot write the picture '{}'", path.string()));
+        throw FileError(fmt::format("cannot write the picture '{}'", path.string()));
     out.commit();
 }
 

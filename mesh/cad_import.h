@@ -85,8 +85,9 @@ struct ImportedCad {
     std::vector<std::string> warnings;  ///< unit override, open shells, failed faces
 };
 
-/// Throws InputError (exit 1) for a truncated or unparsable file, a file without surfaces,
-/// an unknown --solid; UsageError (exit 2) for an unknown unit or a non-positive deflection.
+/// Throws FileError (exit 2) for a truncated or unparsable file; InputError (exit 1) for a file
+/// without surfaces, an unknown --solid; UsageError (exit 2) for an unknown unit or a
+/// non-positive deflection.
 /// @param unit  empty: the file's unit (mm when it declares none)
 ImportedCad importCad(const std::filesystem::path& path, CadFormat format, const std::string& unit,
                       const CadImportOptions& options);

@@ -125,7 +125,7 @@ std::string upper(std::string s) {
 // A STEP exchange file ends with END-ISO-10303-21; — an export or download cut short does not.
 void checkStepComplete(const fs::path& path) {
     if (upper(fileTail(path, 4096)).find("END-ISO-10303-21;") != std::string::npos) return;
-    throw InputError(
+    throw FileError(
         fmt::format("'{}' is a truncated STEP file: it ends after {} bytes without the closing "
                     "END-ISO-10303-21; of a complete exchange file",
                     path.string(), fs::file_size(path)),
@@ -139,7 +139,7 @@ void checkIgesComplete(const fs::path& path) {
     const std::size_t lineStart = tail.find_last_of("\r\n");
     const std::string last = tail.substr(lineStart == std::string::npos ? 0 : lineStart + 1);
     if (last.size() >= 73 && last[72] == 'T') return;
-    throw InputError(
+    throw FileError(
         fmt::format("'{}' is a truncated IGES file: its last record is not the terminate section "
                     "(column 73 'T') that ends a complete file",
                     path.string()),
@@ -258,7 +258,7 @@ CadModel readStep(const fs::path& path) {
     STEPControl_Reader reader;
     const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
     if (status != IFSelect_RetDone) {
-        throw InputError(fmt::format("'{}' could not be parsed as STEP{}", path.string(),
+        throw FileError(fmt::format("'{}' could not be parsed as STEP{}", path.string(),
                                      quoted(occtMessages().messages())),
                          "check that the file is a complete STEP exchange file (ISO 10303-21); "
                          "export it again from its CAD tool");
@@ -308,7 +308,7 @@ CadModel readIges(const fs::path& path) {
     IGESControl_Reader reader;
     const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
     if (status != IFSelect_RetDone) {
-        throw InputError(fmt::format("'{}' could not be parsed as IGES{}", path.string(),
+        throw FileError(fmt::format("'{}' could not be parsed as IGES{}", path.string(),
                                      quoted(occtMessages().messages())),
                          "check that the file is a complete fixed-format IGES file; export it "
                          "again from its CAD tool");

@@ -134,14 +134,14 @@ ImportedMesh importCadMesh(const fs::path& path, const CadSniff& sniff,
 void checkMeshFile(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
-        throw InputError(fmt::format("'{}': no such file", path.string()),
+        throw FileError(fmt::format("'{}': no such file", path.string()),
                          "check the path of the mesh");
     }
     if (fs::is_directory(path, ec)) {
-        throw InputError(fmt::format("'{}' is a directory, not a mesh file", path.string()));
+        throw FileError(fmt::format("'{}' is a directory, not a mesh file", path.string()));
     }
     if (fs::file_size(path, ec) == 0) {
-        throw InputError(fmt::format("'{}' is empty (0 bytes)", path.string()),
+        throw FileError(fmt::format("'{}' is empty (0 bytes)", path.string()),
                          "export the mesh again from its CAD tool");
     }
 }
@@ -152,7 +152,7 @@ void checkMeshFileIsNoCad(const fs::path& path, const CadSniff& sniff,
                           const MeshImportOptions& options) {
     if (sniff.extensionClaims != CadFormat::None && sniff.schema.rfind("IFC", 0) != 0) {
         const char* format = cadFormatName(sniff.extensionClaims);
-        throw InputError(
+        throw FileError(
             fmt::format("'{}' is named like a {} file but is not one: it does not begin {}",
                         path.string(), format,
                         sniff.extensionClaims == CadFormat::Step
@@ -196,10 +196,14 @@ const aiScene* readScene(Assimp::Importer& importer, const fs::path& path) {
         path.string(), aiProcess_RemoveComponent | aiProcess_Triangulate |
                            aiProcess_ValidateDataStructure);
     if (!scene || !scene->mRootNode) {
-        throw InputError(fmt::format("'{}' could not be read as a mesh: {}", path.string(),
-                                     importer.GetErrorString()),
-                         "mesh2sdf reads the formats assimp reads (STL, OBJ, PLY, OFF, glTF, "
-                         "3MF, ...); check that the file is complete and of such a format");
+        const std::string why = importer.GetErrorString();
+        const std::string what =
+            fmt::format("'{}' could not be read as a mesh: {}", path.string(), why);
+        // assimp's validation fails on what it did parse (a mesh without faces): bad data.
+        if (why.rfind("Validation failed", 0) == 0)
+            throw InputError(what, "repair the mesh in its CAD tool and export it again");
+        throw FileError(what, "mesh2sdf reads the formats assimp reads (STL, OBJ, PLY, OFF, glTF, "
+                              "3MF, ...); check that the file is complete and of such a format");
     }
     return scene;
 }

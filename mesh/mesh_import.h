@@ -43,9 +43,9 @@ struct ImportedMesh {
 };
 
 
-/// Throws InputError for a missing/unreadable file, an unknown mesh name, no triangles or a
-/// non-finite coordinate (naming the vertex); UsageError for an unknown unit, and for STEP/IGES
-/// in a build without OpenCASCADE.
+/// Throws FileError for a missing/unreadable file; InputError for an unknown mesh name, no
+/// triangles or a non-finite coordinate (naming the vertex); UsageError for an unknown unit,
+/// and for STEP/IGES in a build without OpenCASCADE.
 ImportedMesh importMesh(const std::filesystem::path& path, const MeshImportOptions& options);
 
 }  // namespace sdfdem

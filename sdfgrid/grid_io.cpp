@@ -23,7 +23,7 @@ void writeGridFile(const fs::path& path, const openvdb::GridCPtrVec& grids) {
         file.write(grids);
         file.close();
     } catch (const openvdb::Exception& e) {
-        throw InputError(fmt::format("cannot write '{}': {}", path.string(), e.what()));
+        throw FileError(fmt::format("cannot write '{}': {}", path.string(), e.what()));
     }
     out.commit();
 }
@@ -34,16 +34,16 @@ namespace {
 void openForReading(openvdb::io::File& file, const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
-        throw InputError(fmt::format("'{}': no such file", path.string()),
+        throw FileError(fmt::format("'{}': no such file", path.string()),
                          "check the path; grids are made with mesh2sdf IN -o OUT.vdb");
     }
     if (fs::is_directory(path, ec)) {
-        throw InputError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
+        throw FileError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
     }
     try {
         file.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {
-        throw InputError(
+        throw FileError(
             fmt::format("'{}' is not a readable OpenVDB file: {}", path.string(), e.what()),
             "the file may be truncated or of another format; write it again with mesh2sdf");
     }
@@ -64,7 +64,7 @@ std::vector<GridListing> listGrids(const fs::path& path) {
             result.push_back({g->getName(), g->valueType(), className(g->getGridClass())});
         }
     } catch (const std::exception& e) {
-        throw InputError(fmt::format("'{}': cannot read grid descriptors: {}", path.string(),
+        throw FileError(fmt::format("'{}': cannot read grid descriptors: {}", path.string(),
                                      e.what()),
                          "the file may be truncated; write it again");
     }
@@ -104,7 +104,7 @@ openvdb::GridBase::Ptr readGridFile(const fs::path& path, const std::string& nam
         file.close();
         return grid;
     } catch (const std::exception& e) {
-        throw InputError(fmt::format("'{}': cannot read grid '{}': {}", path.string(), chosen,
+        throw FileError(fmt::format("'{}': cannot read grid '{}': {}", path.string(), chosen,
                                      e.what()),
                          "the file may be truncated; write it again");
     }

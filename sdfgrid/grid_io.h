@@ -1,5 +1,5 @@
 // Reading and writing .vdb files of named grids (OpenVDB's io::File), with sdfdem's error
-// tiers: anything unreadable becomes an InputError that names the file and the grid.
+// tiers: anything unreadable becomes a FileError that names the file and the grid.
 //
 // Example:
 //   writeGridFile("die.vdb", {grid});                      // atomic: temp file + rename
@@ -30,7 +30,7 @@ struct GridListing {
 std::vector<GridListing> listGrids(const std::filesystem::path& path);
 
 /// Reads one grid. An empty `name` takes the file's only grid, or its first float grid.
-/// Throws InputError for a missing, unreadable or truncated file and an unknown grid name
+/// Throws FileError for a missing, unreadable or truncated file, InputError for an unknown name
 /// (the message lists the names in the file).
 openvdb::GridBase::Ptr readGridFile(const std::filesystem::path& path, const std::string& name);
 

@@ -13,12 +13,12 @@ WallGrid validateWallGrid(openvdb::GridBase::Ptr base, const std::string& where,
     wall.name = base->getName();
     openvdb::FloatGrid::Ptr grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid) {
-        throw InputError(fmt::format("{}: grid '{}' holds {} values, not a float signed distance",
+        throw FileError(fmt::format("{}: grid '{}' holds {} values, not a float signed distance",
                                      where, wall.name, base->valueType()),
                          "wall grids are float level sets, as mesh2sdf writes them");
     }
     if (grid->getGridClass() != openvdb::GRID_LEVEL_SET) {
-        throw InputError(fmt::format("{}: grid '{}' is a {}, not a level set", where, wall.name,
+        throw FileError(fmt::format("{}: grid '{}' is a {}, not a level set", where, wall.name,
                                      openvdb::GridBase::gridClassToString(grid->getGridClass())),
                          "a wall must be a signed distance grid (class level set); make one "
                          "with mesh2sdf");

@@ -38,7 +38,8 @@ struct WallGrid {
     double interiorBandM = 0.0;  ///< from the contract, else the background value
 };
 
-/// Throws InputError (what, where, how to fix) when the grid is not a usable wall.
+/// Throws (what, where, how to fix) when the grid is not a usable wall: FileError when it is
+/// not a float level set at all, InputError when it is one that cannot serve.
 WallGrid loadWallGrid(const std::filesystem::path& path, const std::string& gridName,
                       const WallGridRequirements& requirements = {});
 

@@ -339,7 +339,8 @@ TEST(CadImport, UnitOverridesTheFilesUnitWithAWarning) {
 
 // ---- 3. bad files and open shells ----------------------------------------------------------
 
-TEST(CadImport, TruncatedOrBrokenFilesAreInputErrorsSayingWhat) {
+// A file cut short or unparsable cannot be read as its format: exit 2, as any unreadable input.
+TEST(CadImport, TruncatedOrBrokenFilesAreFileErrorsSayingWhat) {
     const auto dir = test::freshDirectory("cad_truncated");
     writeStep(PocketedBox().shape(), dir / "whole.step");
     const std::string whole = test::slurp(dir / "whole.step");
@@ -348,7 +349,7 @@ TEST(CadImport, TruncatedOrBrokenFilesAreInputErrorsSayingWhat) {
         std::ofstream(cut, std::ios::binary)
             << whole.substr(0, std::size_t(keep * double(whole.size())));
         const ToolRun r = mesh2sdf(cut.string() + " -o " + (dir / "cut.vdb").string(), dir);
-        EXPECT_EQ(r.code, 1) << keep << ": " << r.err;
+        EXPECT_EQ(r.code, 2) << keep << ": " << r.err;
         EXPECT_TRUE(contains(r.err, "truncated STEP file")) << r.err;
         EXPECT_TRUE(contains(r.err, "export it again")) << r.err;
         EXPECT_FALSE(fs::exists(dir / "cut.vdb"));
@@ -362,7 +363,7 @@ TEST(CadImport, TruncatedOrBrokenFilesAreInputErrorsSayingWhat) {
            "ENDSEC;\nDATA;\n#1 = CARTESIAN_POINT('',(0.,0.,0.)\n"
            "#2 = FOO(;\nENDSEC;\nEND-ISO-10303-21;\n";
     const ToolRun broken = mesh2sdf((dir / "broken.step").string() + " -o x.vdb", dir);
-    EXPECT_EQ(broken.code, 1) << broken.err;
+    EXPECT_EQ(broken.code, 2) << broken.err;
     EXPECT_TRUE(contains(broken.err, "could not be parsed as STEP: Line 8: Incorrect syntax"))
         << broken.err;
     // A truncated IGES file lacks its terminate section.
@@ -370,7 +371,7 @@ TEST(CadImport, TruncatedOrBrokenFilesAreInputErrorsSayingWhat) {
     const std::string iges = test::slurp(dir / "whole.igs");
     std::ofstream(dir / "cut.igs", std::ios::binary) << iges.substr(0, iges.size() / 2);
     const ToolRun cutIges = mesh2sdf((dir / "cut.igs").string() + " -o x.vdb", dir);
-    EXPECT_EQ(cutIges.code, 1) << cutIges.err;
+    EXPECT_EQ(cutIges.code, 2) << cutIges.err;
     EXPECT_TRUE(contains(cutIges.err, "is a truncated IGES file")) << cutIges.err;
 }
 
@@ -483,7 +484,7 @@ TEST(CadImport, FormatIsChosenByContentAndBadFlagsAreUsageErrors) {
     test::writeAsciiStl(dir / "box.step", test::makeBox(Vector3d(0, 0, 0), Vector3d(1, 1, 1)));
     const ToolRun stl =
         mesh2sdf((dir / "box.step").string() + " -o " + (dir / "b.vdb").string(), dir);
-    EXPECT_EQ(stl.code, 1) << stl.err;
+    EXPECT_EQ(stl.code, 2) << stl.err;
     EXPECT_TRUE(contains(stl.err, "is named like a STEP file but is not one")) << stl.err;
 
     const std::string step =

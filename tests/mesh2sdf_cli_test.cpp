@@ -163,9 +163,10 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
         std::string message;
     };
     const std::vector<Case> cases = {
-        {(dir / "missing.stl").string() + " -o " + out, 1, "no such file"},
-        {(dir / "empty.stl").string() + " -o " + out, 1, "empty"},
-        {(dir / "noise.stl").string() + " -o " + out, 1, "could not be read"},
+        // A file that cannot be read as a mesh is exit 2; one read but unusable is exit 1.
+        {(dir / "missing.stl").string() + " -o " + out, 2, "no such file"},
+        {(dir / "empty.stl").string() + " -o " + out, 2, "empty"},
+        {(dir / "noise.stl").string() + " -o " + out, 2, "could not be read"},
         {(dir / "nan.obj").string() + " -o " + out, 1, "non-finite"},
         {(dir / "nofaces.obj").string() + " -o " + out, 1, "no faces"},
         {box + " -o " + out + " --voxel 0mm", 2, "--voxel"},
@@ -199,8 +200,8 @@ TEST(Mesh2SdfCli, FailedRunKeepsThePreviousGood) {
                   .code,
               0);
     const auto before = fs::file_size(dir / "box.vdb");
-    std::ofstream(dir / "bad.obj") << "v 0 0 0\n";
-    EXPECT_EQ(run((dir / "bad.obj").string() + " -o " + (dir / "box.vdb").string(), dir).code, 1);
+    std::ofstream(dir / "bad.obj") << "v 0 0 0\n";  // too short for assimp's OBJ reader
+    EXPECT_EQ(run((dir / "bad.obj").string() + " -o " + (dir / "box.vdb").string(), dir).code, 2);
     EXPECT_EQ(fs::file_size(dir / "box.vdb"), before);
     EXPECT_NO_THROW(load(dir / "box.vdb"));
 }

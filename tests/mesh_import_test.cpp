@@ -135,11 +135,13 @@ TEST(MeshImport, GltfDefaultsToMetres) {
     EXPECT_NEAR(diagnoseMesh(in.mesh).bbox.min.x(), 10.0, 1e-9);
 }
 
-std::string importError(const std::filesystem::path& path) {
+/// The message of the error importing `path` throws; its exit code must be `code` (2: the file
+/// cannot be read as a mesh, 1: it was read, but what it holds is unusable).
+std::string importError(const std::filesystem::path& path, int code) {
     try {
         importMesh(path, {});
     } catch (const InputError& e) {
-        EXPECT_EQ(e.exitCode(), 1);
+        EXPECT_EQ(e.exitCode(), code) << e.what();
         return e.what();
     }
     ADD_FAILURE() << "no error for " << path;
@@ -148,9 +150,9 @@ std::string importError(const std::filesystem::path& path) {
 
 TEST(MeshImport, BadFilesNameTheProblem) {
     const auto dir = test::freshDirectory("import_bad");
-    EXPECT_NE(importError(dir / "missing.stl").find("no such file"), std::string::npos);
+    EXPECT_NE(importError(dir / "missing.stl", 2).find("no such file"), std::string::npos);
     std::ofstream(dir / "empty.stl").close();
-    EXPECT_NE(importError(dir / "empty.stl").find("empty"), std::string::npos);
+    EXPECT_NE(importError(dir / "empty.stl", 2).find("empty"), std::string::npos);
     {
         std::ofstream noise(dir / "noise.stl", std::ios::binary);
         std::uint32_t x = 12345;
@@ -159,16 +161,14 @@ TEST(MeshImport, BadFilesNameTheProblem) {
             noise.put(static_cast<char>(x >> 24));
         }
     }
-    EXPECT_NE(importError(dir / "noise.stl").find("could not be read"), std::string::npos);
+    EXPECT_NE(importError(dir / "noise.stl", 2).find("could not be read"), std::string::npos);
     std::ofstream(dir / "nan.obj") << "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n";
-    const std::string nan = importError(dir / "nan.obj");
+    const std::string nan = importError(dir / "nan.obj", 1);
     EXPECT_NE(nan.find("non-finite"), std::string::npos) << nan;
     EXPECT_NE(nan.find("vertex 3"), std::string::npos) << nan;
     std::ofstream(dir / "points.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    const std::string points = importError(dir / "points.obj");
-    EXPECT_TRUE(points.find("no faces") != std::string::npos ||
-                points.find("could not be read") != std::string::npos)
-        << points;
+    const std::string points = importError(dir / "points.obj", 1);
+    EXPECT_NE(points.find("no faces"), std::string::npos) << points;
 }
 
 }  // namespace

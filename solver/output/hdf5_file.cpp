@@ -85,7 +85,7 @@ Hdf5File Hdf5File::create(const fs::path& path) {
     silenceHdf5();
     const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (id < 0) {
-        throw InputError(
+        throw FileError(
             fmt::format("cannot create HDF5 file '{}': {}", path.string(), hdf5Detail()));
     }
     return Hdf5File(path, id);
@@ -96,20 +96,20 @@ hid_t openExisting(const fs::path& path, unsigned flags) {
     silenceHdf5();
     std::error_code ec;
     if (!fs::exists(path, ec)) {
-        throw InputError(fmt::format("'{}': no such file", path.string()));
+        throw FileError(fmt::format("'{}': no such file", path.string()));
     }
     if (fs::is_directory(path, ec)) {
-        throw InputError(fmt::format("'{}' is a directory, not an HDF5 file", path.string()));
+        throw FileError(fmt::format("'{}' is a directory, not an HDF5 file", path.string()));
     }
     // H5Fis_hdf5 reads only the signature, so a text file gets a message in plain words.
     if (H5Fis_hdf5(path.c_str()) <= 0) {
         hdf5Detail();
-        throw InputError(fmt::format("'{}' is not an HDF5 file", path.string()),
+        throw FileError(fmt::format("'{}' is not an HDF5 file", path.string()),
                          "the file may be truncated or of another format");
     }
     const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
     if (id < 0) {
-        throw InputError(fmt::format("cannot open HDF5 file '{}': {}", path.string(),
+        throw FileError(fmt::format("cannot open HDF5 file '{}': {}", path.string(),
                                      hdf5Detail()),
                          "the file may be truncated, or open for writing by another program");
     }
@@ -149,7 +149,7 @@ void Hdf5File::close() {
     const hid_t id = id_;
     id_ = -1;
     if (H5Fclose(id) < 0) {
-        throw InputError(fmt::format("cannot close HDF5 file '{}': {}", path_.string(),
+        throw FileError(fmt::format("cannot close HDF5 file '{}': {}", path_.string(),
                                      hdf5Detail()));
     }
 }

@@ -31,9 +31,9 @@ using Hdf5Shape = std::vector<std::uint64_t>;
 
 class Hdf5File {
 public:
-    /// Creates `path`, truncating an existing file. Throws InputError if it cannot.
+    /// Creates `path`, truncating an existing file. Throws FileError if it cannot.
     static Hdf5File create(const std::filesystem::path& path);
-    /// Opens an existing file. Throws InputError for a missing file or one that is not HDF5.
+    /// Opens an existing file. Throws FileError for a missing file or one that is not HDF5.
     static Hdf5File openReadOnly(const std::filesystem::path& path);
     static Hdf5File openReadWrite(const std::filesystem::path& path);
 

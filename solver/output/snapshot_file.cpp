@@ -80,7 +80,7 @@ void removeStaleTemporaries(const fs::path& dir) {
 void removeFile(const fs::path& p) {
     std::error_code ec;
     if (!fs::remove(p, ec) && ec) {
-        throw InputError(fmt::format("cannot remove '{}': {}", p.string(), ec.message()));
+        throw FileError(fmt::format("cannot remove '{}': {}", p.string(), ec.message()));
     }
 }
 
@@ -443,7 +443,7 @@ void SnapshotWriter::writeIndex() const {
                "</Xdmf>\n";
         xml.close();
         if (!xml) {
-            throw InputError(fmt::format("cannot write '{}'", (dir_ / kXdmfFile).string()));
+            throw FileError(fmt::format("cannot write '{}'", (dir_ / kXdmfFile).string()));
         }
     }
     out.commit();

@@ -113,7 +113,7 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
 Checkpoint readCheckpoint(const std::filesystem::path& path) {
     Hdf5File f = Hdf5File::openReadOnly(path);
     if (!f.hasAttribute("/", "format") || f.readAttributeString("/", "format") != kFormat)
-        throw InputError(fmt::format("{} is not an sdfdem checkpoint (no format attribute '{}')",
+        throw FileError(fmt::format("{} is not an sdfdem checkpoint (no format attribute '{}')",
                                      path.string(), kFormat),
                          "pass the checkpoint.h5 of an sdfdem run");
     Checkpoint c;

@@ -67,7 +67,8 @@ struct Mesh2SdfResult {
     nlohmann::json report;
 };
 
-/// Throws UsageError (exit 2) for bad options, InputError (exit 1) for bad data, Interrupted.
+/// Throws UsageError (exit 2) for bad options, FileError (exit 2) for an unreadable mesh or an
+/// unwritable output, InputError (exit 1) for bad data, Interrupted.
 /// Nothing is written unless the whole run succeeds.
 /// @param out  where the human-readable report goes (stdout in the program)
 Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& options, Progress& progress, std::ostream& out);

@@ -55,7 +55,7 @@ struct SdfCheckResult {
     std::vector<std::filesystem::path> pictures;
 };
 
-/// Throws InputError/UsageError for input that cannot be checked (exit 2 in the program).
+/// Throws FileError/UsageError (exit 2) for input it cannot read, InputError (exit 1) for bad data.
 SdfCheckResult runSdfCheck(const SdfCheckOptions& options, Progress& progress, std::ostream& out);
 
 }  // namespace sdfdem
