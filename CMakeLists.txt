@@ -41,6 +41,7 @@ if(NOT TARGET CLI11::CLI11)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(cli)
 add_subdirectory(sdfgrid)
 add_subdirectory(imaging)
 add_subdirectory(mesh)

@@ -1,5 +1,5 @@
 // The error tiers of sdfdem and the exit codes they give, the same in every program
-// (docs/design.md, "Programs and exit codes").
+// (docs/design.md, "Programs and exit codes"; cli/exit_code.h maps them).
 //
 // 1. Bad user input throws one of three classes. The message says what is wrong and where; the
 //    hint says how to fix it. Programs print both and exit with the class's code:
@@ -19,7 +19,8 @@
 
 namespace sdfdem {
 
-/// The exit codes of every sdfdem program.
+/// The exit codes of every sdfdem program; a stop by a signal exits 128 + its number
+/// (core/stop_signal.h).
 namespace exit_code {
 constexpr int kOk = 0;
 constexpr int kBadData = 1;   ///< bad input data, or a check that failed
@@ -57,7 +58,8 @@ public:
     int exitCode() const override { return exit_code::kBadUsage; }
 };
 
-/// The user asked to stop (Ctrl-C). Programs exit with 130, as shells do for SIGINT.
+/// The work stopped because a stop signal arrived (core/stop_signal.h). Programs exit with
+/// 128 + the signal's number, as shells do for a process the signal ended.
 class Interrupted : public std::runtime_error {
 public:
     Interrupted() : std::runtime_error("interrupted") {}

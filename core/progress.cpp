@@ -2,18 +2,13 @@
 
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 
 #include <fmt/format.h>
 
+#include "core/stop_signal.h"
 
 namespace sdfdem {
-
-namespace {
-volatile std::sig_atomic_t gInterrupted = 0;
-void onInterrupt(int) { gInterrupted = 1; }
-}  // namespace
 
 Progress::Progress(Mode mode, std::string program) : mode_(mode), program_(std::move(program)) {
     if (mode_ == Mode::Auto) mode_ = ::isatty(STDERR_FILENO) ? Mode::Bar : Mode::Lines;
@@ -23,9 +18,7 @@ Progress::~Progress() {
     if (active_) endStage();
 }
 
-void Progress::installInterruptHandler() { std::signal(SIGINT, onInterrupt); }
-
-bool Progress::wasInterrupted() const { return gInterrupted != 0; }
+bool Progress::wasInterrupted() const { return stopRequested(); }
 
 void Progress::beginStage(const std::string& name, std::uint64_t total) {
     if (active_) endStage();

@@ -41,10 +41,9 @@ public:
 
     Mode mode() const { return mode_; }
 
-    /// True once the user asked to stop (SIGINT when installInterruptHandler() was called).
+    /// True once a stop signal (SIGINT, SIGTERM, SIGHUP) arrived; the program must have
+    /// installed the handlers (core/stop_signal.h), or the signal ends it instead.
     bool wasInterrupted() const;
-    /// Makes Ctrl-C set the interrupted flag instead of killing the process.
-    static void installInterruptHandler();
 
     double stageSeconds() const;
 

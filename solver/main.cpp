@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/stop_signal.h"
 #include "sdfgrid/grid_io.h"
 #include "solver/run/run_job.h"
 #include "solver/diefill/sweep_job.h"
@@ -87,7 +88,7 @@ int main(int argc, char** argv) {
         if (endTime >= 0.0) options.endTime = endTime;
         initializeOpenVdb();
         Progress progress(quiet ? Progress::Mode::Quiet : Progress::Mode::Auto, "sdfdem");
-        Progress::installInterruptHandler();
+        installStopSignalHandlers();
         const RunResult r = runScenario(options, progress);
         if (!quiet)
             std::printf("%s %llu steps in %.1f s; results in %s\n",

@@ -27,6 +27,11 @@ gtest_discover_tests(sdfdem_tests DISCOVERY_TIMEOUT 60
 target_include_directories(sdfdem_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 add_dependencies(sdfdem_tests mesh2sdf sdfcheck)
 
+# The programs' shared front (cli/): exit codes of the error tiers, stop signals, --threads.
+add_executable(cli_tests cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE sdfdem_cli GTest::gtest_main sdfdem_warnings)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
 # Solver tests, one executable per solver library so that each builds alone.
 add_executable(scenario_tests scenario_test.cpp)
 target_link_libraries(scenario_tests PRIVATE sdfdem_scenario GTest::gtest_main sdfdem_warnings)

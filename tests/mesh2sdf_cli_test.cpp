@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
@@ -189,6 +190,33 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
             EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
                 << "temporary file left behind: " << entry.path();
     }
+}
+
+TEST(Mesh2SdfCli, VersionAndThreads) {
+    const auto dir = test::freshDirectory("cli_flags");
+    ToolRun r = run("--version", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, std::string("mesh2sdf ") + SDFDEM_VERSION + "\n");
+
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    const std::string box = (dir / "box.obj").string() + " --voxel 0.5mm -o ";
+    r = run(box + (dir / "negative.vdb").string() + " --threads -1", dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("mesh2sdf: error: --threads -1: a thread count cannot be negative"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "negative.vdb"));
+
+    // More threads than cores: lowered to the cores with a warning (--quiet keeps warnings).
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    r = run(box + (dir / "huge.vdb").string() + " --threads 100000 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("mesh2sdf: warning: --threads 100000 is more than the " +
+                         std::to_string(cores) + " hardware threads of this machine; using " +
+                         std::to_string(cores)),
+              std::string::npos)
+        << r.err;
+    EXPECT_NO_THROW(load(dir / "huge.vdb"));
 }
 
 TEST(Mesh2SdfCli, FailedRunKeepsThePreviousGood) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <stb_image.h>
@@ -312,6 +313,62 @@ TEST(SdfCheck, BadInputIsRefusedWithExitTwo) {
         EXPECT_EQ(r.code, 2) << args << "\n" << r.out << r.err;
         EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
     }
+}
+
+// Input that sdfcheck reads but cannot use is bad data (exit 1), as in every sdfdem program;
+// input it cannot read at all is exit 2 (above).
+TEST(SdfCheck, ReadableButBadInputIsExitOne) {
+    const auto dir = test::freshDirectory("check_bad_data");
+    initializeOpenVdb();
+    auto stretched = openvdb::FloatGrid::create(0.3f);
+    stretched->setName("stretched");
+    stretched->setGridClass(openvdb::GRID_LEVEL_SET);
+    openvdb::math::Transform::Ptr transform = openvdb::math::Transform::createLinearTransform(1e-4);
+    transform->preScale(openvdb::Vec3d(1.0, 2.0, 1.0));  // voxels 0.1 × 0.2 × 0.1 mm
+    stretched->setTransform(transform);
+    stretched->tree().setValue(openvdb::Coord(0), 0.1f);
+    writeGridFile(dir / "stretched.vdb", {stretched});
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.5mm", dir);
+    std::ofstream(dir / "nofaces.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {(dir / "stretched.vdb").string(), "non-uniform voxels"},
+        {(dir / "box.vdb").string() + " --mesh " + (dir / "nofaces.obj").string(), "no faces"},
+    };
+    for (const auto& [args, message] : cases) {
+        const Result r = runTool("sdfcheck", args, dir);
+        EXPECT_EQ(r.code, 1) << args << "\n" << r.out << r.err;
+        EXPECT_NE(r.err.find("sdfcheck: error: "), std::string::npos) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+    }
+}
+
+TEST(SdfCheck, VersionAndThreads) {
+    const auto dir = test::freshDirectory("check_flags");
+    Result r = runTool("sdfcheck", "--version", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, std::string("sdfcheck ") + SDFDEM_VERSION + "\n");
+
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.2mm --band 4vox --interior-band 3vox",
+             dir);
+    const std::string grid = (dir / "box.vdb").string();
+    r = runTool("sdfcheck", grid + " --threads -1", dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("sdfcheck: error: --threads -1: a thread count cannot be negative"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.out, "") << "the check ran with a refused thread count";
+
+    // More threads than cores: lowered to the cores with a warning, and the check passes.
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    r = runTool("sdfcheck", grid + " --threads 100000", dir);
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_NE(r.err.find("sdfcheck: warning: --threads 100000 is more than the " +
+                         std::to_string(cores) + " hardware threads of this machine; using " +
+                         std::to_string(cores)),
+              std::string::npos)
+        << r.err;
 }
 
 }  // namespace

@@ -14,4 +14,4 @@ target_link_libraries(sdfdem_mesh2sdf
   PRIVATE TBB::tbb sdfdem_warnings)
 
 add_executable(mesh2sdf main.cpp)
-target_link_libraries(mesh2sdf PRIVATE sdfdem_mesh2sdf CLI11::CLI11 TBB::tbb sdfdem_warnings)
+target_link_libraries(mesh2sdf PRIVATE sdfdem_mesh2sdf sdfdem_cli sdfdem_warnings)

@@ -1,24 +1,23 @@
 // mesh2sdf: a CAD mesh (or a STEP/IGES part) in, an exact narrow-band signed distance grid
 // (.vdb) out.
-// Parses flags, runs the library, maps errors to exit codes: 0 ok, 1 bad input data,
-// 2 bad usage, 130 interrupted.
-#include <tbb/global_control.h>
-
+// Parses flags and runs the library. The exit codes are those of every sdfdem program
+// (cli/exit_code.h; docs/design.md, "Programs and exit codes"); Ctrl-C, SIGTERM or SIGHUP stop
+// the distance stages and nothing is written.
 #include <iostream>
-#include <memory>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
-#include "core/error.h"
+#include "cli/program_front.h"
+#include "core/stop_signal.h"
 #include "tools/mesh2sdf/mesh2sdf_job.h"
 
 int main(int argc, char** argv) {
-    sdfdem::Mesh2SdfOptions o;
+    using namespace sdfdem;
+    Mesh2SdfOptions o;
     std::string input, output, report;
-    int threads = 0;
     CLI::App app{"mesh2sdf: exact narrow-band signed distance grids (.vdb) from CAD meshes.\n"
                  "Negative inside the solid, positive in free space, metres."};
+    cli::ProgramFront front("mesh2sdf", app);
     app.add_option("input", input,
                    "mesh or CAD file (STL, OBJ, PLY, OFF, glTF, 3MF, ...; STEP, IGES)")
         ->required();
@@ -53,42 +52,17 @@ int main(int argc, char** argv) {
                  "find intersecting triangle pairs (CGAL PMP)");
     app.add_option("--report", report, "write a JSON report of the run");
     app.add_option("--max-memory", o.maxMemory, "refuse runs needing more (default 80% of RAM)");
-    app.add_option("--threads", threads, "worker threads (default: all cores)");
-    app.add_flag("-q,--quiet", o.quiet, "print only warnings and errors");
-    app.set_version_flag("--version", std::string("mesh2sdf ") + SDFDEM_VERSION);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e);
-        return code == 0 ? 0 : 2;
-    }
-    o.input = input;
-    o.output = output;
-    o.report = report;
-
-    std::unique_ptr<tbb::global_control> limit;
-    if (threads < 0) {
-        std::cerr << "mesh2sdf: error: --threads " << threads << " is negative\n";
-        return 2;
-    }
-    if (threads > 0)
-        limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                      threads);
-    sdfdem::Progress::installInterruptHandler();
-    sdfdem::Progress progress(o.quiet ? sdfdem::Progress::Mode::Quiet : sdfdem::Progress::Mode::Auto,
-                              "mesh2sdf");
-    try {
-        sdfdem::runMesh2Sdf(o, progress, std::cout);
-        return 0;
-    } catch (const sdfdem::InputError& e) {
-        std::cerr << "mesh2sdf: error: " << e.what() << "\n";
-        if (!e.hint().empty()) std::cerr << "  hint: " << e.hint() << "\n";
-        return e.exitCode();
-    } catch (const sdfdem::Interrupted&) {
-        std::cerr << "mesh2sdf: interrupted; nothing was written\n";
-        return 130;
-    } catch (const std::exception& e) {
-        std::cerr << "mesh2sdf: error: " << e.what() << "\n";
-        return 1;
-    }
+    front.addThreadsFlag(app, "worker threads (default: all cores)");
+    front.addQuietFlag(app, "print only warnings and errors");
+    front.setStopNote("nothing was written");
+    return front.run(argc, argv, [&] {
+        o.input = input;
+        o.output = output;
+        o.report = report;
+        o.quiet = front.quiet();
+        installStopSignalHandlers();  // the distance stages poll them
+        Progress progress(o.quiet ? Progress::Mode::Quiet : Progress::Mode::Auto, "mesh2sdf");
+        runMesh2Sdf(o, progress, std::cout);
+        return exit_code::kOk;
+    });
 }

@@ -16,4 +16,4 @@ target_link_libraries(sdfdem_sdfcheck
   PRIVATE sdfdem_imaging TBB::tbb sdfdem_warnings)
 
 add_executable(sdfcheck main.cpp)
-target_link_libraries(sdfcheck PRIVATE sdfdem_sdfcheck CLI11::CLI11 TBB::tbb sdfdem_warnings)
+target_link_libraries(sdfcheck PRIVATE sdfdem_sdfcheck sdfdem_cli sdfdem_warnings)

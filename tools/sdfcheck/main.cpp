@@ -1,21 +1,20 @@
 // sdfcheck: proves a wall grid right (or says where it is not) before a simulation trusts it.
-// Exit codes: 0 every tolerance holds, 1 a check failed, 2 unreadable input or bad usage,
-// 130 interrupted.
-#include <tbb/global_control.h>
-
+// Exit 1 when a check fails; otherwise the exit codes of every sdfdem program (cli/exit_code.h;
+// docs/design.md, "Programs and exit codes"). The checks do not poll for Ctrl-C, so a stop
+// signal ends sdfcheck at once (the shell reports 130, 143 or 129 all the same).
 #include <iostream>
-#include <memory>
 
 #include <CLI/CLI.hpp>
 
-#include "core/error.h"
+#include "cli/program_front.h"
 #include "tools/sdfcheck/sdfcheck_job.h"
 
 int main(int argc, char** argv) {
-    sdfdem::SdfCheckOptions o;
+    using namespace sdfdem;
+    SdfCheckOptions o;
     std::string grid, mesh, report, pngDir = ".";
-    int threads = 0;
     CLI::App app{"sdfcheck: accuracy, normals and fitness of a signed distance grid (.vdb)"};
+    cli::ProgramFront front("sdfcheck", app);
     app.add_option("grid", grid, "level-set .vdb file (ours or any tool's)")->required();
     app.add_option("--grid", o.gridName, "grid name in the file (default: first float grid)");
     app.add_option("--mesh", mesh,
@@ -39,35 +38,16 @@ int main(int argc, char** argv) {
     app.add_option("--tolerance-eikonal", o.toleranceEikonal, "p99 of | |∇φ| − 1 |")
         ->capture_default_str();
     app.add_option("--worst", o.worst, "worst voxels listed")->capture_default_str();
-    app.add_option("--threads", threads, "worker threads (default: all cores)");
-    app.add_flag("-q,--quiet", o.quiet, "print nothing; the exit code says it");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
-    }
-    o.grid = grid;
-    o.mesh = mesh;
-    o.report = report;
-    o.pngDir = pngDir;
-    std::unique_ptr<tbb::global_control> limit;
-    if (threads > 0)
-        limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-    sdfdem::Progress::installInterruptHandler();
-    sdfdem::Progress progress(o.quiet ? sdfdem::Progress::Mode::Quiet : sdfdem::Progress::Mode::Auto,
-                              "sdfcheck");
-    try {
-        return sdfdem::runSdfCheck(o, progress, std::cout).passed ? 0 : 1;
-    } catch (const sdfdem::InputError& e) {
-        // Input that cannot be checked is exit 2, whatever its kind.
-        std::cerr << "sdfcheck: error: " << e.what() << "\n";
-        if (!e.hint().empty()) std::cerr << "  hint: " << e.hint() << "\n";
-        return 2;
-    } catch (const sdfdem::Interrupted&) {
-        std::cerr << "sdfcheck: interrupted\n";
-        return 130;
-    } catch (const std::exception& e) {
-        std::cerr << "sdfcheck: error: " << e.what() << "\n";
-        return 2;
-    }
+    front.addThreadsFlag(app, "worker threads (default: all cores)");
+    front.addQuietFlag(app, "print nothing; the exit code says it");
+    return front.run(argc, argv, [&] {
+        o.grid = grid;
+        o.mesh = mesh;
+        o.report = report;
+        o.pngDir = pngDir;
+        o.quiet = front.quiet();
+        Progress progress(o.quiet ? Progress::Mode::Quiet : Progress::Mode::Auto, "sdfcheck");
+        const bool passed = runSdfCheck(o, progress, std::cout).passed;
+        return passed ? exit_code::kOk : exit_code::kBadData;
+    });
 }

@@ -1,0 +1,62 @@
+// The front door of an sdfdem program: the flags every program has, and one way from the
+// command line to an exit code.
+//
+// Example (a program's whole main):
+//   CLI::App app{"mesh2sdf: ..."};
+//   cli::ProgramFront front("mesh2sdf", app);          // --version: "mesh2sdf 0.1.0"
+//   front.addThreadsFlag(app, "worker threads (default: all cores)");
+//   front.addQuietFlag(app, "print only warnings and errors");
+//   app.add_option(...);                               // the program's own flags
+//   return front.run(argc, argv, [&] { ...; return exit_code::kOk; });
+#pragma once
+
+#include <tbb/global_control.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/exit_code.h"
+#include "core/error.h"
+
+namespace sdfdem::cli {
+
+class ProgramFront {
+public:
+    /// Adds --version to `app`, which prints "PROGRAM VERSION" (SDFDEM_VERSION).
+    ProgramFront(std::string program, CLI::App& app);
+
+    /// Adds --threads N to `where` (the app or one of its subcommands). After parsing, run()
+    /// checks the count (checkedThreadCount) and limits TBB's threads to it.
+    void addThreadsFlag(CLI::App& where, const std::string& help);
+    /// Adds -q,--quiet to `where`; it may be added to several subcommands.
+    void addQuietFlag(CLI::App& where, const std::string& help);
+
+    /// Whether --threads was given, and its checked count (0: every core); valid in the body.
+    bool threadsGiven() const;
+    int threads() const { return threads_; }
+    bool quiet() const { return quiet_; }
+
+    /// Said after "PROGRAM: stopped by SIGINT" when the body throws Interrupted.
+    void setStopNote(std::string note) { stopNote_ = std::move(note); }
+
+    /// Parses the command line (--help and --version exit 0 here, a bad command line 2), then
+    /// runs `body` under runWithExitCodes and returns the exit code.
+    int run(int argc, char** argv, const std::function<int()>& body);
+
+private:
+    void limitThreads();
+
+    std::string program_;
+    CLI::App& app_;
+    std::string stopNote_;
+    std::vector<CLI::Option*> threadsOptions_;
+    int threads_ = 0;
+    bool quiet_ = false;
+    std::unique_ptr<tbb::global_control> threadLimit_;
+};
+
+}  // namespace sdfdem::cli
