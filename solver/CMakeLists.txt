@@ -13,4 +13,4 @@ add_subdirectory(diefill)
 add_subdirectory(run)
 
 add_executable(sdfdem main.cpp)
-target_link_libraries(sdfdem PRIVATE sdfdem_run sdfdem_diefill CLI11::CLI11 sdfdem_warnings)
+target_link_libraries(sdfdem PRIVATE sdfdem_run sdfdem_diefill sdfdem_cli sdfdem_warnings)

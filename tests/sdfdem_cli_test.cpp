@@ -1,14 +1,21 @@
-// `sdfdem run` as users run it: determinism across thread counts and across a checkpoint and
-// restart (docs/design.md, "Threads, and why results are bit-identical"), and bad input: each
-// a clear message naming the file, line and key, exit code 2, and no output directory left
-// behind.
+// `sdfdem` as users run it: determinism across thread counts and across a checkpoint and
+// restart; a run stopped by SIGINT, SIGTERM or SIGHUP exits 130, 143 or 129 with a checkpoint
+// that continues it; the common flags (--version, --threads); and bad input: each a clear
+// message naming the file, line and key, exit code 2, and no output directory left behind.
+#include <cctype>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <fstream>
 #include <regex>
+#include <thread>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <openvdb/openvdb.h>
 
+#include "solver/output/hdf5_file.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
 #include "tests/tool_run.h"
@@ -16,18 +23,22 @@
 namespace sdfdem {
 namespace {
 
+namespace fs = std::filesystem;
 using test::runTool;
 using test::slurp;
 using test::ToolRun;
 
 /// A granular scenario with every kind of contact: ~3000 frictional, rolling-resistant spheres
 /// of a normal size distribution poured into the SDF box, with a plane wall moving on keyframes.
-std::string granularScenario(const std::filesystem::path& grid) {
+/// `threads` > 0 sets [simulation] threads (which, unlike --threads, is not lowered to the
+/// machine's cores, so three threads run as three on a two-core machine too).
+std::string granularScenario(const std::filesystem::path& grid, int threads = 0) {
     return R"([simulation]
 name = "determinism"
 time_step = 2e-6
 end_time = 0.006
 seed = 7
+)" + (threads > 0 ? "threads = " + std::to_string(threads) + "\n" : std::string()) + R"(
 
 [domain]
 min = [-0.005, -0.005, -0.005]
@@ -86,19 +97,49 @@ std::string finalHash(const std::filesystem::path& dir) {
     return j["final"]["state_sha256"].get<std::string>();
 }
 
+/// The step of the last complete row of a series.csv; 0 while there is none.
+std::uint64_t lastSeriesStep(const fs::path& series) {
+    const std::string text = slurp(series);
+    const std::size_t end = text.rfind('\n');
+    if (end == std::string::npos || end == 0) return 0;
+    const std::size_t previous = text.rfind('\n', end - 1);
+    const std::size_t begin = previous == std::string::npos ? 0 : previous + 1;
+    const std::string row = text.substr(begin, end - begin);
+    const std::size_t comma = row.find(',');
+    if (comma == std::string::npos || !std::isdigit(static_cast<unsigned char>(row[comma + 1])))
+        return 0;  // the header
+    return std::stoull(row.substr(comma + 1));
+}
+
+std::uint64_t checkpointStep(const fs::path& checkpoint) {
+    return static_cast<std::uint64_t>(
+        Hdf5File::openReadOnly(checkpoint).readAttributeInt("/", "step"));
+}
+
+/// Runs `sdfdem run ARGS -o OUT` and sends it `signal` once its series.csv has a row past
+/// `step`: the stop comes at a known point of the run, however fast the machine is.
+test::SignalledRun stopRunAfterStep(const std::string& args, const fs::path& out,
+                                    std::uint64_t step, int signal, const fs::path& dir) {
+    return test::runToolAndSignal(
+        "sdfdem", "run " + args + " -o " + out.string(), dir,
+        [&] { return lastSeriesStep(out / "series.csv") >= step; }, signal);
+}
+
 TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
     const auto dir = test::freshDirectory("sdfdem_determinism");
-    const auto scenario =
-        writeFile(dir / "granular.toml", granularScenario(test::boxCavityGrid(20)));
+    const fs::path grid = test::boxCavityGrid(20);
+    const auto scenario = writeFile(dir / "granular.toml", granularScenario(grid));
     std::vector<std::string> hashes;
     for (int threads : {1, 2, 3}) {
         const auto out = dir / ("t" + std::to_string(threads));
-        const ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q --threads " +
-                                                std::to_string(threads) + " -o " + out.string(),
-                                  dir);
+        const auto withThreads = writeFile(dir / ("granular_t" + std::to_string(threads) + ".toml"),
+                                           granularScenario(grid, threads));
+        const ToolRun r =
+            runTool("sdfdem", "run " + withThreads.string() + " -q -o " + out.string(), dir);
         ASSERT_EQ(r.code, 0) << r.err;
         hashes.push_back(finalHash(out));
         const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+        EXPECT_EQ(j["inputs"]["threads"].get<int>(), threads);
         EXPECT_EQ(j["final"]["particles"].get<int>(), 3000);
         EXPECT_EQ(j["final"]["inside_walls"].get<int>(), 0);
         EXPECT_GT(j["final"]["pair_contacts"].get<int>(), 100);
@@ -129,20 +170,26 @@ TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
     for (std::size_t k = 1; k < steps.size(); ++k) EXPECT_EQ(steps[k] - steps[k - 1], 100);
     EXPECT_EQ(steps.back(), 3000);
 
-    // Ctrl-C mid-run: a checkpoint, exit 130, and a restart (which remembers where the run was
-    // heading) ends in the same state as the uninterrupted run.
+    // Ctrl-C once the run has passed step 500 of a run heading far beyond the scenario's end:
+    // a checkpoint at or after that step, exit 130, and a restart to the scenario's end time
+    // ends in the same state as the uninterrupted run.
     const auto stopped = dir / "stopped";
-    const std::string cmd = std::string(SDFDEM_BIN_DIR) + "/sdfdem run " + scenario.string() +
-                            " -q --threads 1 -o " + stopped.string() + " & pid=$!; sleep 1.5; " +
-                            "kill -INT $pid; wait $pid; echo $? > " + (dir / "rc.txt").string();
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    EXPECT_EQ(std::stoi(slurp(dir / "rc.txt")), 130);
+    const test::SignalledRun c = stopRunAfterStep(
+        scenario.string() + " -q --threads 1 --end-time 1", stopped, 500, SIGINT, dir);
+    ASSERT_TRUE(c.signalSent) << c.run.code << "\n" << c.run.err;
+    EXPECT_EQ(c.run.code, 130) << c.run.err;
+    EXPECT_NE(c.run.err.find("stopped by SIGINT; continue with: sdfdem run --restart"),
+              std::string::npos)
+        << c.run.err;
     const auto interrupted = nlohmann::json::parse(slurp(stopped / "summary.json"));
     EXPECT_TRUE(interrupted["interrupted"].get<bool>());
-    const int stoppedAt = interrupted["final"]["step"].get<int>();
-    EXPECT_GT(stoppedAt, 0);
-    EXPECT_LT(stoppedAt, 3000) << "the run ended before Ctrl-C arrived";
-    r = runTool("sdfdem", "run -q --threads 2 --restart " + (stopped / "checkpoint.h5").string(),
+    const std::uint64_t stoppedAt = checkpointStep(stopped / "checkpoint.h5");
+    EXPECT_EQ(interrupted["final"]["step"].get<std::uint64_t>(), stoppedAt);
+    EXPECT_GE(stoppedAt, 500u);
+    ASSERT_LT(stoppedAt, 3000u) << "the run went past the scenario's end before it stopped";
+    r = runTool("sdfdem",
+                "run -q --threads 2 --end-time 0.006 --restart " +
+                    (stopped / "checkpoint.h5").string(),
                 dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(finalHash(stopped), hashes[0]);
@@ -245,6 +292,82 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative_density", "density = 2500.0", "density = -2500.0",
                 R"(scenario\.toml:15:.*density.*> 0)"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
+
+// A cluster scheduler sends SIGTERM before it kills a job, and a closed terminal SIGHUP: both
+// stop the run as Ctrl-C does, at the end of a step with a checkpoint, and exit 143 and 129.
+// The restart goes on to an end it is given (SIGTERM) or, without one, to the end the stopped
+// run was heading for (SIGHUP).
+TEST(SdfdemRun, SigtermAndSighupStopWithACheckpointThatRestarts) {
+    const auto dir = test::freshDirectory("sdfdem_stop_signals");
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    const double dt = 1e-6;  // the drop scenario's time_step
+    struct Case {
+        int signal;
+        const char* name;
+        int code;
+        double endTime;     ///< of the run that is stopped
+        bool restartToEnd;  ///< restart without --end-time
+    };
+    for (const Case& c : {Case{SIGTERM, "SIGTERM", 143, 100.0, false},
+                          Case{SIGHUP, "SIGHUP", 129, 0.02, true}}) {
+        const auto out = dir / c.name;
+        const std::string args = fmt::format("{} --end-time {}", scenario.string(), c.endTime);
+        const test::SignalledRun s = stopRunAfterStep(args, out, 2000, c.signal, dir);
+        ASSERT_TRUE(s.signalSent) << c.name << ": " << s.run.code << "\n" << s.run.err;
+        EXPECT_EQ(s.run.code, c.code) << c.name << "\n" << s.run.err;
+        EXPECT_NE(s.run.err.find(std::string("stopped by ") + c.name + "; continue with"),
+                  std::string::npos)
+            << s.run.err;
+        EXPECT_NE(s.run.out.find(std::string("stopped by ") + c.name + " after"),
+                  std::string::npos)
+            << s.run.out;
+        const std::uint64_t stoppedAt = checkpointStep(out / "checkpoint.h5");
+        EXPECT_GE(stoppedAt, 2000u) << c.name;
+        ASSERT_LT(stoppedAt, 19000u) << c.name << ": the run went on long after the signal";
+        const std::uint64_t endStep = c.restartToEnd
+                                          ? static_cast<std::uint64_t>(std::llround(c.endTime / dt))
+                                          : stoppedAt + 500;
+        const std::string endTime =
+            c.restartToEnd ? "" : fmt::format(" --end-time {:.17g}", endStep * dt);
+        const ToolRun r = runTool(
+            "sdfdem", "run -q --restart " + (out / "checkpoint.h5").string() + endTime, dir);
+        ASSERT_EQ(r.code, 0) << c.name << "\n" << r.err;
+        const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+        EXPECT_FALSE(j["interrupted"].get<bool>());
+        EXPECT_EQ(j["final"]["step"].get<std::uint64_t>(), endStep) << c.name;
+        EXPECT_EQ(lastSeriesStep(out / "series.csv"), endStep / 100 * 100) << c.name;
+    }
+}
+
+TEST(SdfdemCommandLine, VersionAndThreads) {
+    const auto dir = test::freshDirectory("sdfdem_flags");
+    ToolRun r = runTool("sdfdem", "--version", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, std::string("sdfdem ") + SDFDEM_VERSION + "\n");
+
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    r = runTool("sdfdem", "run " + scenario.string() + " -q --threads -1 -o " +
+                              (dir / "negative").string(), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("sdfdem: error: --threads -1: a thread count cannot be negative"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "negative"));
+
+    // More threads than cores: lowered to the cores with a warning, and the run goes on.
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    r = runTool("sdfdem", "run " + scenario.string() + " -q --threads 100000 -o " +
+                              (dir / "huge").string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find(fmt::format("sdfdem: warning: --threads 100000 is more than the {} "
+                                     "hardware threads of this machine; using {}",
+                                     cores, cores)),
+              std::string::npos)
+        << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "huge" / "summary.json"));
+    EXPECT_EQ(j["inputs"]["threads"].get<int>(), cores);
+    EXPECT_EQ(j["final"]["step"].get<int>(), 1000);
+}
 
 }  // namespace
 }  // namespace sdfdem

@@ -9,6 +9,7 @@ add_library(sdfdem_diefill STATIC
   die_fill_fields.cpp
   die_fill_pictures.cpp
   die_fill_record.cpp
-  sweep_job.cpp)
+  sweep_job.cpp
+  sweep_report.cpp)
 target_link_libraries(sdfdem_diefill PUBLIC sdfdem_core sdfdem_engine sdfdem_output Eigen3::Eigen
                                      PRIVATE sdfdem_imaging sdfdem_warnings)

@@ -9,6 +9,7 @@ add_library(sdfdem_run STATIC
   run_job.cpp
   run_outputs.cpp
   run_progress.cpp
+  run_report.cpp
   run_summary.cpp)
 target_link_libraries(sdfdem_run PUBLIC sdfdem_core sdfdem_scenario sdfdem_engine sdfdem_output
                                  sdfdem_diefill sdfdem_sdfgrid nlohmann_json::nlohmann_json
