@@ -184,155 +184,169 @@ double Simulation::wallDisplacementSinceRebuild() const {
 void Simulation::computeForces() {
     const std::uint32_t blocks = blockCountOf(particles_.size());
     blockStats_.assign(blocks, BlockStats{});
-    Particles& P = particles_;
-    const double dt = dt_;
-    const Vec3 g = gravity_;
-
     // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
     // contacts, and the cross pairs it owns (into the buffer).
-    //
-    // The loops read the arrays through raw pointers held in locals of the block's task:
-    // Eigen's vector stores may alias anything, so data reached through references (P's
-    // vectors, members) would be reloaded from memory after every store.
-    scheduler_.run(blocks, [&](std::uint32_t b) {
-        const Vec3* const x = P.position.data();
-        const Vec3* const v = P.velocity.data();
-        const Vec3* const w = P.angularVelocity.data();
-        Vec3* const force = P.force.data();
-        Vec3* const torque = P.torque.data();
-        const double* const radius = P.radius.data();
-        const double* const mass = P.mass.data();
-        const double* const invMass = P.invMass.data();
-        const std::uint32_t* const material = P.material.data();
-        const PairLaw* const laws = table_.laws();
-        const std::uint32_t materials = table_.materialCount();
-        BlockStats st;
-        const std::uint32_t first = b * kBlockSize;
-        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
-        for (std::uint32_t k = first; k < last; ++k) {
-            force[k] = mass[k] * g;
-            torque[k].setZero();
-        }
-        // Pairs are tested in list order; the touching ones are gathered kPairLanes at a time
-        // and evaluated together (pair_force_batch.h), and their results are applied in list
-        // order, so every particle sums its forces in the same order as one pair at a time.
-        // Two batches alternate: a full batch is evaluated only once the next one is full, so
-        // that its lanes, stored one number at a time, are read back as vectors long after
-        // (a vector load right behind the narrow stores it reads waits for them to retire).
-        PairBatch batches[2];
-        std::uint32_t lanePairs[2][kPairLanes];
-        PairBatchResult res;
-        auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
-                                    std::uint32_t begin, std::uint32_t end, auto&& apply) {
-            int cur = 0, n = 0;
-            bool previousFull = false;
-            auto evaluate = [&](int which, int count) {
-                batches[which].padFrom(count);
-                pairForceBatch(batches[which], dt, res);
-                for (int l = 0; l < count; ++l) {
-                    const std::uint32_t p = lanePairs[which][l];
-                    springs[p] = Vec3(res.sx[l], res.sy[l], res.sz[l]);
-                    touching[p] = 1;
-                    ++st.pairContacts;
-                    st.pair.offer(res.overlapRatio[l], list[p].i, list[p].j);
-                    apply(p, l);
-                }
-            };
-            for (std::uint32_t p = begin; p < end; ++p) {
-                const std::uint32_t i = list[p].i, j = list[p].j;
-                const Vec3 d = x[i] - x[j];
-                const double ri = radius[i], rj = radius[j];
-                const double reach = ri + rj;
-                if (d.squaredNorm() < reach * reach) {
-                    batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
-                                     invMass[j], &laws[material[i] * materials + material[j]]);
-                    lanePairs[cur][n] = p;
-                    if (++n == kPairLanes) {
-                        if (previousFull) evaluate(cur ^ 1, kPairLanes);
-                        previousFull = true;
-                        cur ^= 1;
-                        n = 0;
-                    }
-                } else if (touching[p]) {
-                    // Apart: the contact and its history end. The flag keeps the springs of
-                    // the many distant pairs out of the cache.
-                    springs[p].setZero();
-                    touching[p] = 0;
-                }
-            }
-            if (previousFull) evaluate(cur ^ 1, kPairLanes);
-            if (n > 0) evaluate(cur, n);
-        };
-        const PairContact* const within = pairs_.within.data();
-        forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
-                         pairs_.withinStart[b], pairs_.withinStart[b + 1],
-                         [&](std::uint32_t p, int l) {
-                             const std::uint32_t i = within[p].i, j = within[p].j;
-                             const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
-                             force[i] += f;
-                             force[j] -= f;
-                             torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
-                             torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
-                         });
-        std::uint32_t lastInside = ~0u;
-        for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1];
-             ++k) {
-            WallContact& c = wallContacts_.contacts[k];
-            const std::uint32_t i = c.particle;
-            const WallKinematics& kin = wallNow_[c.wall];
-            WallSample s;
-            const double r = radius[i];
-            if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.cells[k], s) ||
-                s.phi >= r) {
-                c.spring.setZero();
-                continue;
-            }
-            if (s.phi < 0.0 && lastInside != i) {
-                ++st.inside;
-                lastInside = i;
-            }
-            const double gradNorm = s.gradient.norm();
-            if (!(gradNorm > 1e-6)) {
-                // Deep inside the wall's material, where the grid holds a constant: there is no
-                // direction to push. The particle is counted as inside and gets no force.
-                c.spring.setZero();
-                continue;
-            }
-            // Contact with the wall: δ = r − φ, n = R ∇φ/|∇φ| (out of the wall, into i).
-            const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
-            const double overlap = r - s.phi;
-            const double a = r - 0.5 * overlap;
-            const Vec3 contactPoint = x[i] - a * n;
-            const Vec3 vRel = v[i] - (a * w[i]).cross(n) - kin.velocityAt(contactPoint);
-            const ContactForce cf =
-                springDashpot(laws[material[i] * materials + walls_[c.wall].material], mass[i], n,
-                              overlap, vRel, w[i], r, dt, c.spring);
-            force[i] += cf.force;
-            torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
-            ++st.wallContacts;
-            st.wall.offer(overlap / r, i, c.wall);
-        }
-        // Only touching cross pairs get a buffer entry: pass 2 reads their flags.
-        CrossForce* const crossOut = crossForces_.data();
-        forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(),
-                         pairs_.crossTouching.data(), pairs_.crossStart[b],
-                         pairs_.crossStart[b + 1], [&](std::uint32_t p, int l) {
-                             crossOut[p] = CrossForce{Vec3(res.fx[l], res.fy[l], res.fz[l]),
-                                                      Vec3(res.tix[l], res.tiy[l], res.tiz[l]),
-                                                      Vec3(res.tjx[l], res.tjy[l], res.tjz[l])};
-                         });
-        blockStats_[b] = st;
-    });
-
+    scheduler_.run(blocks, [&](std::uint32_t b) { blockForces(b); });
     // The cross pairs' second half, adding their forces to the other block, is left to the
     // next pass over the particles (addCrossForces).
     crossPending_ = true;
-    reduceBlockStatistics();
+    sumBlockStatistics();
+}
+
+inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
+    // Raw pointers in locals, as in blockForces().
+    Particles& P = particles_;
+    const Vec3* const x = P.position.data();
+    const Vec3* const v = P.velocity.data();
+    const Vec3* const w = P.angularVelocity.data();
+    Vec3* const force = P.force.data();
+    Vec3* const torque = P.torque.data();
+    const double* const radius = P.radius.data();
+    const double* const mass = P.mass.data();
+    const std::uint32_t* const material = P.material.data();
+    const PairLaw* const laws = table_.laws();
+    const std::uint32_t materials = table_.materialCount();
+    const double dt = dt_;
+    std::uint32_t lastInside = ~0u;
+    for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1]; ++k) {
+        WallContact& c = wallContacts_.contacts[k];
+        const std::uint32_t i = c.particle;
+        const WallKinematics& kin = wallNow_[c.wall];
+        WallSample s;
+        const double r = radius[i];
+        if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.cells[k], s) ||
+            s.phi >= r) {
+            c.spring.setZero();
+            continue;
+        }
+        if (s.phi < 0.0 && lastInside != i) {
+            ++st.inside;
+            lastInside = i;
+        }
+        const double gradNorm = s.gradient.norm();
+        if (!(gradNorm > 1e-6)) {
+            // Deep inside the wall's material, where the grid holds a constant: there is no
+            // direction to push. The particle is counted as inside and gets no force.
+            c.spring.setZero();
+            continue;
+        }
+        // Contact with the wall: δ = r − φ, n = R ∇φ/|∇φ| (out of the wall, into i).
+        const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
+        const double overlap = r - s.phi;
+        const double a = r - 0.5 * overlap;
+        const Vec3 contactPoint = x[i] - a * n;
+        const Vec3 vRel = v[i] - (a * w[i]).cross(n) - kin.velocityAt(contactPoint);
+        const ContactForce cf =
+            springDashpot(laws[material[i] * materials + walls_[c.wall].material], mass[i], n,
+                          overlap, vRel, w[i], r, dt, c.spring);
+        force[i] += cf.force;
+        torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
+        ++st.wallContacts;
+        st.wall.offer(overlap / r, i, c.wall);
+    }
+}
+
+void Simulation::blockForces(std::uint32_t b) {
+    // The loops read the arrays through raw pointers held in locals: Eigen's vector stores may
+    // alias anything, so data reached through references (P's vectors, members) would be
+    // reloaded from memory after every store.
+    Particles& P = particles_;
+    const Vec3* const x = P.position.data();
+    const Vec3* const v = P.velocity.data();
+    const Vec3* const w = P.angularVelocity.data();
+    Vec3* const force = P.force.data();
+    Vec3* const torque = P.torque.data();
+    const double* const radius = P.radius.data();
+    const double* const mass = P.mass.data();
+    const double* const invMass = P.invMass.data();
+    const std::uint32_t* const material = P.material.data();
+    const PairLaw* const laws = table_.laws();
+    const std::uint32_t materials = table_.materialCount();
+    const double dt = dt_;
+    const Vec3 g = gravity_;
+    BlockStats st;
+    const std::uint32_t first = b * kBlockSize;
+    const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
+    for (std::uint32_t k = first; k < last; ++k) {
+        force[k] = mass[k] * g;
+        torque[k].setZero();
+    }
+    // Pairs are tested in list order; the touching ones are gathered kPairLanes at a time and
+    // evaluated together (pair_force_batch.h), and their results are applied in list order, so
+    // every particle sums its forces in the same order as one pair at a time. Two batches
+    // alternate: a full batch is evaluated only once the next one is full, so that its lanes,
+    // stored one number at a time, are read back as vectors long after (a vector load right
+    // behind the narrow stores it reads waits for them to retire). A lambda, not a function of
+    // its own: inlined here, the loop keeps its bounds and lane counter in registers.
+    PairBatch batches[2];
+    std::uint32_t lanePairs[2][kPairLanes];
+    PairBatchResult res;
+    auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
+                                std::uint32_t begin, std::uint32_t end, auto&& apply) {
+        int cur = 0, n = 0;
+        bool previousFull = false;
+        auto evaluate = [&](int which, int count) {
+            batches[which].padFrom(count);
+            pairForceBatch(batches[which], dt, res);
+            for (int l = 0; l < count; ++l) {
+                const std::uint32_t p = lanePairs[which][l];
+                springs[p] = Vec3(res.sx[l], res.sy[l], res.sz[l]);
+                touching[p] = 1;
+                ++st.pairContacts;
+                st.pair.offer(res.overlapRatio[l], list[p].i, list[p].j);
+                apply(p, l);
+            }
+        };
+        for (std::uint32_t p = begin; p < end; ++p) {
+            const std::uint32_t i = list[p].i, j = list[p].j;
+            const Vec3 d = x[i] - x[j];
+            const double ri = radius[i], rj = radius[j];
+            const double reach = ri + rj;
+            if (d.squaredNorm() < reach * reach) {
+                batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
+                                 invMass[j], &laws[material[i] * materials + material[j]]);
+                lanePairs[cur][n] = p;
+                if (++n == kPairLanes) {
+                    if (previousFull) evaluate(cur ^ 1, kPairLanes);
+                    previousFull = true;
+                    cur ^= 1;
+                    n = 0;
+                }
+            } else if (touching[p]) {
+                // Apart: the contact and its history end. The flag keeps the springs of the
+                // many distant pairs out of the cache.
+                springs[p].setZero();
+                touching[p] = 0;
+            }
+        }
+        if (previousFull) evaluate(cur ^ 1, kPairLanes);
+        if (n > 0) evaluate(cur, n);
+    };
+    const PairContact* const within = pairs_.within.data();
+    forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
+                     pairs_.withinStart[b], pairs_.withinStart[b + 1], [&](std::uint32_t p, int l) {
+                         const std::uint32_t i = within[p].i, j = within[p].j;
+                         const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
+                         force[i] += f;
+                         force[j] -= f;
+                         torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
+                         torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
+                     });
+    wallForces(b, st);
+    // Only touching cross pairs get a buffer entry: pass 2 reads their flags.
+    CrossForce* const crossOut = crossForces_.data();
+    forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(), pairs_.crossTouching.data(),
+                     pairs_.crossStart[b], pairs_.crossStart[b + 1], [&](std::uint32_t p, int l) {
+                         crossOut[p] = CrossForce{Vec3(res.fx[l], res.fy[l], res.fz[l]),
+                                                  Vec3(res.tix[l], res.tiy[l], res.tiz[l]),
+                                                  Vec3(res.tjx[l], res.tjy[l], res.tjz[l])};
+                     });
+    blockStats_[b] = st;
 }
 
 // The step's statistics from the blocks', in block order: the same sums and maxima whatever
 // the thread count.
-void Simulation::reduceBlockStatistics() {
+void Simulation::sumBlockStatistics() {
     stats_ = StepStatistics{};
     for (const BlockStats& st : blockStats_) {
         stats_.pairContacts += st.pairContacts;

@@ -133,8 +133,8 @@ class Simulation {
     void takeHistory();
     void rebuild(bool reorder, const std::vector<Vec3>* listPositions);
     void rebuildNow(bool reorder);
+    /// Forces and torques of every particle: per block (blockForces), then the statistics.
     void computeForces();
-    void reduceBlockStatistics();
     void kickAndDrift();
     void finishKick() const;
     /// Calls add(slot, force, torque) for every touching cross pair's force on a particle of
@@ -178,6 +178,14 @@ class Simulation {
         OverlapExtreme pair, wall;
     };
     std::vector<BlockStats> blockStats_;
+    /// Pass 1 of a force evaluation for block b: gravity, the block's own pairs, its wall
+    /// contacts and the cross pairs it owns (into crossForces_).
+    void blockForces(std::uint32_t b);
+    /// The block's wall contacts: δ = r − φ along the grid's gradient. Inlined into
+    /// blockForces(), as the loop it was.
+    [[gnu::always_inline]] void wallForces(std::uint32_t b, BlockStats& st);
+    /// The statistics of the last evaluation from the blocks', in block order.
+    void sumBlockStatistics();
     struct Drift {
         double maxDisplacement2 = 0.0;
         bool anyOutside = false;
