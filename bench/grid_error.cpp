@@ -7,16 +7,16 @@
 #include <iostream>
 #include <random>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <CLI/CLI.hpp>
 
 #include "core/error.h"
-#include "sdfgrid/grid_validation.h"
 #include "mesh/mesh_diagnosis.h"
 #include "mesh/mesh_distance.h"
 #include "mesh/mesh_import.h"
 #include "mesh/pseudonormal_sign.h"
+#include "sdfgrid/grid_validation.h"
 
 int main(int argc, char** argv) {
     std::string gridPath, meshPath, unit = "mm";
@@ -65,9 +65,10 @@ int main(int argc, char** argv) {
             sum2 += err[i] * err[i];
             signs += signErr[i];
         }
-        std::cout << fmt::format("active={} sampled={} max_vox={:.3e} rms_vox={:.3e} sign_errors={}\n",
-                                 wall.grid->activeVoxelCount(), err.size(), maxErr,
-                                 std::sqrt(sum2 / std::max<std::size_t>(1, err.size())), signs);
+        std::cout << fmt::format(
+            "active={} sampled={} max_vox={:.3e} rms_vox={:.3e} sign_errors={}\n",
+            wall.grid->activeVoxelCount(), err.size(), maxErr,
+            std::sqrt(sum2 / std::max<std::size_t>(1, err.size())), signs);
     } catch (const sdfdem::InputError& e) {
         std::cerr << "grid_error: " << e.what() << "\n";
         return e.exitCode();

@@ -25,7 +25,7 @@
 namespace sdfdem::cli {
 
 class ProgramFront {
-public:
+  public:
     /// Adds --version to `app`, which prints "PROGRAM VERSION" (SDFDEM_VERSION).
     ProgramFront(std::string program, CLI::App& app);
 
@@ -47,7 +47,7 @@ public:
     /// runs `body` under runWithExitCodes and returns the exit code.
     int run(int argc, char** argv, const std::function<int()>& body);
 
-private:
+  private:
     void limitThreads();
 
     std::string program_;

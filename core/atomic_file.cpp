@@ -26,9 +26,9 @@ void checkWritableDestination(const fs::path& path, const std::string& flag) {
     const fs::path dir = directoryOf(path);
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) {
-        throw UsageError(fmt::format("{} {}: directory '{}' does not exist", flag, path.string(),
-                                     dir.string()),
-                         "create the directory first or choose another output path");
+        throw UsageError(
+            fmt::format("{} {}: directory '{}' does not exist", flag, path.string(), dir.string()),
+            "create the directory first or choose another output path");
     }
     if (fs::is_directory(path, ec)) {
         throw UsageError(fmt::format("{} {}: is a directory", flag, path.string()),
@@ -50,7 +50,7 @@ AtomicFile::AtomicFile(fs::path destination) : destination_(std::move(destinatio
     const int fd = ::mkstemp(pattern.data());
     if (fd < 0) {
         throw FileError(fmt::format("cannot create a temporary file next to '{}': {}",
-                                     destination_.string(), std::strerror(errno)));
+                                    destination_.string(), std::strerror(errno)));
     }
     ::close(fd);
     temp_ = pattern;
@@ -72,7 +72,7 @@ void AtomicFile::commit() {
     fs::rename(temp_, destination_, ec);
     if (ec) {
         throw FileError(fmt::format("cannot move '{}' to '{}': {}", temp_.string(),
-                                     destination_.string(), ec.message()));
+                                    destination_.string(), ec.message()));
     }
     committed_ = true;
 }

@@ -16,7 +16,7 @@
 namespace sdfdem {
 
 class AtomicFile {
-public:
+  public:
     /// @param destination  the final path; its directory must exist and be writable
     explicit AtomicFile(std::filesystem::path destination);
     ~AtomicFile();
@@ -29,7 +29,7 @@ public:
     /// Renames the temporary file onto the destination. Throws InputError on failure.
     void commit();
 
-private:
+  private:
     std::filesystem::path destination_;
     std::filesystem::path temp_;
     bool committed_ = false;

@@ -30,7 +30,7 @@ constexpr int kInternal = 3;  ///< any other exception: a bug to report
 
 /// Bad input data: a readable file whose contents are wrong (no faces, NaN coordinates).
 class InputError : public std::runtime_error {
-public:
+  public:
     /// @param what  what is wrong and where (file, line, key, value)
     /// @param hint  how the user can fix it; may be empty
     explicit InputError(const std::string& what, std::string hint = {})
@@ -38,14 +38,14 @@ public:
     const std::string& hint() const { return hint_; }
     virtual int exitCode() const { return exit_code::kBadData; }
 
-private:
+  private:
     std::string hint_;
 };
 
 /// A file that cannot be opened, is not of the format it should be (truncated, unparsable, a
 /// fog volume where a level set belongs), or an output that cannot be written.
 class FileError : public InputError {
-public:
+  public:
     using InputError::InputError;
     int exitCode() const override { return exit_code::kBadUsage; }
 };
@@ -53,7 +53,7 @@ public:
 /// Bad usage: an unknown flag, an invalid value of a flag or a scenario setting, an output
 /// directory that cannot be written.
 class UsageError : public InputError {
-public:
+  public:
     using InputError::InputError;
     int exitCode() const override { return exit_code::kBadUsage; }
 };
@@ -61,7 +61,7 @@ public:
 /// The work stopped because a stop signal arrived (core/stop_signal.h). Programs exit with
 /// 128 + the signal's number, as shells do for a process the signal ended.
 class Interrupted : public std::runtime_error {
-public:
+  public:
     Interrupted() : std::runtime_error("interrupted") {}
 };
 

@@ -18,9 +18,9 @@ namespace sdfdem {
 double unitToMetres(const std::string& unit, const std::string& what);
 
 struct LengthSpec {
-    double value = 0.0;   ///< metres when !inVoxels, else a number of voxels
+    double value = 0.0;  ///< metres when !inVoxels, else a number of voxels
     bool inVoxels = false;
-    std::string text;     ///< as the user wrote it, for messages
+    std::string text;  ///< as the user wrote it, for messages
 
     /// The length in metres, given the voxel size in metres.
     double resolve(double voxelMetres) const { return inVoxels ? value * voxelMetres : value; }

@@ -18,7 +18,9 @@ Progress::~Progress() {
     if (active_) endStage();
 }
 
-bool Progress::wasInterrupted() const { return stopRequested(); }
+bool Progress::wasInterrupted() const {
+    return stopRequested();
+}
 
 void Progress::beginStage(const std::string& name, std::uint64_t total) {
     if (active_) endStage();

@@ -21,7 +21,7 @@
 namespace sdfdem {
 
 class Progress {
-public:
+  public:
     enum class Mode { Auto, Bar, Lines, Quiet };
 
     /// @param mode  Auto: a bar when stderr is a terminal, else lines
@@ -47,7 +47,7 @@ public:
 
     double stageSeconds() const;
 
-private:
+  private:
     void draw(bool final);
 
     Mode mode_;

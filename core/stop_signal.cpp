@@ -34,7 +34,9 @@ void installStopSignalHandlers() {
     for (int s : kStopSignals) sigaction(s, &action, nullptr);
 }
 
-int stopSignal() { return gStopSignal.load(std::memory_order_relaxed); }
+int stopSignal() {
+    return gStopSignal.load(std::memory_order_relaxed);
+}
 
 int stopExitCode() {
     const int signal = stopSignal();
@@ -43,10 +45,14 @@ int stopExitCode() {
 
 const char* stopSignalName(int signal) {
     switch (signal) {
-        case SIGINT: return "SIGINT";
-        case SIGTERM: return "SIGTERM";
-        case SIGHUP: return "SIGHUP";
-        default: return "a stop signal";
+        case SIGINT:
+            return "SIGINT";
+        case SIGTERM:
+            return "SIGTERM";
+        case SIGHUP:
+            return "SIGHUP";
+        default:
+            return "a stop signal";
     }
 }
 

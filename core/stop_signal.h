@@ -17,7 +17,9 @@ void installStopSignalHandlers();
 int stopSignal();
 
 /// True once a stop signal arrived.
-inline bool stopRequested() { return stopSignal() != 0; }
+inline bool stopRequested() {
+    return stopSignal() != 0;
+}
 
 /// 128 + stopSignal() (SIGINT 130, SIGTERM 143, SIGHUP 129); 130 if none arrived, for work
 /// that was interrupted in another way.

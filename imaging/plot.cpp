@@ -165,8 +165,7 @@ void drawMarkers(Canvas& canvas, const PlotSeries& s, const Rgb& colour, const P
 
 // Every series, clipped to the frame; returns the pixels the data cover, for the legend.
 std::vector<PixelPoint> drawSeries(Canvas& canvas, const PlotSpec& spec,
-                                   const std::vector<PlotSeries>& series,
-                                   const AxesFrame& frame) {
+                                   const std::vector<PlotSeries>& series, const AxesFrame& frame) {
     canvas.setClip(frame.left, frame.top, frame.left + frame.width, frame.top + frame.height);
     std::vector<PixelPoint> occupied;
     for (std::size_t k = 0; k < series.size(); ++k) {

@@ -72,7 +72,8 @@ struct DepthBuffer {
     std::vector<float> shade;
 
     explicit DepthBuffer(std::size_t pixels)
-        : depth(pixels, std::numeric_limits<double>::infinity()), owner(pixels, -1),
+        : depth(pixels, std::numeric_limits<double>::infinity()),
+          owner(pixels, -1),
           shade(pixels, 1.0f) {}
 };
 
@@ -97,8 +98,8 @@ float ballShade(double dx, double dy, double R) {
 
 // Sphere k, projected to p, into the mask and (when given) the depth buffer. (cx, cy) and R:
 // its centre and radius in pixels.
-void drawSphere(std::size_t k, const Projected& p, double cx, double cy, double R,
-                double pixel, SilhouetteMask& mask, DepthBuffer* buffer) {
+void drawSphere(std::size_t k, const Projected& p, double cx, double cy, double R, double pixel,
+                SilhouetteMask& mask, DepthBuffer* buffer) {
     const int w = mask.width, h = mask.height;
     const double R2 = R * R;
     const int i0 = std::max(0, static_cast<int>(std::floor(cx - R)));

@@ -266,8 +266,8 @@ BoundingBox exactBox(const std::vector<TopoDS_Shape>& shapes, double shapeToM,
 
 // The chord error allowed (metres) for parts within `box`, checked with the angular deflection.
 double checkedLinearDeflection(const CadImportOptions& options, const BoundingBox& box) {
-    const double deflectionM = options.linearDeflection ? options.linearDeflection(box)
-                                                        : box.extent().maxCoeff() / 2000.0;
+    const double deflectionM =
+        options.linearDeflection ? options.linearDeflection(box) : box.extent().maxCoeff() / 2000.0;
     if (!(deflectionM > 0) || !std::isfinite(deflectionM)) {
         throw UsageError(fmt::format("--deflection: the chord error allowed must be positive, not "
                                      "{:g} m",

@@ -259,9 +259,9 @@ CadModel readStep(const fs::path& path) {
     const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
     if (status != IFSelect_RetDone) {
         throw FileError(fmt::format("'{}' could not be parsed as STEP{}", path.string(),
-                                     quoted(occtMessages().messages())),
-                         "check that the file is a complete STEP exchange file (ISO 10303-21); "
-                         "export it again from its CAD tool");
+                                    quoted(occtMessages().messages())),
+                        "check that the file is a complete STEP exchange file (ISO 10303-21); "
+                        "export it again from its CAD tool");
     }
     reader.SetSystemLengthUnit(1.0);  // the model's target unit, in millimetres
     const Handle(StepData_StepModel) model = reader.StepModel();
@@ -309,9 +309,9 @@ CadModel readIges(const fs::path& path) {
     const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
     if (status != IFSelect_RetDone) {
         throw FileError(fmt::format("'{}' could not be parsed as IGES{}", path.string(),
-                                     quoted(occtMessages().messages())),
-                         "check that the file is a complete fixed-format IGES file; export it "
-                         "again from its CAD tool");
+                                    quoted(occtMessages().messages())),
+                        "check that the file is a complete fixed-format IGES file; export it "
+                        "again from its CAD tool");
     }
     const Handle(IGESData_IGESModel) model = reader.IGESModel();
     const IGESData_GlobalSection& global = model->GlobalSection();

@@ -162,7 +162,7 @@ TopoDS_Compound meshedCompound(const std::vector<TopoDS_Shape>& bodies, double l
 // with the faces across each edge; the chord error grows by the sagitta of each curved edge the
 // first time it is met.
 template <typename NodeAt>
-void weldBoundary(const TopoDS_Face& face, const Handle(Poly_Triangulation)& tri,
+void weldBoundary(const TopoDS_Face& face, const Handle(Poly_Triangulation) & tri,
                   const TopLoc_Location& location, const NodeAt& node, TopologicalWeld& weld,
                   std::vector<std::uint32_t>& ids, double& chordError) {
     for (TopExp_Explorer ee(face, TopAbs_EDGE); ee.More(); ee.Next()) {
@@ -177,8 +177,8 @@ void weldBoundary(const TopoDS_Face& face, const Handle(Poly_Triangulation)& tri
         TopExp::Vertices(edge, first, last);
         const bool degenerate = BRep_Tool::Degenerated(edge);
         // Every face lists the edge's nodes by the same parameters; order by them.
-        const bool reversed = polygon->HasParameters() && n > 1 &&
-                              polygon->Parameter(1) > polygon->Parameter(n);
+        const bool reversed =
+            polygon->HasParameters() && n > 1 && polygon->Parameter(1) > polygon->Parameter(n);
         for (int k = 1; k <= n; ++k) {
             const int local = polygon->Node(k);
             const int position = reversed ? n + 1 - k : k;
@@ -201,8 +201,7 @@ void weldBoundary(const TopoDS_Face& face, const Handle(Poly_Triangulation)& tri
 // vertices; triangles collapsed onto one vertex are dropped and counted.
 template <typename NodeAt>
 void addTriangles(const TopoDS_Face& face, const Poly_Triangulation& tri, const NodeAt& node,
-                  TopologicalWeld& weld, std::vector<std::uint32_t>& ids,
-                  CadTessellation& result) {
+                  TopologicalWeld& weld, std::vector<std::uint32_t>& ids, CadTessellation& result) {
     const bool flip = face.Orientation() == TopAbs_REVERSED;
     for (int t = 1; t <= tri.NbTriangles(); ++t) {
         int n1, n2, n3;

@@ -13,7 +13,9 @@ constexpr double kNoCap = std::numeric_limits<double>::infinity();
 }
 
 LeafNearest::LeafNearest(const MeshDistance& distance, double voxelM)
-    : distance_(distance), mesh_(distance.mesh()), voxel_(voxelM),
+    : distance_(distance),
+      mesh_(distance.mesh()),
+      voxel_(voxelM),
       leafHalf_(0.5 * (kLeafDim - 1) * std::sqrt(3.0) * voxelM),
       subHalf_(0.5 * (kSubDim - 1) * std::sqrt(3.0) * voxelM) {}
 
@@ -85,8 +87,7 @@ void LeafNearest::sortByBound(std::vector<Candidate>& list) {
 // With a cap, the scan stops once no triangle can be nearer than the cap; a result below the
 // cap is exact, since every break test then compared with the true best.
 MeshNearest LeafNearest::scan(const std::vector<Candidate>& list, const Eigen::Vector3d& p,
-                              const Eigen::Vector3d& centre, std::uint32_t seed,
-                              double cap) const {
+                              const Eigen::Vector3d& centre, std::uint32_t seed, double cap) const {
     const TriangleClosestPoint first = closestPointOnTriangle(
         p, mesh_.corner(seed, 0), mesh_.corner(seed, 1), mesh_.corner(seed, 2));
     MeshNearest best{seed, first.point, std::sqrt(first.squaredDistance), first.feature};

@@ -25,7 +25,7 @@
 namespace sdfdem {
 
 class LeafNearest {
-public:
+  public:
     static constexpr int kLeafDim = 8;
     static constexpr int kSubDim = 4;
 
@@ -46,7 +46,7 @@ public:
         return Eigen::Vector3d(ijk.x(), ijk.y(), ijk.z()) * voxel_;
     }
 
-private:
+  private:
     struct Candidate {
         double bound;            // a lower bound of the distance from the list's centre
         Eigen::Vector3d sphere;  // bounding sphere: centroid and max corner distance

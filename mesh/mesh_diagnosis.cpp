@@ -24,8 +24,8 @@ MeshDiagnosis diagnoseMesh(const TriangleMesh& mesh) {
 
     // Volume by the divergence theorem, V = Σ (a · (b × c)) / 6, about the box centre to keep
     // the products small where the mesh sits far from the origin.
-    const Eigen::Vector3d origin = d.bbox.empty() ? Eigen::Vector3d::Zero()
-                                                  : Eigen::Vector3d(0.5 * (d.bbox.min + d.bbox.max));
+    const Eigen::Vector3d origin =
+        d.bbox.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.5 * (d.bbox.min + d.bbox.max));
     std::vector<DirectedEdge> edges;
     edges.reserve(3 * mesh.triangles.size());
     std::vector<std::array<std::uint32_t, 3>> sortedFaces;
@@ -62,7 +62,8 @@ MeshDiagnosis diagnoseMesh(const TriangleMesh& mesh) {
     for (std::size_t i = 0; i < edges.size();) {
         std::size_t j = i;
         int directionSum = 0;
-        while (j < edges.size() && edges[j].key == edges[i].key) directionSum += edges[j++].direction;
+        while (j < edges.size() && edges[j].key == edges[i].key)
+            directionSum += edges[j++].direction;
         const int faces = static_cast<int>(j - i);
         ++d.edges;
         const auto a = static_cast<std::uint32_t>(edges[i].key >> 32);

@@ -23,7 +23,9 @@ struct MeshDistance::Tree {
 };
 
 namespace {
-Point toPoint(const Eigen::Vector3d& v) { return Point(v.x(), v.y(), v.z()); }
+Point toPoint(const Eigen::Vector3d& v) {
+    return Point(v.x(), v.y(), v.z());
+}
 }  // namespace
 
 MeshDistance::MeshDistance(const TriangleMesh& mesh) : mesh_(mesh), tree_(new Tree) {
@@ -46,9 +48,8 @@ std::size_t MeshDistance::bytesPerTriangle() {
 }
 
 MeshNearest MeshDistance::exact(const Eigen::Vector3d& p, std::uint32_t triangle) const {
-    const TriangleClosestPoint c =
-        closestPointOnTriangle(p, mesh_.corner(triangle, 0), mesh_.corner(triangle, 1),
-                               mesh_.corner(triangle, 2));
+    const TriangleClosestPoint c = closestPointOnTriangle(
+        p, mesh_.corner(triangle, 0), mesh_.corner(triangle, 1), mesh_.corner(triangle, 2));
     return {triangle, c.point, std::sqrt(c.squaredDistance), c.feature};
 }
 

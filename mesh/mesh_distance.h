@@ -27,7 +27,7 @@ struct MeshNearest {
 };
 
 class MeshDistance {
-public:
+  public:
     /// Builds the AABB tree; `mesh` must outlive this object.
     explicit MeshDistance(const TriangleMesh& mesh);
     ~MeshDistance();
@@ -48,7 +48,7 @@ public:
     /// Bytes the tree holds, for memory estimates.
     static std::size_t bytesPerTriangle();
 
-private:
+  private:
     MeshNearest exact(const Eigen::Vector3d& p, std::uint32_t triangle) const;
 
     struct Tree;

@@ -1,7 +1,7 @@
 #include "mesh/mesh_import.h"
 
-#include <assimp/postprocess.h>
 #include <assimp/importerdesc.h>
+#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
@@ -73,7 +73,8 @@ struct SceneWalker {
                                 m->mVertices[v].y, m->mVertices[v].z),
                     "repair the mesh in its CAD tool and export it again");
             }
-            auto [it, inserted] = weld.try_emplace(key, static_cast<std::uint32_t>(mesh.vertices.size()));
+            auto [it, inserted] =
+                weld.try_emplace(key, static_cast<std::uint32_t>(mesh.vertices.size()));
             if (inserted) mesh.vertices.emplace_back(key.x, key.y, key.z);
             local[v] = it->second;
         }
@@ -135,14 +136,14 @@ void checkMeshFile(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         throw FileError(fmt::format("'{}': no such file", path.string()),
-                         "check the path of the mesh");
+                        "check the path of the mesh");
     }
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not a mesh file", path.string()));
     }
     if (fs::file_size(path, ec) == 0) {
         throw FileError(fmt::format("'{}' is empty (0 bytes)", path.string()),
-                         "export the mesh again from its CAD tool");
+                        "export the mesh again from its CAD tool");
     }
 }
 
@@ -176,8 +177,10 @@ void chooseUnit(const std::string& ext, const MeshImportOptions& options, Import
     if (result.unit.empty()) {
         const bool gltf = ext == ".gltf" || ext == ".glb";
         result.unit = gltf ? "m" : "mm";
-        if (gltf) result.notes.push_back("glTF coordinates are metres by the format's spec: "
-                                         "--unit m assumed (give --unit to override)");
+        if (gltf)
+            result.notes.push_back(
+                "glTF coordinates are metres by the format's spec: "
+                "--unit m assumed (give --unit to override)");
     }
     result.scaleToM = unitToMetres(result.unit, "--unit");
 }
@@ -192,9 +195,9 @@ const aiScene* readScene(Assimp::Importer& importer, const fs::path& path) {
                                     aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
                                     aiComponent_TEXTURES | aiComponent_LIGHTS |
                                     aiComponent_CAMERAS | aiComponent_MATERIALS);
-    const aiScene* scene = importer.ReadFile(
-        path.string(), aiProcess_RemoveComponent | aiProcess_Triangulate |
-                           aiProcess_ValidateDataStructure);
+    const aiScene* scene =
+        importer.ReadFile(path.string(), aiProcess_RemoveComponent | aiProcess_Triangulate |
+                                             aiProcess_ValidateDataStructure);
     if (!scene || !scene->mRootNode) {
         const std::string why = importer.GetErrorString();
         const std::string what =
@@ -202,8 +205,9 @@ const aiScene* readScene(Assimp::Importer& importer, const fs::path& path) {
         // assimp's validation fails on what it did parse (a mesh without faces): bad data.
         if (why.rfind("Validation failed", 0) == 0)
             throw InputError(what, "repair the mesh in its CAD tool and export it again");
-        throw FileError(what, "mesh2sdf reads the formats assimp reads (STL, OBJ, PLY, OFF, glTF, "
-                              "3MF, ...); check that the file is complete and of such a format");
+        throw FileError(what,
+                        "mesh2sdf reads the formats assimp reads (STL, OBJ, PLY, OFF, glTF, "
+                        "3MF, ...); check that the file is complete and of such a format");
     }
     return scene;
 }
@@ -229,10 +233,10 @@ void mergeMeshes(const aiScene* scene, const fs::path& path, const MeshImportOpt
     if (!options.meshName.empty() && !walker.matched) {
         std::string names;
         for (const auto& n : result.meshNames) names += (names.empty() ? "'" : ", '") + n + "'";
-        throw InputError(fmt::format("'{}' has no mesh named '{}'; its meshes are {}",
-                                     path.string(), options.meshName,
-                                     names.empty() ? std::string("unnamed") : names),
-                         "choose one of those names with --mesh, or omit --mesh to merge all");
+        throw InputError(
+            fmt::format("'{}' has no mesh named '{}'; its meshes are {}", path.string(),
+                        options.meshName, names.empty() ? std::string("unnamed") : names),
+            "choose one of those names with --mesh, or omit --mesh to merge all");
     }
     result.mesh = std::move(walker.mesh);
     result.sourceVertices = walker.sourceVertices;

@@ -30,9 +30,9 @@ struct MeshImportOptions {
 };
 
 struct ImportedMesh {
-    TriangleMesh mesh;            ///< metres
-    std::string format;           ///< assimp's name of the importer's format
-    std::string unit;             ///< the unit used
+    TriangleMesh mesh;   ///< metres
+    std::string format;  ///< assimp's name of the importer's format
+    std::string unit;    ///< the unit used
     double scaleToM = 1.0;
     std::vector<std::string> meshNames;  ///< every mesh in the file
     std::size_t sourceVertices = 0;      ///< vertices before welding
@@ -41,7 +41,6 @@ struct ImportedMesh {
     std::vector<std::string> warnings;   ///< what the user should know (unit override, ...)
     std::optional<CadReport> cad;        ///< STEP/IGES only: units, bodies, chord error
 };
-
 
 /// Throws FileError for a missing/unreadable file; InputError for an unknown mesh name, no
 /// triangles or a non-finite coordinate (naming the vertex); UsageError for an unknown unit,

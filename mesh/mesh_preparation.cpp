@@ -15,9 +15,9 @@ MeshPreparation prepareMesh(TriangleMesh& mesh, bool invert) {
         std::string where;
         for (std::size_t i = 0; i < d.boundarySamples.size() && i < 3; ++i) {
             const auto& e = d.boundarySamples[i];
-            where += fmt::format("{}({:.6g}, {:.6g}, {:.6g})–({:.6g}, {:.6g}, {:.6g}) m",
-                                 i ? ", " : "", e.pa.x(), e.pa.y(), e.pa.z(), e.pb.x(), e.pb.y(),
-                                 e.pb.z());
+            where +=
+                fmt::format("{}({:.6g}, {:.6g}, {:.6g})–({:.6g}, {:.6g}, {:.6g}) m", i ? ", " : "",
+                            e.pa.x(), e.pa.y(), e.pa.z(), e.pb.x(), e.pb.y(), e.pb.z());
         }
         p.warnings.push_back(fmt::format(
             "the mesh is open: {} boundary edges, e.g. {}; the sign comes from the winding number "
@@ -29,16 +29,18 @@ MeshPreparation prepareMesh(TriangleMesh& mesh, bool invert) {
                                          d.nonManifoldEdges));
     if (d.inconsistentEdges > 0) {
         p.reorientedFaces = repairOrientation(mesh, d.closed());
-        p.warnings.push_back(fmt::format("inconsistent face orientation on {} edges: {} faces reoriented",
-                                         d.inconsistentEdges, p.reorientedFaces));
+        p.warnings.push_back(
+            fmt::format("inconsistent face orientation on {} edges: {} faces reoriented",
+                        d.inconsistentEdges, p.reorientedFaces));
         d = diagnoseMesh(mesh);
     }
     if (d.signedVolume < 0) {
         flipOrientation(mesh);
         p.flippedInverted = true;
-        p.warnings.push_back(fmt::format("the enclosed volume is negative ({:.6g} m³): the normals "
-                                         "point inwards; the mesh was flipped",
-                                         d.signedVolume));
+        p.warnings.push_back(
+            fmt::format("the enclosed volume is negative ({:.6g} m³): the normals "
+                        "point inwards; the mesh was flipped",
+                        d.signedVolume));
         d = diagnoseMesh(mesh);
     }
     if (invert) {

@@ -26,9 +26,9 @@ std::size_t repairOrientation(TriangleMesh& mesh, bool closed) {
     // Points the soup orientation duplicated (at non-manifold vertices) map back by coordinate.
     std::map<std::array<double, 3>, std::size_t> original;
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-        original.emplace(std::array<double, 3>{mesh.vertices[i].x(), mesh.vertices[i].y(),
-                                               mesh.vertices[i].z()},
-                         i);
+        original.emplace(
+            std::array<double, 3>{mesh.vertices[i].x(), mesh.vertices[i].y(), mesh.vertices[i].z()},
+            i);
     auto backToOriginal = [&](std::size_t p) -> std::size_t {
         if (p < mesh.vertices.size()) return p;
         return original.at({points[p].x(), points[p].y(), points[p].z()});
@@ -49,8 +49,8 @@ std::size_t repairOrientation(TriangleMesh& mesh, bool closed) {
         }
     } else {
         for (const auto& poly : polygons)
-            oriented.push_back({backToOriginal(poly[0]), backToOriginal(poly[1]),
-                                backToOriginal(poly[2])});
+            oriented.push_back(
+                {backToOriginal(poly[0]), backToOriginal(poly[1]), backToOriginal(poly[2])});
     }
 
     std::size_t flipped = 0;

@@ -15,7 +15,15 @@
 
 namespace sdfdem {
 
-enum class TriangleFeature : std::uint8_t { Face, EdgeAB, EdgeBC, EdgeCA, VertexA, VertexB, VertexC };
+enum class TriangleFeature : std::uint8_t {
+    Face,
+    EdgeAB,
+    EdgeBC,
+    EdgeCA,
+    VertexA,
+    VertexB,
+    VertexC
+};
 
 struct TriangleClosestPoint {
     Eigen::Vector3d point;
@@ -77,9 +85,8 @@ inline TriangleClosestPoint closestPointOnTriangle(const Eigen::Vector3d& p,
     const double sum = va + vb + vc;
     if (!(sum > 0.0)) {
         // Degenerate (collinear) triangle: it is the union of its edges.
-        TriangleClosestPoint best =
-            detail::closestOnSegment(p, a, b, TriangleFeature::EdgeAB, TriangleFeature::VertexA,
-                                     TriangleFeature::VertexB);
+        TriangleClosestPoint best = detail::closestOnSegment(
+            p, a, b, TriangleFeature::EdgeAB, TriangleFeature::VertexA, TriangleFeature::VertexB);
         for (const auto& candidate :
              {detail::closestOnSegment(p, b, c, TriangleFeature::EdgeBC, TriangleFeature::VertexB,
                                        TriangleFeature::VertexC),

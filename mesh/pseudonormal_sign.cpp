@@ -55,13 +55,20 @@ PseudonormalSign::PseudonormalSign(const TriangleMesh& mesh) : mesh_(mesh) {
 const Eigen::Vector3d& PseudonormalSign::pseudonormal(const MeshNearest& nearest) const {
     const std::uint32_t t = nearest.triangle;
     switch (nearest.feature) {
-        case TriangleFeature::Face: return faceNormals_[t];
-        case TriangleFeature::EdgeAB: return edgeNormals_[t][0];
-        case TriangleFeature::EdgeBC: return edgeNormals_[t][1];
-        case TriangleFeature::EdgeCA: return edgeNormals_[t][2];
-        case TriangleFeature::VertexA: return vertexNormals_[mesh_.triangles[t][0]];
-        case TriangleFeature::VertexB: return vertexNormals_[mesh_.triangles[t][1]];
-        case TriangleFeature::VertexC: return vertexNormals_[mesh_.triangles[t][2]];
+        case TriangleFeature::Face:
+            return faceNormals_[t];
+        case TriangleFeature::EdgeAB:
+            return edgeNormals_[t][0];
+        case TriangleFeature::EdgeBC:
+            return edgeNormals_[t][1];
+        case TriangleFeature::EdgeCA:
+            return edgeNormals_[t][2];
+        case TriangleFeature::VertexA:
+            return vertexNormals_[mesh_.triangles[t][0]];
+        case TriangleFeature::VertexB:
+            return vertexNormals_[mesh_.triangles[t][1]];
+        case TriangleFeature::VertexC:
+            return vertexNormals_[mesh_.triangles[t][2]];
     }
     return faceNormals_[t];
 }

@@ -16,7 +16,7 @@
 namespace sdfdem {
 
 class PseudonormalSign {
-public:
+  public:
     /// @param mesh  watertight (MeshDiagnosis::watertight()), outward oriented
     explicit PseudonormalSign(const TriangleMesh& mesh);
 
@@ -28,8 +28,8 @@ public:
     /// The pseudonormal of the closest feature (not normalised).
     const Eigen::Vector3d& pseudonormal(const MeshNearest& nearest) const;
 
-private:
-    std::vector<Eigen::Vector3d> faceNormals_;                ///< unit
+  private:
+    std::vector<Eigen::Vector3d> faceNormals_;                 ///< unit
     std::vector<std::array<Eigen::Vector3d, 3>> edgeNormals_;  ///< per face: AB, BC, CA
     std::vector<Eigen::Vector3d> vertexNormals_;               ///< angle weighted
     const TriangleMesh& mesh_;

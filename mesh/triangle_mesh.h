@@ -19,9 +19,7 @@ struct TriangleMesh {
     std::vector<std::array<std::uint32_t, 3>> triangles;
 
     std::size_t triangleCount() const { return triangles.size(); }
-    const Eigen::Vector3d& corner(std::size_t t, int k) const {
-        return vertices[triangles[t][k]];
-    }
+    const Eigen::Vector3d& corner(std::size_t t, int k) const { return vertices[triangles[t][k]]; }
 };
 
 struct BoundingBox {

@@ -19,7 +19,8 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh, double beta) : mesh_(mesh
     areaNormal_.resize(n);
     for (std::uint32_t t = 0; t < n; ++t) {
         order_[t] = t;
-        const Eigen::Vector3d &a = mesh.corner(t, 0), &b = mesh.corner(t, 1), &c = mesh.corner(t, 2);
+        const Eigen::Vector3d &a = mesh.corner(t, 0), &b = mesh.corner(t, 1),
+                              &c = mesh.corner(t, 2);
         centroid_[t] = (a + b + c) / 3.0;
         areaNormal_[t] = 0.5 * (b - a).cross(c - a);
     }
@@ -43,8 +44,10 @@ std::uint32_t WindingNumber::build(std::uint32_t first, std::uint32_t count) {
         dipole += areaNormal_[t];
         centroids.extend(centroid_[t]);
     }
-    if (area > 0) centre /= area;
-    else centre = 0.5 * (centroids.min + centroids.max);
+    if (area > 0)
+        centre /= area;
+    else
+        centre = 0.5 * (centroids.min + centroids.max);
     Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
     double radius = 0;
     for (std::uint32_t i = first; i < first + count; ++i) {
@@ -65,10 +68,9 @@ std::uint32_t WindingNumber::build(std::uint32_t first, std::uint32_t count) {
     int axis = 0;
     centroids.extent().maxCoeff(&axis);
     const std::uint32_t half = count / 2;
-    std::nth_element(order_.begin() + first, order_.begin() + first + half,
-                     order_.begin() + first + count, [&](std::uint32_t x, std::uint32_t y) {
-                         return centroid_[x][axis] < centroid_[y][axis];
-                     });
+    std::nth_element(
+        order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+        [&](std::uint32_t x, std::uint32_t y) { return centroid_[x][axis] < centroid_[y][axis]; });
     const std::uint32_t left = build(first, half);
     const std::uint32_t right = build(first + half, count - half);
     nodes_[index].left = left;

@@ -23,7 +23,7 @@
 namespace sdfdem {
 
 class WindingNumber {
-public:
+  public:
     /// @param mesh  any triangle soup; it must outlive this object
     /// @param beta  far-field acceptance ratio (distance / node radius); Barill et al. use 2,
     ///              which errs by up to 0.04 on the bunny; 3 keeps it below 0.02
@@ -34,12 +34,12 @@ public:
     /// Σ over all triangles, no tree: the reference the hierarchy is tested against.
     double exactSum(const Eigen::Vector3d& p) const;
 
-private:
+  private:
     struct Node {
-        Eigen::Vector3d centre;           ///< area-weighted centroid of the node's triangles
-        double radius = 0;                ///< max distance from centre to a corner
-        Eigen::Vector3d dipole;           ///< Σ a_t n_t (area-weighted normals)
-        Eigen::Matrix3d secondMoment;     ///< Σ a_t n_t (c_t − centre)ᵀ
+        Eigen::Vector3d centre;              ///< area-weighted centroid of the node's triangles
+        double radius = 0;                   ///< max distance from centre to a corner
+        Eigen::Vector3d dipole;              ///< Σ a_t n_t (area-weighted normals)
+        Eigen::Matrix3d secondMoment;        ///< Σ a_t n_t (c_t − centre)ᵀ
         std::uint32_t first = 0, count = 0;  ///< triangle range (leaves)
         std::uint32_t left = 0, right = 0;   ///< children (0: leaf)
     };

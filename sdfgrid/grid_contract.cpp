@@ -6,9 +6,9 @@ namespace sdfdem {
 
 const std::vector<std::string>& gridContractKeys() {
     static const std::vector<std::string> keys = {
-        "sdf_contract",        "sdf_generator",       "sdf_source",       "sdf_source_sha256",
-        "sdf_source_unit",     "sdf_scale_to_m",      "sdf_sign_method",  "sdf_exterior_band_m",
-        "sdf_interior_band_m", "sdf_triangles",       "sdf_mesh_closed",  "sdf_inverted"};
+        "sdf_contract",        "sdf_generator",  "sdf_source",      "sdf_source_sha256",
+        "sdf_source_unit",     "sdf_scale_to_m", "sdf_sign_method", "sdf_exterior_band_m",
+        "sdf_interior_band_m", "sdf_triangles",  "sdf_mesh_closed", "sdf_inverted"};
     return keys;
 }
 
@@ -40,11 +40,16 @@ bool readNumber(const openvdb::GridBase& grid, const std::string& key, T& out,
         return false;
     }
     const std::string type = meta->typeName();
-    if (type == "double") out = static_cast<T>(grid.metaValue<double>(key));
-    else if (type == "float") out = static_cast<T>(grid.metaValue<float>(key));
-    else if (type == "int32") out = static_cast<T>(grid.metaValue<openvdb::Int32>(key));
-    else if (type == "int64") out = static_cast<T>(grid.metaValue<openvdb::Int64>(key));
-    else if (type == "bool") out = static_cast<T>(grid.metaValue<bool>(key));
+    if (type == "double")
+        out = static_cast<T>(grid.metaValue<double>(key));
+    else if (type == "float")
+        out = static_cast<T>(grid.metaValue<float>(key));
+    else if (type == "int32")
+        out = static_cast<T>(grid.metaValue<openvdb::Int32>(key));
+    else if (type == "int64")
+        out = static_cast<T>(grid.metaValue<openvdb::Int64>(key));
+    else if (type == "bool")
+        out = static_cast<T>(grid.metaValue<bool>(key));
     else {
         problems.push_back(fmt::format("{} has type {}, expected a number", key, type));
         return false;

@@ -27,7 +27,7 @@ struct GridContract {
     double interiorBandM = 0.0;  ///< active band width inside the solid, metres
     std::int64_t triangles = 0;
     bool meshClosed = false;
-    bool inverted = false;       ///< true when --invert turned a cavity mesh into a solid
+    bool inverted = false;  ///< true when --invert turned a cavity mesh into a solid
 };
 
 /// The metadata keys of the contract, in the order they are written.

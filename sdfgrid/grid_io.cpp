@@ -35,7 +35,7 @@ void openForReading(openvdb::io::File& file, const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         throw FileError(fmt::format("'{}': no such file", path.string()),
-                         "check the path; grids are made with mesh2sdf IN -o OUT.vdb");
+                        "check the path; grids are made with mesh2sdf IN -o OUT.vdb");
     }
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
@@ -49,7 +49,9 @@ void openForReading(openvdb::io::File& file, const fs::path& path) {
     }
 }
 
-std::string className(openvdb::GridClass c) { return openvdb::GridBase::gridClassToString(c); }
+std::string className(openvdb::GridClass c) {
+    return openvdb::GridBase::gridClassToString(c);
+}
 
 }  // namespace
 
@@ -64,9 +66,9 @@ std::vector<GridListing> listGrids(const fs::path& path) {
             result.push_back({g->getName(), g->valueType(), className(g->getGridClass())});
         }
     } catch (const std::exception& e) {
-        throw FileError(fmt::format("'{}': cannot read grid descriptors: {}", path.string(),
-                                     e.what()),
-                         "the file may be truncated; write it again");
+        throw FileError(
+            fmt::format("'{}': cannot read grid descriptors: {}", path.string(), e.what()),
+            "the file may be truncated; write it again");
     }
     file.close();
     return result;
@@ -104,9 +106,9 @@ openvdb::GridBase::Ptr readGridFile(const fs::path& path, const std::string& nam
         file.close();
         return grid;
     } catch (const std::exception& e) {
-        throw FileError(fmt::format("'{}': cannot read grid '{}': {}", path.string(), chosen,
-                                     e.what()),
-                         "the file may be truncated; write it again");
+        throw FileError(
+            fmt::format("'{}': cannot read grid '{}': {}", path.string(), chosen, e.what()),
+            "the file may be truncated; write it again");
     }
 }
 

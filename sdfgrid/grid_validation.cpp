@@ -14,19 +14,19 @@ WallGrid validateWallGrid(openvdb::GridBase::Ptr base, const std::string& where,
     openvdb::FloatGrid::Ptr grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid) {
         throw FileError(fmt::format("{}: grid '{}' holds {} values, not a float signed distance",
-                                     where, wall.name, base->valueType()),
-                         "wall grids are float level sets, as mesh2sdf writes them");
+                                    where, wall.name, base->valueType()),
+                        "wall grids are float level sets, as mesh2sdf writes them");
     }
     if (grid->getGridClass() != openvdb::GRID_LEVEL_SET) {
         throw FileError(fmt::format("{}: grid '{}' is a {}, not a level set", where, wall.name,
-                                     openvdb::GridBase::gridClassToString(grid->getGridClass())),
-                         "a wall must be a signed distance grid (class level set); make one "
-                         "with mesh2sdf");
+                                    openvdb::GridBase::gridClassToString(grid->getGridClass())),
+                        "a wall must be a signed distance grid (class level set); make one "
+                        "with mesh2sdf");
     }
     if (!grid->hasUniformVoxels()) {
         const openvdb::Vec3d vs = grid->voxelSize();
-        throw InputError(fmt::format("{}: grid '{}' has non-uniform voxels ({} x {} x {} m)",
-                                     where, wall.name, vs[0], vs[1], vs[2]),
+        throw InputError(fmt::format("{}: grid '{}' has non-uniform voxels ({} x {} x {} m)", where,
+                                     wall.name, vs[0], vs[1], vs[2]),
                          "distances are only isotropic on cubic voxels; resample the grid");
     }
     wall.grid = grid;

@@ -38,8 +38,9 @@ int main(int argc, char** argv) {
                     "die fill: shoe speed in m/s (overrides the scenario)");
     front.addQuietFlag(*run, "no progress output");
 
-    CLI::App* sweep = app.add_subcommand("sweep", "run a die fill at several shoe speeds and fit "
-                                                  "the critical-velocity law");
+    CLI::App* sweep = app.add_subcommand("sweep",
+                                         "run a die fill at several shoe speeds and fit "
+                                         "the critical-velocity law");
     SweepOptions sweepOptions;
     sweep->add_option("scenario", scenario, "die-fill scenario file (.toml)")->required();
     sweep->add_option("--shoe-speed", speeds, "speeds in m/s, comma-separated")->required();

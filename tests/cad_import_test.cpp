@@ -1,7 +1,7 @@
-// STEP and IGES in mesh2sdf (docs/mesh2sdf.md). Solids are built with the OpenCASCADE API and written
-// with its own STEP and IGES writers; mesh2sdf converts them as a user runs it, and the grid is
-// compared with the analytic signed distance of the solid — not of its tessellation — within
-// the chord error mesh2sdf reports + 1e-3 voxel. Then units (inch against mm), bad files and
+// STEP and IGES in mesh2sdf (docs/mesh2sdf.md). Solids are built with the OpenCASCADE API and
+// written with its own STEP and IGES writers; mesh2sdf converts them as a user runs it, and the
+// grid is compared with the analytic signed distance of the solid — not of its tessellation —
+// within the chord error mesh2sdf reports + 1e-3 voxel. Then units (inch against mm), bad files and
 // an assembly with an open shell, and the gear die's STEP against its STL.
 #include <gtest/gtest.h>
 
@@ -46,10 +46,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mesh/cad_format.h"
 #include "sdfgrid/grid_validation.h"
 #include "test_meshes.h"
 #include "tool_run.h"
-#include "mesh/cad_format.h"
 
 namespace sdfdem {
 namespace {

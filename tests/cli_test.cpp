@@ -67,10 +67,9 @@ TEST(ExitCodes, AnyOtherExceptionIsAnInternalError) {
 TEST(ExitCodes, InterruptedWithoutASignalIsCtrlC) {
     // Work may stop for Interrupted without a signal; it then reads as Ctrl-C.
     // In a child process (a death test), which checks the messages on stderr itself.
-    EXPECT_EXIT(
-        std::exit(cli::runWithExitCodes(
-            "prog", []() -> int { throw Interrupted(); }, "nothing was written")),
-        ::testing::ExitedWithCode(130), "prog: stopped by SIGINT; nothing was written");
+    EXPECT_EXIT(std::exit(cli::runWithExitCodes(
+                    "prog", []() -> int { throw Interrupted(); }, "nothing was written")),
+                ::testing::ExitedWithCode(130), "prog: stopped by SIGINT; nothing was written");
 }
 
 // Each in a child process (a death test): a signal that arrived cannot be taken back.

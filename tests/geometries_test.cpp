@@ -14,10 +14,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "test_meshes.h"
-#include "tool_run.h"
 #include "mesh/mesh_diagnosis.h"
 #include "mesh/mesh_import.h"
+#include "test_meshes.h"
+#include "tool_run.h"
 
 namespace sdfdem {
 namespace {
@@ -49,9 +49,9 @@ double gearProfileArea() {
 
 struct Part {
     std::string file;
-    double volume;        // analytic, mm³ (the solid)
-    double cavity;        // analytic free volume to fill, mm³ (0 when not a die)
-    Vector3d lo, hi;      // bounding box, mm
+    double volume;    // analytic, mm³ (the solid)
+    double cavity;    // analytic free volume to fill, mm³ (0 when not a die)
+    Vector3d lo, hi;  // bounding box, mm
 };
 
 std::vector<Part> parts() {
@@ -61,13 +61,14 @@ std::vector<Part> parts() {
     const double box = 24.0 * 12 * 12;
     const double gear = gearProfileArea() * 12;
     const double bushing = pi * (13 * 13 - 5 * 5) * 4 + pi * (8 * 8 - 5 * 5) * 10;
-    std::vector<Part> list = {
-        {"die_cylinder.stl", kPlate - cylinder, cylinder, tableLo, tableHi},
-        {"die_box.stl", kPlate - box, box, tableLo, tableHi},
-        {"die_gear.stl", kPlate - gear, gear, tableLo, tableHi},
-        {"die_bushing.stl", kPlate - bushing, bushing, tableLo, tableHi},
-        {"shoe.stl", (46.0 * 46 - 40.0 * 40) * 30, 0, Vector3d(-23, -23, 0.2), Vector3d(23, 23, 30.2)},
-        {"validation/flat_plate.stl", 100.0 * 100 * 5, 0, Vector3d(-50, -50, -5), Vector3d(50, 50, 0)}};
+    std::vector<Part> list = {{"die_cylinder.stl", kPlate - cylinder, cylinder, tableLo, tableHi},
+                              {"die_box.stl", kPlate - box, box, tableLo, tableHi},
+                              {"die_gear.stl", kPlate - gear, gear, tableLo, tableHi},
+                              {"die_bushing.stl", kPlate - bushing, bushing, tableLo, tableHi},
+                              {"shoe.stl", (46.0 * 46 - 40.0 * 40) * 30, 0, Vector3d(-23, -23, 0.2),
+                               Vector3d(23, 23, 30.2)},
+                              {"validation/flat_plate.stl", 100.0 * 100 * 5, 0,
+                               Vector3d(-50, -50, -5), Vector3d(50, 50, 0)}};
     // The plate tilted by 20° about y: x' = x cos θ + z sin θ, z' = −x sin θ + z cos θ.
     const double c = std::cos(20 * pi / 180), s = std::sin(20 * pi / 180);
     Vector3d lo = Vector3d::Constant(1e9), hi = -lo;
@@ -86,7 +87,8 @@ std::vector<Part> parts() {
 }
 
 TEST(Geometries, EveryShippedStlIsClosedOutwardAndOfItsAnalyticVolume) {
-    std::cout << "| file | triangles | bounding box (mm) | volume, mesh (mm³) | analytic | free volume, mesh | analytic |\n";
+    std::cout << "| file | triangles | bounding box (mm) | volume, mesh (mm³) | analytic | free "
+                 "volume, mesh | analytic |\n";
     for (const Part& part : parts()) {
         SCOPED_TRACE(part.file);
         MeshImportOptions o;
@@ -111,12 +113,15 @@ TEST(Geometries, EveryShippedStlIsClosedOutwardAndOfItsAnalyticVolume) {
             EXPECT_NEAR(d.bbox.min[a] * 1e3, part.lo[a], 1e-4);
             EXPECT_NEAR(d.bbox.max[a] * 1e3, part.hi[a], 1e-4);
         }
-        std::cout << fmt::format("| {} | {} | [{:.4g}, {:.4g}] × [{:.4g}, {:.4g}] × [{:.4g}, {:.4g}] | {:.1f} | {:.1f} | {} | {} |\n",
-                                 part.file, d.triangles, d.bbox.min.x() * 1e3, d.bbox.max.x() * 1e3,
-                                 d.bbox.min.y() * 1e3, d.bbox.max.y() * 1e3, d.bbox.min.z() * 1e3,
-                                 d.bbox.max.z() * 1e3, volume, part.volume,
-                                 part.cavity > 0 && part.file.rfind("die_", 0) == 0 ? fmt::format("{:.1f}", cavity) : "–",
-                                 part.cavity > 0 ? fmt::format("{:.1f}", part.cavity) : "–");
+        std::cout << fmt::format(
+            "| {} | {} | [{:.4g}, {:.4g}] × [{:.4g}, {:.4g}] × [{:.4g}, {:.4g}] | {:.1f} | {:.1f} "
+            "| {} | {} |\n",
+            part.file, d.triangles, d.bbox.min.x() * 1e3, d.bbox.max.x() * 1e3,
+            d.bbox.min.y() * 1e3, d.bbox.max.y() * 1e3, d.bbox.min.z() * 1e3, d.bbox.max.z() * 1e3,
+            volume, part.volume,
+            part.cavity > 0 && part.file.rfind("die_", 0) == 0 ? fmt::format("{:.1f}", cavity)
+                                                               : "–",
+            part.cavity > 0 ? fmt::format("{:.1f}", part.cavity) : "–");
     }
 }
 
@@ -139,10 +144,13 @@ TEST(Geometries, EachDieAndTheShoeConvertAndPassSdfcheckForOneMillimetreParticle
         SCOPED_TRACE(part);
         const fs::path stl = kGeometries / (std::string(part) + ".stl");
         const fs::path vdb = dir / (std::string(part) + ".vdb");
-        ToolRun r = run("mesh2sdf", stl.string() + " -o " + vdb.string() + " --voxel 0.1mm --band 1mm --quiet", dir);
+        ToolRun r =
+            run("mesh2sdf",
+                stl.string() + " -o " + vdb.string() + " --voxel 0.1mm --band 1mm --quiet", dir);
         ASSERT_EQ(r.code, 0) << r.out;
-        r = run("sdfcheck", vdb.string() + " --mesh " + stl.string() + " --particle-diameter 1mm --report " +
-                                (dir / (std::string(part) + ".json")).string(),
+        r = run("sdfcheck",
+                vdb.string() + " --mesh " + stl.string() + " --particle-diameter 1mm --report " +
+                    (dir / (std::string(part) + ".json")).string(),
                 dir);
         EXPECT_EQ(r.code, 0) << r.out;
         if (std::string(part) != "die_bushing") continue;
@@ -150,8 +158,9 @@ TEST(Geometries, EachDieAndTheShoeConvertAndPassSdfcheckForOneMillimetreParticle
         // gap for 1 mm particles, and is one for 4 mm particles.
         const auto rep1 = readJson(dir / "die_bushing.json");
         EXPECT_EQ(rep1["counts"]["narrow_gap_voxels"], 0);
-        r = run("sdfcheck", vdb.string() + " --particle-diameter 4mm --report " +
-                                (dir / "die_bushing_4mm.json").string(),
+        r = run("sdfcheck",
+                vdb.string() + " --particle-diameter 4mm --report " +
+                    (dir / "die_bushing_4mm.json").string(),
                 dir);
         EXPECT_EQ(r.code, 1) << "the 1 mm band is too narrow for 4 mm particles\n" << r.out;
         const auto rep4 = readJson(dir / "die_bushing_4mm.json");
@@ -165,7 +174,8 @@ TEST(Geometries, EachDieAndTheShoeConvertAndPassSdfcheckForOneMillimetreParticle
             if (t["kind"] == "narrow gap" && ring.is_null()) ring = t;  // largest first
         ASSERT_FALSE(ring.is_null());
         EXPECT_NEAR(ring["min_width_m"].get<double>(), 3e-3, 0.15e-3);
-        EXPECT_NEAR(ring["bbox_m"]["max"][0].get<double>(), 6.5e-3, 0.3e-3) << "mid-radius of the annulus";
+        EXPECT_NEAR(ring["bbox_m"]["max"][0].get<double>(), 6.5e-3, 0.3e-3)
+            << "mid-radius of the annulus";
         EXPECT_NEAR(ring["bbox_m"]["min"][0].get<double>(), -6.5e-3, 0.3e-3);
         EXPECT_GE(ring["bbox_m"]["min"][2].get<double>(), -14.05e-3);
         EXPECT_LE(ring["bbox_m"]["max"][2].get<double>(), -3.95e-3);

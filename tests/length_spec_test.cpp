@@ -23,7 +23,7 @@ TEST(LengthSpec, VoxelLengthsResolveAgainstTheVoxelSize) {
 
 TEST(LengthSpec, RejectsWhatIsNotALength) {
     EXPECT_THROW(parseLength("abc", "--band"), UsageError);
-    EXPECT_THROW(parseLength("1.5", "--band"), UsageError);     // no unit, no default
+    EXPECT_THROW(parseLength("1.5", "--band"), UsageError);  // no unit, no default
     EXPECT_THROW(parseLength("1.5parsec", "--band"), UsageError);
     try {
         parseLength("2 furlong", "--voxel");

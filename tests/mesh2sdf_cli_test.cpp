@@ -22,7 +22,9 @@ using Eigen::Vector3d;
 
 using test::ToolRun;
 
-ToolRun run(const std::string& args, const fs::path& dir) { return test::runTool("mesh2sdf", args, dir); }
+ToolRun run(const std::string& args, const fs::path& dir) {
+    return test::runTool("mesh2sdf", args, dir);
+}
 
 openvdb::FloatGrid::Ptr load(const fs::path& path) {
     return loadWallGrid(path, "").grid;
@@ -37,8 +39,8 @@ TEST(Mesh2SdfCli, OpenBoxGetsTheWindingSignAwayFromTheHoleAndAWarning) {
     box.triangles.erase(box.triangles.begin() + 2, box.triangles.begin() + 4);  // no z = hi face
     test::writeObj(dir / "open.obj", box);
     const ToolRun r = run((dir / "open.obj").string() + " -o " + (dir / "open.vdb").string() +
-                          " --voxel 0.25mm --band 3vox",
-                      dir);
+                              " --voxel 0.25mm --band 3vox",
+                          dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("4 boundary edges"), std::string::npos) << r.err;
     EXPECT_NE(r.out.find("winding"), std::string::npos) << r.out;
@@ -52,7 +54,8 @@ TEST(Mesh2SdfCli, OpenBoxGetsTheWindingSignAwayFromTheHoleAndAWarning) {
         const openvdb::Coord c = it.getCoord();
         const Vector3d p(c.x() * h, c.y() * h, c.z() * h);
         // Distance to the missing face: the rectangle z = hi.z over [lo, hi] in x and y.
-        const Vector3d q(std::clamp(p.x(), lo.x(), hi.x()), std::clamp(p.y(), lo.y(), hi.y()), hi.z());
+        const Vector3d q(std::clamp(p.x(), lo.x(), hi.x()), std::clamp(p.y(), lo.y(), hi.y()),
+                         hi.z());
         const double exact = test::bruteForceDistance(boxM, p);
         worst = std::max(worst, std::abs(std::abs(*it) - exact) / h);
         if ((p - q).norm() <= 2 * h) continue;
@@ -72,8 +75,11 @@ TEST(Mesh2SdfCli, InvertedMeshIsFlippedWithAWarningAndGivesTheSameGrid) {
     flipOrientation(box);
     test::writeObj(dir / "inverted.obj", box);
     const std::string flags = " --voxel 0.25mm --band 2vox --interior-band 2vox --name box";
-    ASSERT_EQ(run((dir / "good.obj").string() + " -o " + (dir / "good.vdb").string() + flags, dir).code, 0);
-    const ToolRun r = run((dir / "inverted.obj").string() + " -o " + (dir / "inverted.vdb").string() + flags, dir);
+    ASSERT_EQ(
+        run((dir / "good.obj").string() + " -o " + (dir / "good.vdb").string() + flags, dir).code,
+        0);
+    const ToolRun r = run(
+        (dir / "inverted.obj").string() + " -o " + (dir / "inverted.vdb").string() + flags, dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("negative"), std::string::npos) << r.err;
     const auto good = load(dir / "good.vdb"), inverted = load(dir / "inverted.vdb");
@@ -91,8 +97,8 @@ TEST(Mesh2SdfCli, HollowBoxHasAPositiveCavityAndANegativeShell) {
     flipOrientation(inner);  // the cavity's faces point into it, away from the solid
     test::writeObj(dir / "hollow.obj", test::merged(test::makeBox(kLo, kHi), inner));
     const ToolRun r = run((dir / "hollow.obj").string() + " -o " + (dir / "hollow.vdb").string() +
-                          " --voxel 0.2mm --band 2vox --interior-band 2vox",
-                      dir);
+                              " --voxel 0.2mm --band 2vox --interior-band 2vox",
+                          dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("pseudonormal"), std::string::npos);
     const auto grid = load(dir / "hollow.vdb");
@@ -119,10 +125,11 @@ TEST(Mesh2SdfCli, HollowBoxHasAPositiveCavityAndANegativeShell) {
 TEST(Mesh2SdfCli, PlateThinnerThanAVoxelKeepsBothSidesPositive) {
     const auto dir = test::freshDirectory("cli_plate");
     // 0.1 mm thick plate, voxel 0.2 mm.
-    test::writeObj(dir / "plate.obj", test::makeBox(Vector3d(0.05, 0.05, 1.03), Vector3d(6.05, 4.05, 1.13)));
+    test::writeObj(dir / "plate.obj",
+                   test::makeBox(Vector3d(0.05, 0.05, 1.03), Vector3d(6.05, 4.05, 1.13)));
     const ToolRun r = run((dir / "plate.obj").string() + " -o " + (dir / "plate.vdb").string() +
-                          " --voxel 0.2mm --band 3vox",
-                      dir);
+                              " --voxel 0.2mm --band 3vox",
+                          dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto grid = load(dir / "plate.vdb");
     const double h = 0.2e-3;
@@ -177,8 +184,8 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
         {box + " -o " + out + " --unit furlong", 2, "unknown unit"},
         {box + " -o " + out + " --no-such-flag", 2, "no-such-flag"},
         {box + " -o " + out + " --voxel 0.02mm --max-memory 1MiB", 2, "more than the limit"},
-        {box + " -o " + (root ? (dir / "absent" / "out.vdb").string()
-                              : (dir / "locked" / "out.vdb").string()),
+        {box + " -o " +
+             (root ? (dir / "absent" / "out.vdb").string() : (dir / "locked" / "out.vdb").string()),
          2, root ? "does not exist" : "not writable"},
     };
     for (const Case& c : cases) {
@@ -211,10 +218,10 @@ TEST(Mesh2SdfCli, VersionAndThreads) {
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     r = run(box + (dir / "huge.vdb").string() + " --threads 100000 --quiet", dir);
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("mesh2sdf: warning: --threads 100000 is more than the " +
-                         std::to_string(cores) + " hardware threads of this machine; using " +
-                         std::to_string(cores)),
-              std::string::npos)
+    EXPECT_NE(
+        r.err.find("mesh2sdf: warning: --threads 100000 is more than the " + std::to_string(cores) +
+                   " hardware threads of this machine; using " + std::to_string(cores)),
+        std::string::npos)
         << r.err;
     EXPECT_NO_THROW(load(dir / "huge.vdb"));
 }
@@ -222,11 +229,11 @@ TEST(Mesh2SdfCli, VersionAndThreads) {
 TEST(Mesh2SdfCli, FailedRunKeepsThePreviousGood) {
     const auto dir = test::freshDirectory("cli_keep");
     test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
-    ASSERT_EQ(run((dir / "box.obj").string() + " -o " + (dir / "box.vdb").string() +
-                      " --voxel 0.5mm",
-                  dir)
-                  .code,
-              0);
+    ASSERT_EQ(
+        run((dir / "box.obj").string() + " -o " + (dir / "box.vdb").string() + " --voxel 0.5mm",
+            dir)
+            .code,
+        0);
     const auto before = fs::file_size(dir / "box.vdb");
     std::ofstream(dir / "bad.obj") << "v 0 0 0\n";  // too short for assimp's OBJ reader
     EXPECT_EQ(run((dir / "bad.obj").string() + " -o " + (dir / "box.vdb").string(), dir).code, 2);
@@ -234,15 +241,18 @@ TEST(Mesh2SdfCli, FailedRunKeepsThePreviousGood) {
     EXPECT_NO_THROW(load(dir / "box.vdb"));
 }
 
-std::string bytes(const fs::path& p) { return test::slurp(p); }
+std::string bytes(const fs::path& p) {
+    return test::slurp(p);
+}
 
 TEST(Mesh2SdfCli, OneAndTwoThreadsWriteIdenticalBytesButTheUuid) {
     const auto dir = test::freshDirectory("cli_threads");
     const std::string bunny = std::string(SDFDEM_TEST_DATA) + "/bunny.obj";
     for (int t : {1, 2}) {
-        const ToolRun r = run(bunny + " --unit cm -o " + (dir / ("t" + std::to_string(t) + ".vdb")).string() +
-                              " --voxel 0.2mm --threads " + std::to_string(t) + " --quiet",
-                          dir);
+        const ToolRun r =
+            run(bunny + " --unit cm -o " + (dir / ("t" + std::to_string(t) + ".vdb")).string() +
+                    " --voxel 0.2mm --threads " + std::to_string(t) + " --quiet",
+                dir);
         ASSERT_EQ(r.code, 0) << r.err;
     }
     std::string a = bytes(dir / "t1.vdb"), b = bytes(dir / "t2.vdb");
@@ -270,11 +280,11 @@ TEST(Mesh2SdfCli, VdbPrintReadsTheLevelSetAndTheContract) {
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     const std::string print = bytes(dir / "print.txt");
     EXPECT_NE(print.find("class: level set"), std::string::npos) << print;
-    for (const char* key : {"sdf_contract: 1", "sdf_generator: mesh2sdf", "sdf_source: die.stl",
-                            "sdf_source_unit: mm", "sdf_sign_method: pseudonormal",
-                            "sdf_exterior_band_m", "sdf_interior_band_m", "sdf_triangles: 12",
-                            "sdf_mesh_closed: true", "sdf_inverted: false", "sdf_source_sha256",
-                            "sdf_scale_to_m: 0.001"})
+    for (const char* key :
+         {"sdf_contract: 1", "sdf_generator: mesh2sdf", "sdf_source: die.stl",
+          "sdf_source_unit: mm", "sdf_sign_method: pseudonormal", "sdf_exterior_band_m",
+          "sdf_interior_band_m", "sdf_triangles: 12", "sdf_mesh_closed: true",
+          "sdf_inverted: false", "sdf_source_sha256", "sdf_scale_to_m: 0.001"})
         EXPECT_NE(print.find(key), std::string::npos) << key << "\n" << print;
     const std::string report = bytes(dir / "r.json");
     EXPECT_NE(report.find("\"boundary_edges\": 0"), std::string::npos) << report;

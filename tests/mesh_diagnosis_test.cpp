@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "test_meshes.h"
 #include "mesh/orientation_repair.h"
 #include "mesh/self_intersections.h"
+#include "test_meshes.h"
 
 namespace sdfdem {
 namespace {
@@ -31,8 +31,8 @@ TEST(MeshDiagnosis, FindsHolesNonManifoldEdgesDegenerateAndDuplicateFaces) {
     EXPECT_EQ(d.boundarySamples.size(), 4u);
 
     TriangleMesh messy = box;
-    messy.triangles.push_back(box.triangles[0]);                  // duplicate face
-    messy.vertices.emplace_back(0.5, 0.0, 0.0);                    // on edge 0–1
+    messy.triangles.push_back(box.triangles[0]);  // duplicate face
+    messy.vertices.emplace_back(0.5, 0.0, 0.0);   // on edge 0–1
     messy.triangles.push_back({0, 1, static_cast<std::uint32_t>(messy.vertices.size() - 1)});
     d = diagnoseMesh(messy);
     EXPECT_EQ(d.duplicateFaces, 1u);

@@ -9,8 +9,8 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "test_meshes.h"
 #include "mesh/mesh_diagnosis.h"
+#include "test_meshes.h"
 
 namespace sdfdem {
 namespace {
@@ -28,9 +28,9 @@ std::unique_ptr<aiScene> boxScene(const TriangleMesh& box) {
     child->mNumMeshes = 1;
     child->mMeshes = new unsigned[1]{0};
     scene->mNumMaterials = 1;
-    scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene->mMaterials = new aiMaterial* [1] { new aiMaterial() };
     scene->mNumMeshes = 1;
-    scene->mMeshes = new aiMesh*[1]{new aiMesh()};
+    scene->mMeshes = new aiMesh* [1] { new aiMesh() };
     aiMesh* mesh = scene->mMeshes[0];
     mesh->mName = "box";
     mesh->mMaterialIndex = 0;
@@ -45,8 +45,8 @@ std::unique_ptr<aiScene> boxScene(const TriangleMesh& box) {
     mesh->mFaces = new aiFace[mesh->mNumFaces];
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
         mesh->mFaces[f].mNumIndices = 3;
-        mesh->mFaces[f].mIndices = new unsigned[3]{box.triangles[f][0], box.triangles[f][1],
-                                                   box.triangles[f][2]};
+        mesh->mFaces[f].mIndices =
+            new unsigned[3]{box.triangles[f][0], box.triangles[f][1], box.triangles[f][2]};
     }
     return scene;
 }
@@ -60,8 +60,7 @@ TEST_P(MeshImportFormats, ReadsTheBoxWithItsNodeTransform) {
     auto scene = boxScene(box);
     Assimp::Exporter out;
     const auto path = dir / ("box." + extension);
-    ASSERT_EQ(out.Export(scene.get(), exporter, path.string()), AI_SUCCESS)
-        << out.GetErrorString();
+    ASSERT_EQ(out.Export(scene.get(), exporter, path.string()), AI_SUCCESS) << out.GetErrorString();
 
     MeshImportOptions options;
     options.unit = "mm";
@@ -79,13 +78,13 @@ TEST_P(MeshImportFormats, ReadsTheBoxWithItsNodeTransform) {
     EXPECT_NEAR(d.bbox.max.z(), shift.z() + 0.001, 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Assimp, MeshImportFormats,
-    ::testing::Values(std::pair{"stl", "stl"}, std::pair{"stlb", "stl"}, std::pair{"obj", "obj"},
-                      std::pair{"ply", "ply"}, std::pair{"plyb", "ply"},
-                      std::pair{"gltf2", "gltf"}, std::pair{"glb2", "glb"},
-                      std::pair{"3mf", "3mf"}, std::pair{"collada", "dae"}),
-    [](const auto& param) { return param.param.first; });
+INSTANTIATE_TEST_SUITE_P(Assimp, MeshImportFormats,
+                         ::testing::Values(std::pair{"stl", "stl"}, std::pair{"stlb", "stl"},
+                                           std::pair{"obj", "obj"}, std::pair{"ply", "ply"},
+                                           std::pair{"plyb", "ply"}, std::pair{"gltf2", "gltf"},
+                                           std::pair{"glb2", "glb"}, std::pair{"3mf", "3mf"},
+                                           std::pair{"collada", "dae"}),
+                         [](const auto& param) { return param.param.first; });
 
 TEST(MeshImport, ReadsOffAndAppliesTheUnit) {
     const auto dir = test::freshDirectory("import_off");
@@ -106,8 +105,9 @@ TEST(MeshImport, ReadsOffAndAppliesTheUnit) {
 
 TEST(MeshImport, MergesMeshesOrPicksOneByName) {
     const auto dir = test::freshDirectory("import_names");
-    std::ofstream(dir / "two.obj") << "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
-                                      "o second\nv 5 0 0\nv 6 0 0\nv 5 1 0\nv 5 0 1\nf 4 5 6\nf 4 6 7\n";
+    std::ofstream(dir / "two.obj")
+        << "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+           "o second\nv 5 0 0\nv 6 0 0\nv 5 1 0\nv 5 0 1\nf 4 5 6\nf 4 6 7\n";
     MeshImportOptions all;
     EXPECT_EQ(importMesh(dir / "two.obj", all).mesh.triangles.size(), 3u);
     MeshImportOptions one;

@@ -9,11 +9,11 @@
 
 #include <tbb/parallel_for.h>
 
-#include "test_meshes.h"
 #include "mesh/mesh_diagnosis.h"
 #include "mesh/mesh_import.h"
 #include "mesh/pseudonormal_sign.h"
 #include "mesh/winding_number.h"
+#include "test_meshes.h"
 
 namespace sdfdem {
 namespace {
@@ -41,7 +41,9 @@ openvdb::FloatGrid::Ptr buildGrid(const TriangleMesh& mesh, const Band& b, bool 
                            quiet);
 }
 
-Vector3d worldOf(const openvdb::Coord& c, double h) { return Vector3d(c.x(), c.y(), c.z()) * h; }
+Vector3d worldOf(const openvdb::Coord& c, double h) {
+    return Vector3d(c.x(), c.y(), c.z()) * h;
+}
 
 struct Comparison {
     std::size_t active = 0, checked = 0, signErrors = 0, missing = 0, extra = 0, wrongInactive = 0;

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <stb_image.h>
+#include <nlohmann/json.hpp>
 
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
@@ -32,11 +32,14 @@ using Result = test::ToolRun;
 
 void mesh2sdf(const fs::path& mesh, const fs::path& grid, const std::string& flags,
               const fs::path& dir) {
-    const Result r = runTool("mesh2sdf", mesh.string() + " -o " + grid.string() + " " + flags + " --quiet", dir);
+    const Result r =
+        runTool("mesh2sdf", mesh.string() + " -o " + grid.string() + " " + flags + " --quiet", dir);
     ASSERT_EQ(r.code, 0) << r.err;
 }
 
-json report(const fs::path& p) { return json::parse(slurp(p)); }
+json report(const fs::path& p) {
+    return json::parse(slurp(p));
+}
 
 const Vector3d kLo(0.13, 0.21, 0.17), kHi(10.13, 6.21, 4.17);
 
@@ -57,16 +60,18 @@ TEST(SdfCheck, EveryGridMesh2sdfMakesOfTheTestMeshesPasses) {
         const fs::path obj = dir / (name + ".obj"), vdb = dir / (name + ".vdb");
         test::writeObj(obj, mesh);
         mesh2sdf(obj, vdb, "--voxel 0.2mm --band 4vox --interior-band 3vox", dir);
-        const Result r = runTool("sdfcheck", vdb.string() + " --mesh " + obj.string() +
-                                                 " --particle-diameter 1mm --report " +
-                                                 (dir / (name + ".json")).string(),
-                                 dir);
+        const Result r =
+            runTool("sdfcheck",
+                    vdb.string() + " --mesh " + obj.string() +
+                        " --particle-diameter 1mm --report " + (dir / (name + ".json")).string(),
+                    dir);
         EXPECT_EQ(r.code, 0) << name << "\n" << r.out << r.err;
         EXPECT_TRUE(report(dir / (name + ".json"))["passed"].get<bool>()) << name;
     }
     const fs::path bunny = std::string(SDFDEM_TEST_DATA) + "/bunny.obj";
     mesh2sdf(bunny, dir / "bunny.vdb", "--unit cm --voxel auto", dir);
-    const Result r = runTool("sdfcheck", (dir / "bunny.vdb").string() + " --mesh " + bunny.string(), dir);
+    const Result r =
+        runTool("sdfcheck", (dir / "bunny.vdb").string() + " --mesh " + bunny.string(), dir);
     EXPECT_EQ(r.code, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("PASS"), std::string::npos);
 }
@@ -82,8 +87,9 @@ TEST(SdfCheck, ComparesAGridWhoseLatticeIsShifted) {
     wall.grid->transform().postTranslate(openvdb::Vec3d(t.x(), t.y(), t.z()));
     writeGridFile(dir / "shifted.vdb", {wall.grid});
     test::writeObj(dir / "moved.obj", test::makeBox(kLo + t * 1e3, kHi + t * 1e3));
-    const Result r = runTool("sdfcheck", (dir / "shifted.vdb").string() + " --mesh " +
-                                             (dir / "moved.obj").string(), dir);
+    const Result r =
+        runTool("sdfcheck",
+                (dir / "shifted.vdb").string() + " --mesh " + (dir / "moved.obj").string(), dir);
     EXPECT_EQ(r.code, 0) << r.out;
 }
 
@@ -93,7 +99,8 @@ TEST(SdfCheck, InjectedDefectsAreFoundCountedAndLocated) {
     const auto dir = test::freshDirectory("check_defects");
     const fs::path obj = dir / "box.obj";
     test::writeObj(obj, test::makeBox(kLo, kHi));
-    mesh2sdf(obj, dir / "good.vdb", "--voxel 0.2mm --band 4vox --interior-band 4vox --name box", dir);
+    mesh2sdf(obj, dir / "good.vdb", "--voxel 0.2mm --band 4vox --interior-band 4vox --name box",
+             dir);
     WallGrid wall = loadWallGrid(dir / "good.vdb", "box");
     openvdb::FloatGrid::Ptr grid = wall.grid;
     const double h = wall.voxelM;
@@ -146,8 +153,9 @@ TEST(SdfCheck, InjectedDefectsAreFoundCountedAndLocated) {
     ASSERT_TRUE(tile);
     writeGridFile(dir / "bad.vdb", {grid});
 
-    const Result r = runTool("sdfcheck", (dir / "bad.vdb").string() + " --mesh " + obj.string() +
-                                             " --report " + (dir / "bad.json").string(),
+    const Result r = runTool("sdfcheck",
+                             (dir / "bad.vdb").string() + " --mesh " + obj.string() + " --report " +
+                                 (dir / "bad.json").string(),
                              dir);
     EXPECT_EQ(r.code, 1) << r.out << r.err;
     const json rep = report(dir / "bad.json");
@@ -157,7 +165,9 @@ TEST(SdfCheck, InjectedDefectsAreFoundCountedAndLocated) {
     EXPECT_EQ(rep["counts"]["bad_inactive"], 1);
     EXPECT_FALSE(rep["passed"].get<bool>());
     // Locations: every listed sign error in the block, every distance error a shifted voxel.
-    auto coordOf = [](const json& j) { return openvdb::Coord(j["ijk"][0], j["ijk"][1], j["ijk"][2]); };
+    auto coordOf = [](const json& j) {
+        return openvdb::Coord(j["ijk"][0], j["ijk"][1], j["ijk"][2]);
+    };
     std::set<openvdb::Coord> signAt, distanceAt;
     for (const auto& c : rep["checks"]) {
         if (c["name"] == "sign errors (|d| > 1e-3 voxel)")
@@ -184,8 +194,9 @@ TEST(SdfCheck, ReadsOpenVdbsOwnGridAndShowsItsErrorGrowingAwayFromTheSurface) {
                             " -mesh2ls voxel=0.0155699 width=3 -write " +
                             (dir / "openvdb.vdb").string() + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
-    const Result r = runTool("sdfcheck", (dir / "openvdb.vdb").string() + " --mesh " + bunny.string() +
-                                             " --unit m --report " + (dir / "r.json").string(),
+    const Result r = runTool("sdfcheck",
+                             (dir / "openvdb.vdb").string() + " --mesh " + bunny.string() +
+                                 " --unit m --report " + (dir / "r.json").string(),
                              dir);
     EXPECT_EQ(r.code, 1) << "OpenVDB's values are not exact: the distance check fails\n" << r.out;
     EXPECT_NE(r.out.find("lacks contract metadata"), std::string::npos) << r.out;
@@ -211,9 +222,12 @@ json thinRegion(const json& rep, const std::string& kind) {
 TEST(SdfCheck, FindsAThinWallAndANarrowGapWhereTheyAre) {
     const auto dir = test::freshDirectory("check_thin");
     // A plate 0.1 mm (half a voxel) thick at z ∈ [2.03, 2.13] mm.
-    test::writeObj(dir / "plate.obj", test::makeBox(Vector3d(0.05, 0.05, 2.03), Vector3d(8.05, 6.05, 2.13)));
+    test::writeObj(dir / "plate.obj",
+                   test::makeBox(Vector3d(0.05, 0.05, 2.03), Vector3d(8.05, 6.05, 2.13)));
     mesh2sdf(dir / "plate.obj", dir / "plate.vdb", "--voxel 0.2mm --band 4vox", dir);
-    Result r = runTool("sdfcheck", (dir / "plate.vdb").string() + " --report " + (dir / "plate.json").string(), dir);
+    Result r =
+        runTool("sdfcheck",
+                (dir / "plate.vdb").string() + " --report " + (dir / "plate.json").string(), dir);
     EXPECT_EQ(r.code, 1) << r.out;
     json wall = thinRegion(report(dir / "plate.json"), "thin wall");
     ASSERT_FALSE(wall.is_null()) << r.out;
@@ -222,32 +236,40 @@ TEST(SdfCheck, FindsAThinWallAndANarrowGapWhereTheyAre) {
     EXPECT_TRUE(thinRegion(report(dir / "plate.json"), "narrow gap").is_null());
 
     // Two blocks 0.6 mm apart (0.6 particle diameters of 1 mm) across x = 5.3 mm.
-    test::writeObj(dir / "blocks.obj",
-                   test::merged(test::makeBox(Vector3d(0.13, 0.21, 0.17), Vector3d(5.0, 6.21, 4.17)),
-                                test::makeBox(Vector3d(5.6, 0.21, 0.17), Vector3d(10.13, 6.21, 4.17))));
-    mesh2sdf(dir / "blocks.obj", dir / "blocks.vdb", "--voxel 0.1mm --band 6vox --sign winding", dir);
-    r = runTool("sdfcheck", (dir / "blocks.vdb").string() + " --particle-diameter 1mm --report " +
-                                (dir / "blocks.json").string(),
+    test::writeObj(
+        dir / "blocks.obj",
+        test::merged(test::makeBox(Vector3d(0.13, 0.21, 0.17), Vector3d(5.0, 6.21, 4.17)),
+                     test::makeBox(Vector3d(5.6, 0.21, 0.17), Vector3d(10.13, 6.21, 4.17))));
+    mesh2sdf(dir / "blocks.obj", dir / "blocks.vdb", "--voxel 0.1mm --band 6vox --sign winding",
+             dir);
+    r = runTool("sdfcheck",
+                (dir / "blocks.vdb").string() + " --particle-diameter 1mm --report " +
+                    (dir / "blocks.json").string(),
                 dir);
     EXPECT_EQ(r.code, 0) << "a narrow gap is a warning, not a failure\n" << r.out;
     const json gap = thinRegion(report(dir / "blocks.json"), "narrow gap");
     ASSERT_FALSE(gap.is_null()) << r.out;
     EXPECT_NEAR(gap["centroid_m"][0].get<double>(), 5.3e-3, 0.1e-3);
     EXPECT_NEAR(gap["min_width_m"].get<double>(), 0.6e-3, 0.1e-3);
-    EXPECT_LT(gap["bbox_m"]["max"][0].get<double>() - gap["bbox_m"]["min"][0].get<double>(), 0.3e-3);
+    EXPECT_LT(gap["bbox_m"]["max"][0].get<double>() - gap["bbox_m"]["min"][0].get<double>(),
+              0.3e-3);
     EXPECT_TRUE(thinRegion(report(dir / "blocks.json"), "thin wall").is_null());
     // Found whatever the band: with a band of 0.2 mm the gap's middle is outside it.
-    mesh2sdf(dir / "blocks.obj", dir / "narrowband.vdb", "--voxel 0.1mm --band 2vox --sign winding", dir);
-    r = runTool("sdfcheck", (dir / "narrowband.vdb").string() + " --particle-diameter 1mm --band-margin 0mm --report " +
-                                (dir / "narrowband.json").string(),
+    mesh2sdf(dir / "blocks.obj", dir / "narrowband.vdb", "--voxel 0.1mm --band 2vox --sign winding",
+             dir);
+    r = runTool("sdfcheck",
+                (dir / "narrowband.vdb").string() +
+                    " --particle-diameter 1mm --band-margin 0mm --report " +
+                    (dir / "narrowband.json").string(),
                 dir);
     const json gap2 = thinRegion(report(dir / "narrowband.json"), "narrow gap");
     ASSERT_FALSE(gap2.is_null()) << r.out;
     EXPECT_NEAR(gap2["centroid_m"][0].get<double>(), 5.3e-3, 0.1e-3);
     EXPECT_NEAR(gap2["min_width_m"].get<double>(), 0.6e-3, 0.1e-3);
     // With 0.5 mm particles the same gap is no longer narrow.
-    r = runTool("sdfcheck", (dir / "blocks.vdb").string() + " --particle-diameter 0.5mm --report " +
-                                (dir / "blocks2.json").string(),
+    r = runTool("sdfcheck",
+                (dir / "blocks.vdb").string() + " --particle-diameter 0.5mm --report " +
+                    (dir / "blocks2.json").string(),
                 dir);
     EXPECT_TRUE(thinRegion(report(dir / "blocks2.json"), "narrow gap").is_null()) << r.out;
 }
@@ -257,12 +279,15 @@ TEST(SdfCheck, DrawsSlicesOfTheBunnyAndADie) {
     const fs::path bunny = std::string(SDFDEM_TEST_DATA) + "/bunny.obj";
     mesh2sdf(bunny, dir / "bunny.vdb", "--unit cm --voxel 0.2mm", dir);
     test::writeObj(dir / "die.obj", test::makeBoxDie(30, 20, 10, 6, 3, 6));
-    mesh2sdf(dir / "die.obj", dir / "die.vdb", "--voxel 0.25mm --band 1mm --interior-band 1mm", dir);
+    mesh2sdf(dir / "die.obj", dir / "die.vdb", "--voxel 0.25mm --band 1mm --interior-band 1mm",
+             dir);
     for (const auto& [grid, mesh, slice, file] :
-         {std::tuple{dir / "bunny.vdb", bunny.string() + " --unit cm", "z=5mm", "bunny_z5.000mm.png"},
+         {std::tuple{dir / "bunny.vdb", bunny.string() + " --unit cm", "z=5mm",
+                     "bunny_z5.000mm.png"},
           std::tuple{dir / "die.vdb", (dir / "die.obj").string(), "y=0", "die_y0.000mm.png"}}) {
-        const Result r = runTool("sdfcheck", grid.string() + " --mesh " + mesh + " --slice " + slice +
-                                                 " --png-dir " + (dir / "png").string(),
+        const Result r = runTool("sdfcheck",
+                                 grid.string() + " --mesh " + mesh + " --slice " + slice +
+                                     " --png-dir " + (dir / "png").string(),
                                  dir);
         ASSERT_EQ(r.code, 0) << r.out << r.err;
         int w = 0, hgt = 0, n = 0;
@@ -272,8 +297,8 @@ TEST(SdfCheck, DrawsSlicesOfTheBunnyAndADie) {
         for (int i = 0; i < w * hgt; ++i) {
             const unsigned char* p = px + 3 * i;
             black += p[0] < 30 && p[1] < 30 && p[2] < 30;
-            blue += p[2] > 80 && p[0] < 60;   // solid
-            red += p[0] > 90 && p[2] < 60;    // free space
+            blue += p[2] > 80 && p[0] < 60;  // solid
+            red += p[0] > 90 && p[2] < 60;   // free space
         }
         stbi_image_free(px);
         EXPECT_GT(w, 300);
@@ -364,10 +389,10 @@ TEST(SdfCheck, VersionAndThreads) {
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     r = runTool("sdfcheck", grid + " --threads 100000", dir);
     EXPECT_EQ(r.code, 0) << r.out << r.err;
-    EXPECT_NE(r.err.find("sdfcheck: warning: --threads 100000 is more than the " +
-                         std::to_string(cores) + " hardware threads of this machine; using " +
-                         std::to_string(cores)),
-              std::string::npos)
+    EXPECT_NE(
+        r.err.find("sdfcheck: warning: --threads 100000 is more than the " + std::to_string(cores) +
+                   " hardware threads of this machine; using " + std::to_string(cores)),
+        std::string::npos)
         << r.err;
 }
 

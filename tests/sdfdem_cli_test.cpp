@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <openvdb/openvdb.h>
+#include <nlohmann/json.hpp>
 
 #include "solver/output/hdf5_file.h"
 #include "tests/solver_test_support.h"
@@ -38,7 +38,8 @@ name = "determinism"
 time_step = 2e-6
 end_time = 0.006
 seed = 7
-)" + (threads > 0 ? "threads = " + std::to_string(threads) + "\n" : std::string()) + R"(
+)" + (threads > 0 ? "threads = " + std::to_string(threads) + "\n" : std::string()) +
+           R"(
 
 [domain]
 min = [-0.005, -0.005, -0.005]
@@ -62,7 +63,8 @@ friction = 0.3
 
 [[wall]]
 name = "box"
-grid = ")" + grid.string() + R"("
+grid = ")" +
+           grid.string() + R"("
 material = "steel"
 
 [[wall]]
@@ -149,15 +151,15 @@ TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
 
     // 0 → T/2, stop; restart from its checkpoint → T: the same state as straight through.
     const auto half = dir / "half";
-    ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q --threads 2 --end-time 0.003 -o " +
-                                      half.string(),
-                        dir);
+    ToolRun r = runTool(
+        "sdfdem",
+        "run " + scenario.string() + " -q --threads 2 --end-time 0.003 -o " + half.string(), dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(finalHash(half), hashes[0]);
-    r = runTool("sdfdem",
-                "run -q --threads 1 --restart " + (half / "checkpoint.h5").string() +
-                    " --end-time 0.006",
-                dir);
+    r = runTool(
+        "sdfdem",
+        "run -q --threads 1 --restart " + (half / "checkpoint.h5").string() + " --end-time 0.006",
+        dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(finalHash(half), hashes[0]);
     // The restarted run's series reads as one run: one row per 100 steps, no repeats.
@@ -187,10 +189,10 @@ TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
     EXPECT_EQ(interrupted["final"]["step"].get<std::uint64_t>(), stoppedAt);
     EXPECT_GE(stoppedAt, 500u);
     ASSERT_LT(stoppedAt, 3000u) << "the run went past the scenario's end before it stopped";
-    r = runTool("sdfdem",
-                "run -q --threads 2 --end-time 0.006 --restart " +
-                    (stopped / "checkpoint.h5").string(),
-                dir);
+    r = runTool(
+        "sdfdem",
+        "run -q --threads 2 --end-time 0.006 --restart " + (stopped / "checkpoint.h5").string(),
+        dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(finalHash(stopped), hashes[0]);
 }
@@ -215,7 +217,8 @@ density = 2500.0
 
 [[wall]]
 name = "plate"
-grid = ")" + grid.string() + R"("
+grid = ")" +
+           grid.string() + R"("
 material = "glass"
 
 [[insertion]]
@@ -250,10 +253,11 @@ TEST_P(SdfdemBadInput, ClearErrorExitTwoNoOutput) {
     if (std::string(c.name) == "band_too_thin") {
         // 0.3 mm of exterior band: particles of radius 0.5 mm plus the skin need 0.6 mm.
         test::writeObj(dir / "thin.obj", test::makeBox({-20, -20, -2}, {20, 20, 0}));
-        const ToolRun m = runTool("mesh2sdf", (dir / "thin.obj").string() + " -o " +
-                                                  (dir / "thin.vdb").string() +
-                                                  " --unit mm --voxel 0.1mm --band 0.3mm --quiet",
-                                  dir);
+        const ToolRun m =
+            runTool("mesh2sdf",
+                    (dir / "thin.obj").string() + " -o " + (dir / "thin.vdb").string() +
+                        " --unit mm --voxel 0.1mm --band 0.3mm --quiet",
+                    dir);
         ASSERT_EQ(m.code, 0) << m.err;
     }
     std::string text = dropScenario(test::plateGrid());
@@ -265,8 +269,7 @@ TEST_P(SdfdemBadInput, ClearErrorExitTwoNoOutput) {
     text.replace(text.find(find), find.size(), replace);
     const auto scenario = writeFile(dir / "scenario.toml", text);
     const auto out = dir / "out";
-    const ToolRun r =
-        runTool("sdfdem", "run " + scenario.string() + " -q -o " + out.string(), dir);
+    const ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q -o " + out.string(), dir);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_TRUE(std::regex_search(r.err, std::regex(c.expected))) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << "a failed run left " << out;
@@ -274,23 +277,22 @@ TEST_P(SdfdemBadInput, ClearErrorExitTwoNoOutput) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SdfdemBadInput,
-    ::testing::Values(
-        BadCase{"unknown_key", "time_step = 1e-6", "time_stp = 1e-6",
-                R"(scenario\.toml:3:.*time_stp.*did you mean 'time_step')"},
-        BadCase{"wrong_type", "end_time = 0.001", "end_time = \"soon\"",
-                R"(scenario\.toml:4:.*end_time.*expected a number)"},
-        BadCase{"missing_grid", "grid = \"", "grid = \"nowhere/",
-                R"(scenario\.toml:19:.*grid.*no such file)"},
-        BadCase{"not_a_level_set", "grid = \"", "grid = \"@DIR@/fog.vdb\" #",
-                R"(scenario\.toml:19.*fog\.vdb.*level set)"},
-        BadCase{"band_too_thin", "grid = \"", "grid = \"@DIR@/thin.vdb\" #",
-                R"(scenario\.toml:19.*exterior band[\s\S]*mesh2sdf --band)"},
-        BadCase{"time_step_too_large", "time_step = 1e-6", "time_step = 1e-4",
-                R"(scenario\.toml:3.*time_step.*t_c/5)"},
-        BadCase{"insertion_impossible", "count = 20", "count = 20000",
-                R"(scenario\.toml:2[2-9].*insertion.*only \d+ fit)"},
-        BadCase{"negative_density", "density = 2500.0", "density = -2500.0",
-                R"(scenario\.toml:15:.*density.*> 0)"}),
+    ::testing::Values(BadCase{"unknown_key", "time_step = 1e-6", "time_stp = 1e-6",
+                              R"(scenario\.toml:3:.*time_stp.*did you mean 'time_step')"},
+                      BadCase{"wrong_type", "end_time = 0.001", "end_time = \"soon\"",
+                              R"(scenario\.toml:4:.*end_time.*expected a number)"},
+                      BadCase{"missing_grid", "grid = \"", "grid = \"nowhere/",
+                              R"(scenario\.toml:19:.*grid.*no such file)"},
+                      BadCase{"not_a_level_set", "grid = \"", "grid = \"@DIR@/fog.vdb\" #",
+                              R"(scenario\.toml:19.*fog\.vdb.*level set)"},
+                      BadCase{"band_too_thin", "grid = \"", "grid = \"@DIR@/thin.vdb\" #",
+                              R"(scenario\.toml:19.*exterior band[\s\S]*mesh2sdf --band)"},
+                      BadCase{"time_step_too_large", "time_step = 1e-6", "time_step = 1e-4",
+                              R"(scenario\.toml:3.*time_step.*t_c/5)"},
+                      BadCase{"insertion_impossible", "count = 20", "count = 20000",
+                              R"(scenario\.toml:2[2-9].*insertion.*only \d+ fit)"},
+                      BadCase{"negative_density", "density = 2500.0", "density = -2500.0",
+                              R"(scenario\.toml:15:.*density.*> 0)"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 // A cluster scheduler sends SIGTERM before it kills a job, and a closed terminal SIGHUP: both
@@ -308,8 +310,8 @@ TEST(SdfdemRun, SigtermAndSighupStopWithACheckpointThatRestarts) {
         double endTime;     ///< of the run that is stopped
         bool restartToEnd;  ///< restart without --end-time
     };
-    for (const Case& c : {Case{SIGTERM, "SIGTERM", 143, 100.0, false},
-                          Case{SIGHUP, "SIGHUP", 129, 0.02, true}}) {
+    for (const Case& c :
+         {Case{SIGTERM, "SIGTERM", 143, 100.0, false}, Case{SIGHUP, "SIGHUP", 129, 0.02, true}}) {
         const auto out = dir / c.name;
         const std::string args = fmt::format("{} --end-time {}", scenario.string(), c.endTime);
         const test::SignalledRun s = stopRunAfterStep(args, out, 2000, c.signal, dir);
@@ -318,8 +320,7 @@ TEST(SdfdemRun, SigtermAndSighupStopWithACheckpointThatRestarts) {
         EXPECT_NE(s.run.err.find(std::string("stopped by ") + c.name + "; continue with"),
                   std::string::npos)
             << s.run.err;
-        EXPECT_NE(s.run.out.find(std::string("stopped by ") + c.name + " after"),
-                  std::string::npos)
+        EXPECT_NE(s.run.out.find(std::string("stopped by ") + c.name + " after"), std::string::npos)
             << s.run.out;
         const std::uint64_t stoppedAt = checkpointStep(out / "checkpoint.h5");
         EXPECT_GE(stoppedAt, 2000u) << c.name;
@@ -346,8 +347,9 @@ TEST(SdfdemCommandLine, VersionAndThreads) {
     EXPECT_EQ(r.out, std::string("sdfdem ") + SDFDEM_VERSION + "\n");
 
     const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
-    r = runTool("sdfdem", "run " + scenario.string() + " -q --threads -1 -o " +
-                              (dir / "negative").string(), dir);
+    r = runTool("sdfdem",
+                "run " + scenario.string() + " -q --threads -1 -o " + (dir / "negative").string(),
+                dir);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("sdfdem: error: --threads -1: a thread count cannot be negative"),
               std::string::npos)
@@ -356,8 +358,9 @@ TEST(SdfdemCommandLine, VersionAndThreads) {
 
     // More threads than cores: lowered to the cores with a warning, and the run goes on.
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    r = runTool("sdfdem", "run " + scenario.string() + " -q --threads 100000 -o " +
-                              (dir / "huge").string(), dir);
+    r = runTool("sdfdem",
+                "run " + scenario.string() + " -q --threads 100000 -o " + (dir / "huge").string(),
+                dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find(fmt::format("sdfdem: warning: --threads 100000 is more than the {} "
                                      "hardware threads of this machine; using {}",

@@ -27,12 +27,11 @@ namespace fs = std::filesystem;
 
 // A fresh directory per test, removed afterwards.
 class TempDir {
-public:
+  public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                fmt::format("sdfdem_io_{}_{}_{}", ::getpid(), info->test_suite_name(),
-                            info->name());
+        path_ = fs::temp_directory_path() / fmt::format("sdfdem_io_{}_{}_{}", ::getpid(),
+                                                        info->test_suite_name(), info->name());
         fs::remove_all(path_);
         fs::create_directories(path_);
     }
@@ -43,7 +42,7 @@ public:
     const fs::path& path() const { return path_; }
     fs::path operator/(const std::string& name) const { return path_ / name; }
 
-private:
+  private:
     fs::path path_;
 };
 
@@ -326,7 +325,7 @@ double signedVolume(const WallSurface& s) {
 }
 
 struct SphereCase {
-    double radius = 0.01;  // 1 cm
+    double radius = 0.01;   // 1 cm
     double voxel = 0.0005;  // 20 voxels per radius, like a coarse die grid
     openvdb::Vec3f center{0.0012f, -0.0031f, 0.0207f};
     openvdb::FloatGrid::Ptr grid() const {
@@ -404,8 +403,8 @@ TEST(WallSurface, PlaneSquareFacesAlongTheNormal) {
         const WallSurface s = planeSurface(point, normal, halfSize);
         ASSERT_EQ(s.vertexCount(), 4u);
         ASSERT_EQ(s.triangleCount(), 2u);
-        const double len = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] +
-                                     normal[2] * normal[2]);
+        const double len =
+            std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
         double area[3] = {0, 0, 0};
         for (std::size_t t = 0; t < 6; t += 3) {
             const float* a = &s.vertices[3 * s.triangles[t]];
@@ -428,7 +427,7 @@ TEST(WallSurface, PlaneSquareFacesAlongTheNormal) {
                 along += d * normal[k] / len;
                 dist2 += d * d;
             }
-            EXPECT_NEAR(along, 0, 1e-7);                            // in the plane
+            EXPECT_NEAR(along, 0, 1e-7);                                     // in the plane
             EXPECT_NEAR(std::sqrt(dist2), halfSize * std::sqrt(2.0), 1e-7);  // at the corners
         }
     }
@@ -540,8 +539,8 @@ void expectNoTemporaries(const fs::path& dir) {
 // again), "shoe" with a pose but no surface.
 void writeThreeFrames(SnapshotWriter& out) {
     SnapshotFrame a = makeFrame(0.0, 0, 3);
-    a.walls = {{"die", kIdentityPose}, {"punch", translation(0, 0, 0.01)},
-               {"shoe", translation(1, 0, 0)}};
+    a.walls = {
+        {"die", kIdentityPose}, {"punch", translation(0, 0, 0.01)}, {"shoe", translation(1, 0, 0)}};
     out.write(a);
     SnapshotFrame b = makeFrame(0.5, 100, 0);
     b.walls = {{"punch", translation(0, 0, 0.01)}, {"shoe", translation(2, 0, 0)}};
@@ -700,8 +699,8 @@ TEST(SnapshotWriter, ResumeKeepsEarlierSnapshotsAndContinuesNumbering) {
         writeThreeFrames(out);
     }
     // A checkpoint at the second snapshot's time and step.
-    SnapshotWriter out = SnapshotWriter::resume(dir.path(), 0.5, 100, testWalls(),
-                                                {"steel", "glass"});
+    SnapshotWriter out =
+        SnapshotWriter::resume(dir.path(), 0.5, 100, testWalls(), {"steel", "glass"});
     EXPECT_EQ(out.count(), 2u);
     EXPECT_TRUE(fs::exists(dir / "snapshots/000001.h5"));
     EXPECT_FALSE(fs::exists(dir / "snapshots/000002.h5"));
@@ -785,8 +784,8 @@ TEST(SnapshotWriter, ResumeRefusesAChangedWallSurface) {
     }
     NamedWallSurfaces changed = testWalls();
     changed[1].second = extractWallSurface(*SphereCase().grid());
-    const std::string msg = inputErrorOf(
-        [&] { SnapshotWriter::resume(dir.path(), 1.0, 200, changed, {}); });
+    const std::string msg =
+        inputErrorOf([&] { SnapshotWriter::resume(dir.path(), 1.0, 200, changed, {}); });
     EXPECT_NE(msg.find("punch"), std::string::npos) << msg;
     EXPECT_NE(msg.find("000000.h5"), std::string::npos) << msg;
 }

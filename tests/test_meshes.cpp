@@ -41,9 +41,9 @@ TriangleMesh makeIcosphere(const Vector3d& centre, double radius, int levels) {
                                {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
     for (auto& p : v) p.normalize();
     std::vector<std::array<std::uint32_t, 3>> f = {
-        {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
         {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-        {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     for (int l = 0; l < levels; ++l) {
         std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
         auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -83,7 +83,8 @@ TriangleMesh makeBoxDie(double a, double b, double t, double cx, double cy, doub
     // Outer corners (top ring at z = 0, bottom at z = −t) and the cavity's rim and floor.
     const std::uint32_t o0 = v(-a, -b, 0), o1 = v(a, -b, 0), o2 = v(a, b, 0), o3 = v(-a, b, 0);
     const std::uint32_t b0 = v(-a, -b, -t), b1 = v(a, -b, -t), b2 = v(a, b, -t), b3 = v(-a, b, -t);
-    const std::uint32_t r0 = v(-cx, -cy, 0), r1 = v(cx, -cy, 0), r2 = v(cx, cy, 0), r3 = v(-cx, cy, 0);
+    const std::uint32_t r0 = v(-cx, -cy, 0), r1 = v(cx, -cy, 0), r2 = v(cx, cy, 0),
+                        r3 = v(-cx, cy, 0);
     const std::uint32_t f0 = v(-cx, -cy, -depth), f1 = v(cx, -cy, -depth), f2 = v(cx, cy, -depth),
                         f3 = v(-cx, cy, -depth);
     quad(b0, b3, b2, b1);  // bottom, facing −z
@@ -173,7 +174,8 @@ double bruteForceDistance(const TriangleMesh& mesh, const Vector3d& p) {
         const Vector3d &a = mesh.corner(t, 0), &b = mesh.corner(t, 1), &c = mesh.corner(t, 2);
         // Prune with the sphere through the centroid that holds the triangle.
         const Vector3d g = (a + b + c) / 3.0;
-        const double r2 = std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()});
+        const double r2 =
+            std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()});
         const double dg = (p - g).norm() - std::sqrt(r2);
         if (dg >= best) continue;
         best = std::min(best, referenceTriangleDistance(p, a, b, c));

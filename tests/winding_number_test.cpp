@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "test_meshes.h"
 #include "mesh/mesh_import.h"
+#include "test_meshes.h"
 
 namespace sdfdem {
 namespace {

@@ -25,7 +25,9 @@ Field2 makeField(double u0, double u1, double v0, double v1, double bin) {
     return f;
 }
 
-Vec3 toVec(const Vec3Spec& v) { return Vec3(v[0], v[1], v[2]); }
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
 
 }  // namespace
 
@@ -88,8 +90,8 @@ FillMaps computeFillMaps(const DieFill& fill, const Simulation& sim, double bin)
                 for (int col = 0; col < f.nu; ++col) {
                     const double u = f.u0 + col * f.du, v = f.v0 + row * f.dv;
                     const Vec3 a = top ? Vec3(u, v, lo.z()) : Vec3(u, -slab, v);
-                    const Vec3 b = top ? Vec3(u + f.du, v + f.dv, hi.z())
-                                       : Vec3(u + f.du, slab, v + f.dv);
+                    const Vec3 b =
+                        top ? Vec3(u + f.du, v + f.dv, hi.z()) : Vec3(u + f.du, slab, v + f.dv);
                     free[static_cast<std::size_t>(row) * f.nu + col] =
                         integrateFreeVolume(die.shape, diePose, a, b, fill.tableTop());
                 }

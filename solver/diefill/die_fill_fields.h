@@ -26,16 +26,16 @@ struct Field2 {
 
 struct VelocityField {
     double time = 0.0;
-    Field2 u, w;            ///< mean velocity along x and z relative to the shoe, m/s
-    Field2 count;           ///< particles per bin
+    Field2 u, w;   ///< mean velocity along x and z relative to the shoe, m/s
+    Field2 count;  ///< particles per bin
 };
 
 /// @param bin  bin size (m), e.g. one mean diameter
 VelocityField frontVelocityField(const DieFill& fill, const Simulation& sim, double bin);
 
 struct FillMaps {
-    Field2 top;   ///< u = x, v = y: packing fraction of each column of the cavity
-    Field2 cut;   ///< u = x, v = z: packing fraction in the slab |y| < d̄ around y = 0
+    Field2 top;  ///< u = x, v = y: packing fraction of each column of the cavity
+    Field2 cut;  ///< u = x, v = z: packing fraction in the slab |y| < d̄ around y = 0
 };
 
 /// @param bin  bin size (m)

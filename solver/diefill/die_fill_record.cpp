@@ -31,7 +31,9 @@ Field2 readField(const Hdf5File& f, const std::string& path) {
     return field;
 }
 
-std::string frame(std::size_t k) { return fmt::format("{:06d}", k); }
+std::string frame(std::size_t k) {
+    return fmt::format("{:06d}", k);
+}
 
 }  // namespace
 

@@ -20,14 +20,14 @@ struct DieFillSample {
     double time = 0.0;
     double fillRatio = 0.0;
     double dieMass = 0.0;
-    double projectedArea = 0.0;   ///< m², the powder's silhouette in the shoe from the front
-    double shoeX = 0.0;           ///< m
+    double projectedArea = 0.0;  ///< m², the powder's silhouette in the shoe from the front
+    double shoeX = 0.0;          ///< m
     VelocityField velocity;
-    Field2 profile;               ///< nv = 1: surface height above the table per column, m
+    Field2 profile;  ///< nv = 1: surface height above the table per column, m
 };
 
 class DieFillRecord {
-public:
+  public:
     void add(DieFillSample sample) { samples_.push_back(std::move(sample)); }
     void setFillMaps(FillMaps maps) { maps_ = std::move(maps); }
     const std::vector<DieFillSample>& samples() const { return samples_; }
@@ -38,7 +38,7 @@ public:
     /// Reads the samples with time ≤ `upTo` back (a restart); nothing when the file is missing.
     static DieFillRecord read(const std::filesystem::path& path, double upTo);
 
-private:
+  private:
     std::vector<DieFillSample> samples_;
     std::optional<FillMaps> maps_;
 };

@@ -28,11 +28,12 @@ namespace sdfdem {
 
 namespace {
 
-std::string speedLabel(double v) { return fmt::format("v_{:g}", v); }
+std::string speedLabel(double v) {
+    return fmt::format("v_{:g}", v);
+}
 
 /// Starts `sdfdem run` for one speed; returns its pid.
-pid_t startRun(const SweepOptions& o, double speed, const std::filesystem::path& dir,
-               int threads) {
+pid_t startRun(const SweepOptions& o, double speed, const std::filesystem::path& dir, int threads) {
     std::vector<std::string> args = {"sdfdem",
                                      "run",
                                      o.scenario.string(),
@@ -60,8 +61,8 @@ pid_t startRun(const SweepOptions& o, double speed, const std::filesystem::path&
     const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0)
-        throw UsageError(fmt::format("cannot start sdfdem run for {} m/s: {}", speed,
-                                     std::strerror(rc)));
+        throw UsageError(
+            fmt::format("cannot start sdfdem run for {} m/s: {}", speed, std::strerror(rc)));
     return pid;
 }
 
@@ -115,19 +116,19 @@ SweepResult runSweep(const SweepOptions& o, Progress& progress) {
     // Read the scenario once here, so that a bad file fails before anything starts.
     const Scenario scenario = loadScenarioFile(o.scenario);
     if (!scenario.dieFill.enabled)
-        throw UsageError(fmt::format("{}: a sweep needs a [die_fill] section (the shoe speed is "
-                                     "what it varies)",
-                                     o.scenario.string()));
+        throw UsageError(
+            fmt::format("{}: a sweep needs a [die_fill] section (the shoe speed is "
+                        "what it varies)",
+                        o.scenario.string()));
     SweepResult result;
-    result.outputDir =
-        o.outputDir.empty() ? std::filesystem::path("out") / ("sweep_" + scenario.simulation.name)
-                            : o.outputDir;
+    result.outputDir = o.outputDir.empty()
+                           ? std::filesystem::path("out") / ("sweep_" + scenario.simulation.name)
+                           : o.outputDir;
     std::filesystem::create_directories(result.outputDir);
     checkWritableDestination(result.outputDir / "sweep.csv", "-o");
 
     const int cores = std::max(1u, std::thread::hardware_concurrency());
-    const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1,
-                                static_cast<int>(o.speeds.size()));
+    const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(o.speeds.size()));
     const int threads = std::max(1, cores / jobs);
     progress.message(fmt::format("sweep: {} speeds, {} at a time with {} thread{} each, into {}",
                                  o.speeds.size(), jobs, threads, threads == 1 ? "" : "s",
@@ -138,8 +139,8 @@ SweepResult runSweep(const SweepOptions& o, Progress& progress) {
     progress.beginStage("sweep", o.speeds.size());
     while (finished < o.speeds.size()) {
         while (next < o.speeds.size() && static_cast<int>(running.size()) < jobs) {
-            const pid_t pid = startRun(o, o.speeds[next],
-                                       result.outputDir / speedLabel(o.speeds[next]), threads);
+            const pid_t pid =
+                startRun(o, o.speeds[next], result.outputDir / speedLabel(o.speeds[next]), threads);
             running[pid] = next++;
         }
         int status = 0;
@@ -152,11 +153,11 @@ SweepResult runSweep(const SweepOptions& o, Progress& progress) {
         points[k] = readPoint(o.speeds[k], result.outputDir / speedLabel(o.speeds[k]), status);
         ++finished;
         progress.advance(1);
-        progress.message(points[k].ok
-                             ? fmt::format("  v = {:g} m/s: δ = {:.4f} ({:.0f} s)", points[k].speed,
-                                           points[k].fillRatio, points[k].wallClock)
-                             : fmt::format("  v = {:g} m/s: FAILED, {}", points[k].speed,
-                                           points[k].message));
+        progress.message(
+            points[k].ok
+                ? fmt::format("  v = {:g} m/s: δ = {:.4f} ({:.0f} s)", points[k].speed,
+                              points[k].fillRatio, points[k].wallClock)
+                : fmt::format("  v = {:g} m/s: FAILED, {}", points[k].speed, points[k].message));
     }
     progress.endStage();
     result.points = points;

@@ -25,10 +25,10 @@ namespace sdfdem {
 
 struct SweepOptions {
     std::filesystem::path scenario;
-    std::vector<double> speeds;          ///< m/s
-    std::filesystem::path outputDir;     ///< empty: out/sweep_<scenario name>
-    int jobs = 0;                        ///< runs at once; 0: one per core
-    std::optional<double> endTime;       ///< passed to each run
+    std::vector<double> speeds;       ///< m/s
+    std::filesystem::path outputDir;  ///< empty: out/sweep_<scenario name>
+    int jobs = 0;                     ///< runs at once; 0: one per core
+    std::optional<double> endTime;    ///< passed to each run
 };
 
 struct SweepPoint {
@@ -37,7 +37,7 @@ struct SweepPoint {
     double dieMass = 0.0;
     double wallClock = 0.0;
     bool ok = false;
-    std::string message;                 ///< why a run failed
+    std::string message;  ///< why a run failed
 };
 
 struct SweepResult {

@@ -10,8 +10,8 @@ double sphereMass(double radius, double density) {
     return 4.0 / 3.0 * M_PI * radius * radius * radius * density;
 }
 
-void Particles::add(std::uint64_t particleId, const Vec3& x, const Vec3& v, const Vec3& w,
-                    double r, double density, std::uint32_t materialIndex) {
+void Particles::add(std::uint64_t particleId, const Vec3& x, const Vec3& v, const Vec3& w, double r,
+                    double density, std::uint32_t materialIndex) {
     const double m = sphereMass(r, density);
     position.push_back(x);
     velocity.push_back(v);

@@ -25,9 +25,9 @@
 #include "solver/engine/contact_table.h"
 #include "solver/engine/neighbor_list.h"
 #include "solver/engine/particles.h"
-#include "solver/scenario/scenario.h"
 #include "solver/engine/wall.h"
 #include "solver/engine/wall_contact_list.h"
+#include "solver/scenario/scenario.h"
 
 namespace sdfdem {
 

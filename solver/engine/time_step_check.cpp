@@ -45,8 +45,8 @@ TimeStepReport checkTimeStep(const Scenario& s, const ContactTable& table,
         }
         for (const WallSpec& w : s.walls)
             consider(table.materialIndex(w.material, w.where), m,
-                     fmt::format("{} sphere of {:.4g} mm against wall '{}'", ins.material,
-                                 d * 1e3, w.name));
+                     fmt::format("{} sphere of {:.4g} mm against wall '{}'", ins.material, d * 1e3,
+                                 w.name));
     }
     const double dt = s.simulation.timeStep;
     const double tc = report.contactTime;
@@ -62,9 +62,10 @@ TimeStepReport checkTimeStep(const Scenario& s, const ContactTable& table,
                         tc / 5.0, tc / 20.0));
     }
     if (dt > tc / 20.0 && warn)
-        warn(fmt::format("{}: time step {:.4g} s is above t_c/20 = {:.4g} s (t_c = {:.4g} s, {}); "
-                         "results may depend on the step",
-                         s.simulation.whereTimeStep, dt, tc / 20.0, tc, report.pair));
+        warn(
+            fmt::format("{}: time step {:.4g} s is above t_c/20 = {:.4g} s (t_c = {:.4g} s, {}); "
+                        "results may depend on the step",
+                        s.simulation.whereTimeStep, dt, tc / 20.0, tc, report.pair));
     return report;
 }
 

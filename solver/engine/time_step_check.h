@@ -13,8 +13,8 @@
 namespace sdfdem {
 
 struct TimeStepReport {
-    double contactTime = 0.0;   ///< the shortest t_c, s
-    std::string pair;           ///< which contact gives it, for messages
+    double contactTime = 0.0;  ///< the shortest t_c, s
+    std::string pair;          ///< which contact gives it, for messages
     double smallestDiameter = 0.0;
 };
 

@@ -9,14 +9,18 @@ namespace sdfdem {
 
 namespace {
 
-Vec3 toVec(const Vec3Spec& v) { return Vec3(v[0], v[1], v[2]); }
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
 
 /// Time spent moving by `time` in a window [start, stop].
 double activeDuration(double time, double start, double stop) {
     return std::clamp(time, start, stop) - start;
 }
 
-bool inWindow(double time, double start, double stop) { return time >= start && time < stop; }
+bool inWindow(double time, double start, double stop) {
+    return time >= start && time < stop;
+}
 
 }  // namespace
 

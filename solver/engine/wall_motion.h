@@ -45,14 +45,14 @@ struct WallKinematics {
 };
 
 class WallMotion {
-public:
+  public:
     WallMotion() = default;
     WallMotion(const PoseSpec& initial, const MotionSpec& motion);
 
     WallKinematics at(double time) const;
     bool isFixed() const { return spec_.type == MotionSpec::Type::Fixed; }
 
-private:
+  private:
     RigidPose initial_;
     MotionSpec spec_;
 };

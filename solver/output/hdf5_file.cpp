@@ -22,7 +22,7 @@ namespace {
 // Closes an HDF5 identifier when it goes out of scope, so that no early return or exception
 // leaves an object open (an open object keeps the file open past H5Fclose).
 class Handle {
-public:
+  public:
     using Closer = herr_t (*)(hid_t);
     Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
     ~Handle() {
@@ -35,14 +35,16 @@ public:
     hid_t get() const { return id_; }
     bool valid() const { return id_ >= 0; }
 
-private:
+  private:
     hid_t id_;
     Closer closer_;
 };
 
 // Errors are reported through exceptions; HDF5's own printing to stderr would only repeat
 // them in a form users cannot act on. Automatic printing is per process in serial builds.
-void silenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silenceHdf5() {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 // The innermost message of HDF5's error stack ("file signature not found", "object 'x'
 // doesn't exist"): the most specific, hence the most useful one. Clears the stack.
@@ -105,13 +107,12 @@ hid_t openExisting(const fs::path& path, unsigned flags) {
     if (H5Fis_hdf5(path.c_str()) <= 0) {
         hdf5Detail();
         throw FileError(fmt::format("'{}' is not an HDF5 file", path.string()),
-                         "the file may be truncated or of another format");
+                        "the file may be truncated or of another format");
     }
     const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
     if (id < 0) {
-        throw FileError(fmt::format("cannot open HDF5 file '{}': {}", path.string(),
-                                     hdf5Detail()),
-                         "the file may be truncated, or open for writing by another program");
+        throw FileError(fmt::format("cannot open HDF5 file '{}': {}", path.string(), hdf5Detail()),
+                        "the file may be truncated, or open for writing by another program");
     }
     return id;
 }
@@ -129,8 +130,7 @@ Hdf5File::~Hdf5File() {
     if (id_ >= 0) H5Fclose(id_);
 }
 
-Hdf5File::Hdf5File(Hdf5File&& other) noexcept
-    : path_(std::move(other.path_)), id_(other.id_) {
+Hdf5File::Hdf5File(Hdf5File&& other) noexcept : path_(std::move(other.path_)), id_(other.id_) {
     other.id_ = -1;
 }
 
@@ -149,8 +149,8 @@ void Hdf5File::close() {
     const hid_t id = id_;
     id_ = -1;
     if (H5Fclose(id) < 0) {
-        throw FileError(fmt::format("cannot close HDF5 file '{}': {}", path_.string(),
-                                     hdf5Detail()));
+        throw FileError(
+            fmt::format("cannot close HDF5 file '{}': {}", path_.string(), hdf5Detail()));
     }
 }
 
@@ -162,8 +162,8 @@ void Hdf5File::notA(const char* kind, const std::string& object) const {
 void Hdf5File::requireOpen(const std::string& object) const {
     silenceHdf5();
     if (id_ < 0) {
-        throw InputError(fmt::format("'{}': file is closed (accessing '{}')", path_.string(),
-                                     object));
+        throw InputError(
+            fmt::format("'{}': file is closed (accessing '{}')", path_.string(), object));
     }
 }
 
@@ -236,8 +236,8 @@ void Hdf5File::createExternalLink(const std::string& linkPath, const std::string
         fail("cannot replace link", p);
     }
     Handle lcpl = makeLcpl();
-    if (H5Lcreate_external(targetFile.c_str(), targetObjectPath.c_str(), id_, p.c_str(),
-                           lcpl.get(), H5P_DEFAULT) < 0) {
+    if (H5Lcreate_external(targetFile.c_str(), targetObjectPath.c_str(), id_, p.c_str(), lcpl.get(),
+                           H5P_DEFAULT) < 0) {
         fail(fmt::format("cannot create an external link to '{}:{}' at", targetFile,
                          targetObjectPath),
              p);
@@ -251,8 +251,7 @@ namespace {
 Handle makeSpace(const Hdf5Shape& shape) {
     if (shape.empty()) return Handle(H5Screate(H5S_SCALAR), H5Sclose);
     const std::vector<hsize_t> dims(shape.begin(), shape.end());
-    return Handle(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-                  H5Sclose);
+    return Handle(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
 }
 
 std::uint64_t elementCount(const Hdf5Shape& shape) {
@@ -263,8 +262,8 @@ std::uint64_t elementCount(const Hdf5Shape& shape) {
 
 }  // namespace
 
-void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType,
-                            std::int64_t fileType, const void* data, const Hdf5Shape& shape) {
+void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType, std::int64_t fileType,
+                            const void* data, const Hdf5Shape& shape) {
     requireOpen(path);
     const std::string p = normalise(path);
     if (p == "/") fail("cannot write a dataset at the root", p);
@@ -288,8 +287,7 @@ void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType,
 
 // Files store little-endian standard types, the same bytes on every machine we run on, and
 // what h5py and ParaView expect; memory uses the native types.
-void Hdf5File::writeDoubles(const std::string& path, const double* data,
-                            const Hdf5Shape& shape) {
+void Hdf5File::writeDoubles(const std::string& path, const double* data, const Hdf5Shape& shape) {
     writeNumbers(path, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, data, shape);
 }
 void Hdf5File::writeFloats(const std::string& path, const float* data, const Hdf5Shape& shape) {
@@ -432,12 +430,10 @@ std::vector<float> Hdf5File::readFloats(const std::string& path, Hdf5Shape* shap
 std::vector<std::int64_t> Hdf5File::readInt64s(const std::string& path, Hdf5Shape* shape) const {
     return readAs<std::int64_t>(path, H5T_NATIVE_INT64, true, shape);
 }
-std::vector<std::uint64_t> Hdf5File::readUInt64s(const std::string& path,
-                                                 Hdf5Shape* shape) const {
+std::vector<std::uint64_t> Hdf5File::readUInt64s(const std::string& path, Hdf5Shape* shape) const {
     return readAs<std::uint64_t>(path, H5T_NATIVE_UINT64, true, shape);
 }
-std::vector<std::uint32_t> Hdf5File::readUInt32s(const std::string& path,
-                                                 Hdf5Shape* shape) const {
+std::vector<std::uint32_t> Hdf5File::readUInt32s(const std::string& path, Hdf5Shape* shape) const {
     return readAs<std::uint32_t>(path, H5T_NATIVE_UINT32, true, shape);
 }
 std::vector<std::uint8_t> Hdf5File::readUInt8s(const std::string& path, Hdf5Shape* shape) const {
@@ -474,8 +470,7 @@ namespace {
 hid_t openOrCreateObject(hid_t file, const std::string& p, bool create) {
     if (create && !linkChainExists(file, p)) {
         Handle lcpl = makeLcpl();
-        Handle group(H5Gcreate2(file, p.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
-                     H5Gclose);
+        Handle group(H5Gcreate2(file, p.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
         if (!group.valid()) return -1;
     }
     return H5Oopen(file, p.c_str(), H5P_DEFAULT);
@@ -553,8 +548,7 @@ void Hdf5File::readScalarAttribute(const std::string& objectPath, const std::str
     if (H5Aread(attribute.get(), memType, value) < 0) fail("cannot read attribute", where);
 }
 
-double Hdf5File::readAttributeDouble(const std::string& objectPath,
-                                     const std::string& name) const {
+double Hdf5File::readAttributeDouble(const std::string& objectPath, const std::string& name) const {
     requireOpen(objectPath);
     double value = 0;
     readScalarAttribute(objectPath, name, H5T_NATIVE_DOUBLE, false, &value);

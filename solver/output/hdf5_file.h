@@ -30,7 +30,7 @@ namespace sdfdem {
 using Hdf5Shape = std::vector<std::uint64_t>;
 
 class Hdf5File {
-public:
+  public:
     /// Creates `path`, truncating an existing file. Throws FileError if it cannot.
     static Hdf5File create(const std::filesystem::path& path);
     /// Opens an existing file. Throws FileError for a missing file or one that is not HDF5.
@@ -61,10 +61,8 @@ public:
     void writeDoubles(const std::string& path, const double* data, const Hdf5Shape& shape);
     void writeFloats(const std::string& path, const float* data, const Hdf5Shape& shape);
     void writeInt64s(const std::string& path, const std::int64_t* data, const Hdf5Shape& shape);
-    void writeUInt64s(const std::string& path, const std::uint64_t* data,
-                      const Hdf5Shape& shape);
-    void writeUInt32s(const std::string& path, const std::uint32_t* data,
-                      const Hdf5Shape& shape);
+    void writeUInt64s(const std::string& path, const std::uint64_t* data, const Hdf5Shape& shape);
+    void writeUInt32s(const std::string& path, const std::uint32_t* data, const Hdf5Shape& shape);
     void writeUInt8s(const std::string& path, const std::uint8_t* data, const Hdf5Shape& shape);
     /// A 1-D dataset of fixed-length strings (padded to the longest), e.g. material names.
     void writeStrings(const std::string& path, const std::vector<std::string>& values);
@@ -76,14 +74,12 @@ public:
 
     std::vector<double> readDoubles(const std::string& path, Hdf5Shape* shape = nullptr) const;
     std::vector<float> readFloats(const std::string& path, Hdf5Shape* shape = nullptr) const;
-    std::vector<std::int64_t> readInt64s(const std::string& path,
-                                         Hdf5Shape* shape = nullptr) const;
+    std::vector<std::int64_t> readInt64s(const std::string& path, Hdf5Shape* shape = nullptr) const;
     std::vector<std::uint64_t> readUInt64s(const std::string& path,
                                            Hdf5Shape* shape = nullptr) const;
     std::vector<std::uint32_t> readUInt32s(const std::string& path,
                                            Hdf5Shape* shape = nullptr) const;
-    std::vector<std::uint8_t> readUInt8s(const std::string& path,
-                                         Hdf5Shape* shape = nullptr) const;
+    std::vector<std::uint8_t> readUInt8s(const std::string& path, Hdf5Shape* shape = nullptr) const;
     /// Fixed- or variable-length strings (files written by h5py use the latter).
     std::vector<std::string> readStrings(const std::string& path) const;
 
@@ -98,8 +94,7 @@ public:
     /// @param name        attribute name
     /// @param value       scalar value; strings are stored fixed-length
     void writeAttribute(const std::string& objectPath, const std::string& name, double value);
-    void writeAttribute(const std::string& objectPath, const std::string& name,
-                        std::int64_t value);
+    void writeAttribute(const std::string& objectPath, const std::string& name, std::int64_t value);
     void writeAttribute(const std::string& objectPath, const std::string& name,
                         std::uint64_t value);
     void writeAttribute(const std::string& objectPath, const std::string& name,
@@ -108,16 +103,14 @@ public:
     void writeAttribute(const std::string& objectPath, const std::string& name, int value) {
         writeAttribute(objectPath, name, static_cast<std::int64_t>(value));
     }
-    void writeAttribute(const std::string& objectPath, const std::string& name,
-                        const char* value) {
+    void writeAttribute(const std::string& objectPath, const std::string& name, const char* value) {
         writeAttribute(objectPath, name, std::string(value));
     }
 
     double readAttributeDouble(const std::string& objectPath, const std::string& name) const;
     /// Any integer attribute (HDF5 converts; an out-of-range value fails).
     std::int64_t readAttributeInt(const std::string& objectPath, const std::string& name) const;
-    std::string readAttributeString(const std::string& objectPath,
-                                    const std::string& name) const;
+    std::string readAttributeString(const std::string& objectPath, const std::string& name) const;
     bool hasAttribute(const std::string& objectPath, const std::string& name) const;
 
     // ---- structure ------------------------------------------------------------------------
@@ -137,7 +130,7 @@ public:
     void createExternalLink(const std::string& linkPath, const std::string& targetFile,
                             const std::string& targetObjectPath);
 
-private:
+  private:
     Hdf5File(std::filesystem::path path, std::int64_t id) : path_(std::move(path)), id_(id) {}
     void writeNumbers(const std::string& path, std::int64_t memType, std::int64_t fileType,
                       const void* data, const Hdf5Shape& shape);

@@ -54,8 +54,7 @@ void SeriesFile::append(const Simulation& sim, const std::string& extraValues) {
     const StepStatistics& st = sim.statistics();
     // %.17g keeps every double exactly, so two runs' series can be compared byte for byte.
     std::fprintf(file_, "%.17g,%llu,%.17g,%llu,%llu,%.17g,%zu,%llu,%zu,%llu", sim.time(),
-                 static_cast<unsigned long long>(sim.stepCount()),
-                 sim.particles().kineticEnergy(),
+                 static_cast<unsigned long long>(sim.stepCount()), sim.particles().kineticEnergy(),
                  static_cast<unsigned long long>(st.pairContacts),
                  static_cast<unsigned long long>(st.wallContacts), st.maxOverlapRatio,
                  sim.particles().size(), static_cast<unsigned long long>(sim.insertedCount()),

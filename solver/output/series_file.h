@@ -12,7 +12,7 @@
 namespace sdfdem {
 
 class SeriesFile {
-public:
+  public:
     /// Starts a new file with its header; `extraHeader` names columns a job adds (may be empty).
     static SeriesFile create(const std::filesystem::path& path, const std::string& extraHeader);
     /// Keeps the rows with step ≤ `step`, then appends.
@@ -30,7 +30,7 @@ public:
 
     static std::string header(const std::string& extraHeader);
 
-private:
+  private:
     SeriesFile(std::filesystem::path path, std::FILE* file) : path_(std::move(path)), file_(file) {}
     std::filesystem::path path_;
     std::FILE* file_ = nullptr;

@@ -23,7 +23,9 @@ constexpr const char* kIndexFile = "snapshots.h5";
 constexpr const char* kXdmfFile = "snapshots.xdmf";
 constexpr const char* kSnapshotDir = "snapshots";
 
-std::string snapshotFileName(std::size_t number) { return fmt::format("{:06d}.h5", number); }
+std::string snapshotFileName(std::size_t number) {
+    return fmt::format("{:06d}.h5", number);
+}
 
 // Relative to DIR, as the XDMF file and the external links refer to it.
 std::string snapshotRelative(std::size_t number) {
@@ -89,12 +91,23 @@ std::string xmlEscape(const std::string& s) {
     out.reserve(s.size());
     for (char c : s) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&apos;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -118,11 +131,10 @@ void checkWallNames(const NamedWallSurfaces& surfaces) {
     for (std::size_t i = 0; i < surfaces.size(); ++i) {
         const std::string& name = surfaces[i].first;
         // The name becomes an HDF5 group (/walls/NAME) and part of XDMF data paths.
-        if (name.empty() || name == "." || name == ".." ||
-            name.find('/') != std::string::npos) {
-            throw UsageError(fmt::format("wall name '{}' cannot name the wall in output files",
-                                         name),
-                             "give the wall a name without '/', other than '.' and '..'");
+        if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos) {
+            throw UsageError(
+                fmt::format("wall name '{}' cannot name the wall in output files", name),
+                "give the wall a name without '/', other than '.' and '..'");
         }
         for (std::size_t j = 0; j < i; ++j) {
             if (surfaces[j].first == name) {
@@ -152,8 +164,7 @@ SnapshotWriter SnapshotWriter::resume(fs::path dir, double time, std::uint64_t s
 }
 
 SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
-                               std::vector<std::string> materialNames,
-                               std::optional<Resume> resume)
+                               std::vector<std::string> materialNames, std::optional<Resume> resume)
     : dir_(std::move(dir)),
       surfaces_(std::move(wallSurfaces)),
       materialNames_(std::move(materialNames)) {
@@ -164,8 +175,8 @@ SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
     }
     fs::create_directories(dir_ / kSnapshotDir, ec);
     if (ec) {
-        throw UsageError(fmt::format("cannot create '{}': {}", (dir_ / kSnapshotDir).string(),
-                                     ec.message()));
+        throw UsageError(
+            fmt::format("cannot create '{}': {}", (dir_ / kSnapshotDir).string(), ec.message()));
     }
     removeStaleTemporaries(dir_);
     for (const auto& [name, surface] : surfaces_) {
@@ -238,8 +249,7 @@ SnapshotWriter::Record SnapshotWriter::readKeptSnapshot(const Hdf5File& f, std::
         state.ref = f.readAttributeString(group, "vertices");
         const std::vector<double> pose = f.readDoubles(group + "/pose");
         if (pose.size() != 16) {
-            throw InputError(
-                fmt::format("'{}': {}/pose is not 4 × 4", f.path().string(), group));
+            throw InputError(fmt::format("'{}': {}/pose is not 4 × 4", f.path().string(), group));
         }
         std::copy(pose.begin(), pose.end(), state.pose.begin());
         // Vertices this snapshot holds must still fit the triangles in walls.h5.

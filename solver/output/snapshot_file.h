@@ -35,8 +35,7 @@ namespace sdfdem {
 class Hdf5File;
 
 /// Row-major 4×4 identity, the pose of a wall whose frame is the world frame.
-constexpr std::array<double, 16> kIdentityPose = {1, 0, 0, 0, 0, 1, 0, 0,
-                                                   0, 0, 1, 0, 0, 0, 0, 1};
+constexpr std::array<double, 16> kIdentityPose = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 
 struct WallFrame {
     std::string name;
@@ -45,7 +44,7 @@ struct WallFrame {
 
 /// The state of a run at one instant, in SI units, as the snapshot files store it.
 struct SnapshotFrame {
-    double time = 0;        ///< s
+    double time = 0;  ///< s
     std::uint64_t step = 0;
     std::vector<double> position, velocity, angularVelocity;  ///< 3 per particle: m, m/s, rad/s
     std::vector<double> radius;                               ///< m
@@ -59,7 +58,7 @@ struct SnapshotFrame {
 using NamedWallSurfaces = std::vector<std::pair<std::string, WallSurface>>;
 
 class SnapshotWriter {
-public:
+  public:
     /// Starts a new series: writes DIR/walls.h5 and empty index files, and removes the
     /// snapshots a previous run left in DIR/snapshots (they would not match the new index).
     /// @param dir            the run's output directory; must exist
@@ -91,10 +90,9 @@ public:
     const std::filesystem::path& directory() const { return dir_; }
 
     /// DIR/snapshots/NNNNNN.h5 for snapshot `number` (six digits, more past 999999).
-    static std::filesystem::path snapshotPath(const std::filesystem::path& dir,
-                                              std::size_t number);
+    static std::filesystem::path snapshotPath(const std::filesystem::path& dir, std::size_t number);
 
-private:
+  private:
     struct Resume {
         double time;
         std::uint64_t step;
@@ -116,8 +114,7 @@ private:
     SnapshotWriter(std::filesystem::path dir, NamedWallSurfaces wallSurfaces,
                    std::vector<std::string> materialNames, std::optional<Resume> resume);
     void keepSnapshots(const Resume& resume);
-    Record readKeptSnapshot(const Hdf5File& f, std::size_t number, double time,
-                            std::uint64_t step);
+    Record readKeptSnapshot(const Hdf5File& f, std::size_t number, double time, std::uint64_t step);
     std::string xdmfGrid(const Record& record) const;
     void writeWalls() const;
     void writeIndex() const;

@@ -53,8 +53,8 @@ WallSurface extractWallSurface(const openvdb::FloatGrid& grid, double adaptivity
 
 WallSurface planeSurface(const std::array<double, 3>& point, const std::array<double, 3>& normal,
                          double halfSize) {
-    const double len = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] +
-                                 normal[2] * normal[2]);
+    const double len =
+        std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
     SDFDEM_ASSERT(len > 0 && std::isfinite(len), "planeSurface: the normal must not be zero");
     const double n[3] = {normal[0] / len, normal[1] / len, normal[2] / len};
     // u: any unit vector normal to n, from the axis least aligned with n; v = n × u, so

@@ -19,7 +19,7 @@
 namespace sdfdem {
 
 struct WallSurface {
-    std::vector<float> vertices;          ///< 3 per vertex: x, y, z in metres, wall frame
+    std::vector<float> vertices;           ///< 3 per vertex: x, y, z in metres, wall frame
     std::vector<std::uint32_t> triangles;  ///< 3 vertex indices per triangle
 
     std::size_t vertexCount() const { return vertices.size() / 3; }

@@ -114,8 +114,8 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     Hdf5File f = Hdf5File::openReadOnly(path);
     if (!f.hasAttribute("/", "format") || f.readAttributeString("/", "format") != kFormat)
         throw FileError(fmt::format("{} is not an sdfdem checkpoint (no format attribute '{}')",
-                                     path.string(), kFormat),
-                         "pass the checkpoint.h5 of an sdfdem run");
+                                    path.string(), kFormat),
+                        "pass the checkpoint.h5 of an sdfdem run");
     Checkpoint c;
     SimulationState& s = c.state;
     s.time = f.readAttributeDouble("/", "time");
@@ -156,19 +156,21 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
                              p.torque.size(), p.radius.size(), p.mass.size(), p.invMass.size(),
                              p.invInertia.size(), p.id.size(), p.material.size()})
         if (size != n)
-            throw InputError(fmt::format("{}: particle arrays of different lengths",
-                                         path.string()));
+            throw InputError(
+                fmt::format("{}: particle arrays of different lengths", path.string()));
 
     const auto lo = f.readUInt64s("/history/pairs/id_low");
     const auto hi = f.readUInt64s("/history/pairs/id_high");
     const auto springs = readVec3s(f, "/history/pairs/spring");
-    for (std::size_t k = 0; k < lo.size(); ++k) s.pairHistory.push_back({lo[k], hi[k], springs.at(k)});
+    for (std::size_t k = 0; k < lo.size(); ++k)
+        s.pairHistory.push_back({lo[k], hi[k], springs.at(k)});
     const auto ids = f.readUInt64s("/history/walls/id");
     const auto walls = f.readUInt32s("/history/walls/wall");
     const auto wallSprings = readVec3s(f, "/history/walls/spring");
     for (std::size_t k = 0; k < ids.size(); ++k)
         s.wallHistory.push_back({ids[k], walls.at(k), wallSprings.at(k)});
-    for (std::uint8_t d : f.readUInt8s("/insertions/done")) s.insertionDone.push_back(static_cast<char>(d));
+    for (std::uint8_t d : f.readUInt8s("/insertions/done"))
+        s.insertionDone.push_back(static_cast<char>(d));
     const auto lostIds = f.readUInt64s("/lost/id");
     const auto lostTimes = f.readDoubles("/lost/time");
     const auto lostWhere = readVec3s(f, "/lost/position");

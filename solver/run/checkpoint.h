@@ -24,7 +24,7 @@ namespace sdfdem {
 
 /// Where the outputs of a run stand, so a restart continues their numbering.
 struct OutputCounters {
-    std::uint64_t nextSnapshot = 0;    ///< index k of the next snapshot at k · interval
+    std::uint64_t nextSnapshot = 0;  ///< index k of the next snapshot at k · interval
     std::uint64_t nextSeries = 0;
     std::uint64_t nextCheckpoint = 1;
     std::uint64_t lastSnapshotStep = ~0ull;  ///< step of the last snapshot written

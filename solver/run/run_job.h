@@ -25,12 +25,12 @@
 namespace sdfdem {
 
 struct RunOptions {
-    std::filesystem::path scenario;       ///< the scenario file (unless restarting)
-    std::filesystem::path restart;        ///< a checkpoint.h5 to continue from
-    std::filesystem::path outputDir;      ///< empty: out/<name> (restart: the checkpoint's folder)
-    int threads = -1;                     ///< < 0: the scenario's setting
-    std::optional<double> endTime;        ///< overrides [simulation] end_time
-    std::optional<double> shoeSpeed;      ///< overrides [die_fill] shoe_speed
+    std::filesystem::path scenario;   ///< the scenario file (unless restarting)
+    std::filesystem::path restart;    ///< a checkpoint.h5 to continue from
+    std::filesystem::path outputDir;  ///< empty: out/<name> (restart: the checkpoint's folder)
+    int threads = -1;                 ///< < 0: the scenario's setting
+    std::optional<double> endTime;    ///< overrides [simulation] end_time
+    std::optional<double> shoeSpeed;  ///< overrides [die_fill] shoe_speed
 };
 
 struct RunResult {
@@ -39,8 +39,8 @@ struct RunResult {
     std::uint64_t steps = 0;
     double wallClockSeconds = 0.0;
     std::string stateHash;
-    bool leak = false;          ///< die fill: the mass balance failed or particles entered walls
-    double fillRatio = 0.0;     ///< die fill: δ at the end
+    bool leak = false;       ///< die fill: the mass balance failed or particles entered walls
+    double fillRatio = 0.0;  ///< die fill: δ at the end
 };
 
 RunResult runScenario(const RunOptions& options, Progress& progress);

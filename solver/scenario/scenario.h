@@ -24,15 +24,15 @@ namespace sdfdem {
 using Vec3Spec = std::array<double, 3>;
 
 struct SimulationSpec {
-    std::string name;                    ///< default: the scenario file's stem
-    double timeStep = 0.0;               ///< s
-    double endTime = 0.0;                ///< s
+    std::string name;       ///< default: the scenario file's stem
+    double timeStep = 0.0;  ///< s
+    double endTime = 0.0;   ///< s
     Vec3Spec gravity = {0.0, 0.0, -9.81};
     std::uint64_t seed = 1;
-    int threads = 0;                     ///< 0: every core
-    double skin = -1.0;                  ///< m; < 0: 0.1 × largest particle diameter
-    int reorderEvery = 20;               ///< neighbour rebuilds between k-d tree reorderings
-    std::string whereTimeStep;           ///< "file:line [simulation] time_step"
+    int threads = 0;            ///< 0: every core
+    double skin = -1.0;         ///< m; < 0: 0.1 × largest particle diameter
+    int reorderEvery = 20;      ///< neighbour rebuilds between k-d tree reorderings
+    std::string whereTimeStep;  ///< "file:line [simulation] time_step"
 };
 
 /// Particles whose centre leaves this box are removed and reported.
@@ -42,21 +42,21 @@ struct DomainSpec {
 };
 
 struct ContactSpec {
-    double normalStiffness = 0.0;        ///< k_n, N/m
-    double tangentialStiffness = -1.0;   ///< k_t, N/m; < 0: 2/7 k_n
+    double normalStiffness = 0.0;       ///< k_n, N/m
+    double tangentialStiffness = -1.0;  ///< k_t, N/m; < 0: 2/7 k_n
     /// false: η_n from each pair's restitution; true: the absolute values below (N s/m)
     bool absoluteDamping = false;
-    double normalDamping = 0.0;          ///< η_n, N s/m, absolute damping only
-    double tangentialDamping = 0.0;      ///< η_t, N s/m, absolute damping only
+    double normalDamping = 0.0;      ///< η_n, N s/m, absolute damping only
+    double tangentialDamping = 0.0;  ///< η_t, N s/m, absolute damping only
     std::string where;
 };
 
 struct MaterialSpec {
     std::string name;
-    double density = 0.0;                ///< kg/m³
-    double restitution = 0.5;            ///< e in (0, 1]
-    double friction = 0.5;               ///< μ ≥ 0
-    double rollingFriction = 0.0;        ///< μ_r ≥ 0 (dimensionless, torque = μ_r R* |F_n|)
+    double density = 0.0;          ///< kg/m³
+    double restitution = 0.5;      ///< e in (0, 1]
+    double friction = 0.5;         ///< μ ≥ 0
+    double rollingFriction = 0.0;  ///< μ_r ≥ 0 (dimensionless, torque = μ_r R* |F_n|)
     std::string where;
 };
 
@@ -97,68 +97,68 @@ struct WallSpec {
     enum class Kind { Grid, Plane };
     std::string name;
     Kind kind = Kind::Grid;
-    std::filesystem::path gridFile;      ///< absolute (resolved against the scenario's folder)
-    std::string gridName;                ///< empty: the file's only grid
-    Vec3Spec planePoint{};               ///< Plane: a point on it, wall frame
+    std::filesystem::path gridFile;          ///< absolute (resolved against the scenario's folder)
+    std::string gridName;                    ///< empty: the file's only grid
+    Vec3Spec planePoint{};                   ///< Plane: a point on it, wall frame
     Vec3Spec planeNormal = {0.0, 0.0, 1.0};  ///< Plane: into free space, wall frame
     std::string material;
     PoseSpec pose;
     MotionSpec motion;
-    std::string where;                   ///< "file:line [[wall]] 'name'"
-    std::string whereGrid;               ///< "file:line [[wall]] 'name' key grid"
+    std::string where;      ///< "file:line [[wall]] 'name'"
+    std::string whereGrid;  ///< "file:line [[wall]] 'name' key grid"
 };
 
 /// Particle diameters: fixed, or drawn from a distribution truncated to [min, max].
 struct DiameterSpec {
     enum class Distribution { Fixed, Uniform, Normal, LogNormal };
     Distribution distribution = Distribution::Fixed;
-    double value = 0.0;                  ///< Fixed
-    double mean = 0.0, std = 0.0;        ///< Normal, LogNormal: of the diameter itself (m)
-    double min = 0.0, max = 0.0;         ///< Uniform bounds; truncation for the others (0: none)
+    double value = 0.0;            ///< Fixed
+    double mean = 0.0, std = 0.0;  ///< Normal, LogNormal: of the diameter itself (m)
+    double min = 0.0, max = 0.0;   ///< Uniform bounds; truncation for the others (0: none)
     std::string where;
 };
 
 struct InsertionSpec {
     enum class Pattern { Random, Lattice, List };
-    std::string name;                    ///< default "insertion N"
+    std::string name;  ///< default "insertion N"
     std::string material;
-    double time = 0.0;                   ///< s, when the particles appear
+    double time = 0.0;  ///< s, when the particles appear
     DiameterSpec diameter;
     Pattern pattern = Pattern::Random;
-    Vec3Spec regionMin{}, regionMax{};   ///< Random, Lattice: the box
-    bool avoidWalls = true;              ///< only where φ > r for every wall
+    Vec3Spec regionMin{}, regionMax{};  ///< Random, Lattice: the box
+    bool avoidWalls = true;             ///< only where φ > r for every wall
     // Random: exactly one of these three (> 0).
     std::uint64_t count = 0;
-    double mass = 0.0;                   ///< kg
-    double volumeFraction = 0.0;         ///< of the region's volume
-    double latticeSpacing = 0.0;         ///< Lattice: simple cubic, first point spacing/2 in
-    std::vector<Vec3Spec> positions;     ///< List
+    double mass = 0.0;                ///< kg
+    double volumeFraction = 0.0;      ///< of the region's volume
+    double latticeSpacing = 0.0;      ///< Lattice: simple cubic, first point spacing/2 in
+    std::vector<Vec3Spec> positions;  ///< List
     Vec3Spec velocity{};
     Vec3Spec angularVelocity{};
     std::string where;
 };
 
 struct OutputSpec {
-    double snapshotInterval = 0.0;       ///< s; 0: first and last state only
-    double seriesInterval = 0.0;         ///< s; 0: every 100 steps
-    double checkpointInterval = 0.0;     ///< s; 0: at the end only
-    bool wallSurfaces = true;            ///< extract wall iso-surfaces for ParaView
+    double snapshotInterval = 0.0;    ///< s; 0: first and last state only
+    double seriesInterval = 0.0;      ///< s; 0: every 100 steps
+    double checkpointInterval = 0.0;  ///< s; 0: at the end only
+    bool wallSurfaces = true;         ///< extract wall iso-surfaces for ParaView
 };
 
 /// The die-filling job (docs/diefill.md): pour into the shoe, settle, move the shoe across the
 /// die, stop, wait until the die's powder is at rest; measure as it goes.
 struct DieFillSpec {
     bool enabled = false;
-    std::string dieWall;              ///< the [[wall]] holding the cavity
-    std::string shoeWall;             ///< the [[wall]] of the shoe; this section moves it
-    Vec3Spec cavityMin{}, cavityMax{};  ///< a box around the cavity; its top is the table top
+    std::string dieWall;                      ///< the [[wall]] holding the cavity
+    std::string shoeWall;                     ///< the [[wall]] of the shoe; this section moves it
+    Vec3Spec cavityMin{}, cavityMax{};        ///< a box around the cavity; its top is the table top
     Vec3Spec shoeInnerMin{}, shoeInnerMax{};  ///< the shoe's interior, in the shoe's frame
-    double shoeSpeed = 0.1;           ///< m/s along +x
-    double stroke = 0.0;              ///< m the shoe travels
-    double settledKineticEnergy = 1e-3;  ///< settled when KE/N < this × m̄ g d̄
-    double restKineticEnergy = 1e-3;     ///< the die at rest when its KE/N < this × m̄ g d̄
-    double minSettleTime = 0.02;      ///< s before the settling test applies
-    double measureInterval = 0.01;    ///< s
+    double shoeSpeed = 0.1;                   ///< m/s along +x
+    double stroke = 0.0;                      ///< m the shoe travels
+    double settledKineticEnergy = 1e-3;       ///< settled when KE/N < this × m̄ g d̄
+    double restKineticEnergy = 1e-3;          ///< the die at rest when its KE/N < this × m̄ g d̄
+    double minSettleTime = 0.02;              ///< s before the settling test applies
+    double measureInterval = 0.01;            ///< s
     /// Front views during the stroke, at these fractions of it (0 < f < 1), as the frames a
     /// high-speed camera would keep; the settled state, the stroke's end and the end are
     /// always drawn.
@@ -167,8 +167,8 @@ struct DieFillSpec {
 };
 
 struct Scenario {
-    std::filesystem::path file;          ///< the scenario file (empty when built in code)
-    std::string text;                    ///< its full text (embedded in checkpoints)
+    std::filesystem::path file;  ///< the scenario file (empty when built in code)
+    std::string text;            ///< its full text (embedded in checkpoints)
     SimulationSpec simulation;
     DomainSpec domain;
     ContactSpec contact;

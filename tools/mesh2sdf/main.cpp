@@ -15,8 +15,9 @@ int main(int argc, char** argv) {
     using namespace sdfdem;
     Mesh2SdfOptions o;
     std::string input, output, report;
-    CLI::App app{"mesh2sdf: exact narrow-band signed distance grids (.vdb) from CAD meshes.\n"
-                 "Negative inside the solid, positive in free space, metres."};
+    CLI::App app{
+        "mesh2sdf: exact narrow-band signed distance grids (.vdb) from CAD meshes.\n"
+        "Negative inside the solid, positive in free space, metres."};
     cli::ProgramFront front("mesh2sdf", app);
     app.add_option("input", input,
                    "mesh or CAD file (STL, OBJ, PLY, OFF, glTF, 3MF, ...; STEP, IGES)")

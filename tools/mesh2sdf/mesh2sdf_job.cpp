@@ -11,12 +11,12 @@
 #include <fmt/format.h>
 
 #include "core/atomic_file.h"
-#include "sdfgrid/grid_io.h"
 #include "mesh/mesh_import.h"
 #include "mesh/mesh_preparation.h"
 #include "mesh/pseudonormal_sign.h"
 #include "mesh/self_intersections.h"
 #include "mesh/winding_number.h"
+#include "sdfgrid/grid_io.h"
 #include "tools/mesh2sdf/grid_metadata.h"
 #include "tools/mesh2sdf/memory_limit.h"
 #include "tools/mesh2sdf/mesh2sdf_report.h"
@@ -49,10 +49,11 @@ ImportedMesh importInput(const Mesh2SdfOptions& o, const Mesh2SdfSettings& setti
     progress.endStage();
     for (const auto& note : imported.notes) progress.message("mesh2sdf: " + note);
     for (const auto& w : imported.warnings) warn(w);
-    if (!imported.cad && (!o.deflection.empty() || o.angularDeflection != "0.5rad" ||
-                          o.maxChordError != "0.1vox"))
-        warn("--deflection, --angular-deflection and --max-chord-error apply to STEP and IGES "
-             "input only; this mesh is used as it is");
+    if (!imported.cad &&
+        (!o.deflection.empty() || o.angularDeflection != "0.5rad" || o.maxChordError != "0.1vox"))
+        warn(
+            "--deflection, --angular-deflection and --max-chord-error apply to STEP and IGES "
+            "input only; this mesh is used as it is");
     return imported;
 }
 
@@ -86,9 +87,10 @@ json checkSelfIntersections(const TriangleMesh& mesh, bool quiet, Progress& prog
     if (!quiet) printSelfIntersections(out, si.pairs);
     if (si.pairs > 0) {
         const auto& at = si.sampleLocations.front();
-        warn(fmt::format("{} pairs of triangles intersect, e.g. near ({:.6g}, {:.6g}, {:.6g}) "
-                         "m; distances stay exact, the sign near them may not be",
-                         si.pairs, at.x(), at.y(), at.z()));
+        warn(
+            fmt::format("{} pairs of triangles intersect, e.g. near ({:.6g}, {:.6g}, {:.6g}) "
+                        "m; distances stay exact, the sign near them may not be",
+                        si.pairs, at.x(), at.y(), at.z()));
     }
     return selfIntersectionsJson(si);
 }
@@ -114,8 +116,10 @@ openvdb::FloatGrid::Ptr computeGrid(const TriangleMesh& mesh, bool winding,
     std::unique_ptr<WindingNumber> windingNumber;
     tbb::parallel_invoke([&] { distancePtr = std::make_unique<MeshDistance>(mesh); },
                          [&] {
-                             if (winding) windingNumber = std::make_unique<WindingNumber>(mesh);
-                             else pseudo = std::make_unique<PseudonormalSign>(mesh);
+                             if (winding)
+                                 windingNumber = std::make_unique<WindingNumber>(mesh);
+                             else
+                                 pseudo = std::make_unique<PseudonormalSign>(mesh);
                          });
     const MeshDistance& distance = *distancePtr;
     progress.endStage();

@@ -37,22 +37,22 @@ namespace sdfdem {
 struct Mesh2SdfOptions {
     std::filesystem::path input;
     std::filesystem::path output;
-    std::string voxel = "auto";         ///< a length, or auto = longest extent / 200
-    std::string band = "3vox";          ///< exterior band
-    std::string interiorBand = "3vox";  ///< interior band
-    std::string unit;                   ///< empty: mm (m for glTF)
-    std::string meshName;               ///< empty: merge all meshes
-    std::string solid;                  ///< STEP/IGES: body number or name; empty: all
-    std::string deflection;             ///< STEP/IGES: chord error allowed; empty: 0.1vox
+    std::string voxel = "auto";                ///< a length, or auto = longest extent / 200
+    std::string band = "3vox";                 ///< exterior band
+    std::string interiorBand = "3vox";         ///< interior band
+    std::string unit;                          ///< empty: mm (m for glTF)
+    std::string meshName;                      ///< empty: merge all meshes
+    std::string solid;                         ///< STEP/IGES: body number or name; empty: all
+    std::string deflection;                    ///< STEP/IGES: chord error allowed; empty: 0.1vox
     std::string angularDeflection = "0.5rad";  ///< STEP/IGES: BRepMesh's angular deflection
     std::string maxChordError = "0.1vox";      ///< STEP/IGES: warn when the tessellation exceeds it
-    std::string gridName;               ///< empty: the input's stem
-    std::string sign = "auto";          ///< auto, pseudonormal, winding
-    std::string search = "leaf";        ///< leaf (candidates per leaf) or tree (seeded queries)
-    bool invert = false;                ///< the mesh describes the cavity, not the solid
+    std::string gridName;                      ///< empty: the input's stem
+    std::string sign = "auto";                 ///< auto, pseudonormal, winding
+    std::string search = "leaf";  ///< leaf (candidates per leaf) or tree (seeded queries)
+    bool invert = false;          ///< the mesh describes the cavity, not the solid
     bool checkSelfIntersections = false;
-    std::filesystem::path report;       ///< JSON report, optional
-    std::string maxMemory;              ///< e.g. 8GiB; empty: 80% of physical memory
+    std::filesystem::path report;  ///< JSON report, optional
+    std::string maxMemory;         ///< e.g. 8GiB; empty: 80% of physical memory
     bool quiet = false;
 };
 

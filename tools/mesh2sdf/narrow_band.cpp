@@ -4,16 +4,16 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <array>
 #include <limits>
 #include <memory>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <openvdb/tools/SignedFloodFill.h>
+#include <Eigen/Geometry>
 
 #include "core/error.h"
 #include "mesh/leaf_nearest.h"
@@ -37,7 +37,7 @@ struct CandidateLeaf {
 };
 
 class SignOracle {
-public:
+  public:
     SignOracle(const PseudonormalSign* p, const WindingNumber* w) : pseudo_(p), winding_(w) {}
     double operator()(const Eigen::Vector3d& p, const MeshNearest& nearest) const {
         if (pseudo_) return pseudo_->sign(p, nearest);
@@ -46,17 +46,16 @@ public:
     /// Pseudonormals need the nearest feature; the winding number needs only the point.
     bool needsNearest() const { return pseudo_ != nullptr; }
 
-private:
+  private:
     const PseudonormalSign* pseudo_;
     const WindingNumber* winding_;
 };
 
 class LeafBuilder {
-public:
+  public:
     LeafBuilder(const MeshDistance& distance, const SignOracle& sign,
                 const NarrowBandOptions& options)
-        : distance_(distance), sign_(sign), options_(options),
-          search_(distance, options.voxelM) {}
+        : distance_(distance), sign_(sign), options_(options), search_(distance, options.voxelM) {}
 
     /// The leaf's values and active mask; nullptr when no voxel is in the band.
     std::unique_ptr<LeafT> build(const CandidateLeaf& leaf, std::size_t& active) {
@@ -65,7 +64,8 @@ public:
         const double band = std::max(options_.exteriorBandM, options_.interiorBandM);
         if (candidates) search_.beginLeaf(leaf.origin, leaf.centreDistance, band);
 
-        auto node = std::make_unique<LeafT>(leaf.origin, static_cast<float>(options_.exteriorBandM));
+        auto node =
+            std::make_unique<LeafT>(leaf.origin, static_cast<float>(options_.exteriorBandM));
         const float outside = static_cast<float>(options_.exteriorBandM);
         const float inside = static_cast<float>(-options_.interiorBandM);
         // A voxel farther than `band` from the mesh is inactive: only its sign is needed, so the
@@ -80,54 +80,60 @@ public:
         std::uint32_t previous = leaf.triangle;
         std::size_t count = 0;
         for (int si = 0; si < kLeafDim; si += kSubDim)
-        for (int sj = 0; sj < kLeafDim; sj += kSubDim)
-        for (int sk = 0; sk < kLeafDim; sk += kSubDim) {
-            if (candidates) search_.beginSubBlock(leaf.origin.offsetBy(si, sj, sk), previous);
-            for (int i = si; i < si + kSubDim; ++i)
-            for (int j = sj; j < sj + kSubDim; ++j)
-            for (int k = sk; k < sk + kSubDim; ++k) {
-                const openvdb::Coord ijk = leaf.origin.offsetBy(i, j, k);
-                const openvdb::Index offset = LeafT::coordToOffset(ijk);
-                const Eigen::Vector3d p(ijk.x() * h, ijk.y() * h, ijk.z() * h);
-                MeshNearest nearest;
-                if (candidates) {
-                    // A capped scan that ends below the cap is exact (every break test it made
-                    // compared with the true best); one that does not says "beyond the band".
-                    nearest = search_.nearest(p, previous);
-                    if (nearest.distance >= band) {
-                        double inherited = 0.0;
-                        if (!sign_.needsNearest()) inherited = sign_(p, nearest);
-                        else if (propagate) inherited = neighbourSign(i, j, k);
-                        if (inherited != 0.0) {
-                            signs_[offset] = inherited;
-                            far_[offset] = band > h ? band : 0.0;
-                            node->setValueOff(offset, inherited < 0 ? inside : outside);
-                            continue;
-                        }
-                        nearest = distance_.nearest(p, previous);
-                    }
-                } else {
-                    nearest = distance_.nearest(p, previous);
+            for (int sj = 0; sj < kLeafDim; sj += kSubDim)
+                for (int sk = 0; sk < kLeafDim; sk += kSubDim) {
+                    if (candidates)
+                        search_.beginSubBlock(leaf.origin.offsetBy(si, sj, sk), previous);
+                    for (int i = si; i < si + kSubDim; ++i)
+                        for (int j = sj; j < sj + kSubDim; ++j)
+                            for (int k = sk; k < sk + kSubDim; ++k) {
+                                const openvdb::Coord ijk = leaf.origin.offsetBy(i, j, k);
+                                const openvdb::Index offset = LeafT::coordToOffset(ijk);
+                                const Eigen::Vector3d p(ijk.x() * h, ijk.y() * h, ijk.z() * h);
+                                MeshNearest nearest;
+                                if (candidates) {
+                                    // A capped scan that ends below the cap is exact (every break
+                                    // test it made compared with the true best); one that does not
+                                    // says "beyond the band".
+                                    nearest = search_.nearest(p, previous);
+                                    if (nearest.distance >= band) {
+                                        double inherited = 0.0;
+                                        if (!sign_.needsNearest())
+                                            inherited = sign_(p, nearest);
+                                        else if (propagate)
+                                            inherited = neighbourSign(i, j, k);
+                                        if (inherited != 0.0) {
+                                            signs_[offset] = inherited;
+                                            far_[offset] = band > h ? band : 0.0;
+                                            node->setValueOff(offset,
+                                                              inherited < 0 ? inside : outside);
+                                            continue;
+                                        }
+                                        nearest = distance_.nearest(p, previous);
+                                    }
+                                } else {
+                                    nearest = distance_.nearest(p, previous);
+                                }
+                                previous = nearest.triangle;
+                                const double s = sign_(p, nearest);
+                                const double value = s * nearest.distance;
+                                signs_[offset] = s;
+                                far_[offset] = nearest.distance > h ? nearest.distance : 0.0;
+                                if (value < options_.exteriorBandM &&
+                                    value > -options_.interiorBandM) {
+                                    node->setValueOn(offset, static_cast<float>(value));
+                                    ++count;
+                                } else {
+                                    node->setValueOff(offset, value < 0 ? inside : outside);
+                                }
+                            }
                 }
-                previous = nearest.triangle;
-                const double s = sign_(p, nearest);
-                const double value = s * nearest.distance;
-                signs_[offset] = s;
-                far_[offset] = nearest.distance > h ? nearest.distance : 0.0;
-                if (value < options_.exteriorBandM && value > -options_.interiorBandM) {
-                    node->setValueOn(offset, static_cast<float>(value));
-                    ++count;
-                } else {
-                    node->setValueOff(offset, value < 0 ? inside : outside);
-                }
-            }
-        }
         active = count;
         if (count == 0) return nullptr;
         return node;
     }
 
-private:
+  private:
     // The sign of an already computed face neighbour whose distance exceeds the voxel size;
     // 0 when there is none.
     double neighbourSign(int i, int j, int k) const {
@@ -217,7 +223,9 @@ std::vector<CandidateLeaf> findCandidateLeaves(const MeshDistance& distance,
 
 }  // namespace
 
-std::size_t leafBytes(std::size_t leaves) { return leaves * (sizeof(LeafT) + 96); }
+std::size_t leafBytes(std::size_t leaves) {
+    return leaves * (sizeof(LeafT) + 96);
+}
 
 std::size_t estimateNarrowBandBytes(const MeshDiagnosis& d, const NarrowBandOptions& o,
                                     bool winding) {

@@ -5,7 +5,8 @@
 //    node can be within the band, so nothing is missed (one CGAL query per node).
 // 2. Distances, in parallel over leaves (TBB). Every voxel of a kept leaf gets its exact
 //    distance to the nearest triangle, in double precision, stored as float:
-//      - NearestSearch::LeafCandidates (leaf_nearest.h): the triangles within d₀ + 2h of the leaf centre
+//      - NearestSearch::LeafCandidates (leaf_nearest.h): the triangles within d₀ + 2h of the leaf
+//      centre
 //        (d₀ its distance, h the leaf's half-diagonal) contain every voxel's nearest triangle;
 //        they are gathered once per leaf, sorted by distance to the centre, and each voxel scans
 //        them until the sorted lower bound d(c, t) − |p − c| exceeds its best distance. The

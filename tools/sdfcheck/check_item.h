@@ -5,17 +5,17 @@
 #include <string>
 #include <vector>
 
+#include <openvdb/openvdb.h>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
-#include <openvdb/openvdb.h>
 
 namespace sdfdem {
 
 enum class Verdict { Pass, Warn, Fail, Info };
 
 struct CheckItem {
-    std::string section;   ///< "grid", "fitness", "mesh"
-    std::string name;      ///< e.g. "finite values"
+    std::string section;  ///< "grid", "fitness", "mesh"
+    std::string name;     ///< e.g. "finite values"
     Verdict verdict = Verdict::Info;
     std::string measured;  ///< human-readable measured value
     std::string limit;     ///< human-readable tolerance, empty when none
@@ -33,10 +33,10 @@ struct VoxelFinding {
 inline nlohmann::json findingsJson(const std::vector<VoxelFinding>& list, bool withExpected) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& f : list) {
-        nlohmann::json j = {{"ijk", {f.ijk.x(), f.ijk.y(), f.ijk.z()}},
-                            {"world_m", {f.world.x(), f.world.y(), f.world.z()}},
-                            {"value", std::isfinite(f.value) ? nlohmann::json(f.value)
-                                                             : nlohmann::json("nan")}};
+        nlohmann::json j = {
+            {"ijk", {f.ijk.x(), f.ijk.y(), f.ijk.z()}},
+            {"world_m", {f.world.x(), f.world.y(), f.world.z()}},
+            {"value", std::isfinite(f.value) ? nlohmann::json(f.value) : nlohmann::json("nan")}};
         if (withExpected) j["expected"] = f.expected;
         out.push_back(j);
     }
@@ -45,10 +45,14 @@ inline nlohmann::json findingsJson(const std::vector<VoxelFinding>& list, bool w
 
 inline const char* verdictName(Verdict v) {
     switch (v) {
-        case Verdict::Pass: return "pass";
-        case Verdict::Warn: return "warn";
-        case Verdict::Fail: return "FAIL";
-        case Verdict::Info: return "info";
+        case Verdict::Pass:
+            return "pass";
+        case Verdict::Warn:
+            return "warn";
+        case Verdict::Fail:
+            return "FAIL";
+        case Verdict::Info:
+            return "info";
     }
     return "";
 }

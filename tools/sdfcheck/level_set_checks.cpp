@@ -13,7 +13,8 @@ namespace sdfdem {
 
 double quantile(std::vector<float>& values, double q) {
     if (values.empty()) return 0.0;
-    const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(q * (values.size() - 1) + 0.5));
+    const std::size_t k =
+        std::min(values.size() - 1, static_cast<std::size_t>(q * (values.size() - 1) + 0.5));
     std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
     return values[k];
 }
@@ -32,7 +33,9 @@ void note(std::vector<VoxelFinding>& list, std::size_t cap, const openvdb::Float
     if (list.size() < cap) list.push_back({ijk, voxelWorld(grid, ijk), value, 0.0});
 }
 
-std::string count(std::size_t n) { return fmt::format("{}", n); }
+std::string count(std::size_t n) {
+    return fmt::format("{}", n);
+}
 
 // The values an inactive voxel or tile may hold: the band's clamps, +exterior outside and
 // −interior inside (the contract's interior band, else −background).
@@ -115,8 +118,10 @@ void tallyLeaf(const Leaf& leaf, const Accessor& acc, const openvdb::FloatGrid& 
         // Eikonal residual by central differences, where the stencil does not straddle a kink.
         Eigen::Vector3d g;
         if (!centralGradient(acc, ijk, h, g)) continue;
-        if (straddlesKink(acc, ijk, v, h)) ++t.kinks;
-        else t.eikonal.push_back(static_cast<float>(std::abs(g.norm() - 1.0)));
+        if (straddlesKink(acc, ijk, v, h))
+            ++t.kinks;
+        else
+            t.eikonal.push_back(static_cast<float>(std::abs(g.norm() - 1.0)));
     }
 }
 
@@ -167,8 +172,8 @@ void checkTiles(const openvdb::FloatGrid& grid, const BandClamps& clamps, std::s
 
 void addItem(LevelSetReport& report, const std::string& name, bool pass, std::string measured,
              std::string limit, nlohmann::json details = nlohmann::json::object()) {
-    report.items.push_back({"grid", name, pass ? Verdict::Pass : Verdict::Fail,
-                            std::move(measured), std::move(limit), std::move(details)});
+    report.items.push_back({"grid", name, pass ? Verdict::Pass : Verdict::Fail, std::move(measured),
+                            std::move(limit), std::move(details)});
 }
 
 // The background must be the exterior band (the contract's, when the grid has one), a voxel
@@ -176,10 +181,10 @@ void addItem(LevelSetReport& report, const std::string& name, bool pass, std::st
 void addBackgroundItem(const WallGrid& wall, LevelSetReport& report) {
     const double h = wall.voxelM;
     const double background = wall.grid->background();
-    const bool backgroundOk = background >= h * (1 - 1e-6) &&
-                              (!wall.hasContract || wall.contract.exteriorBandM <= 0 ||
-                               std::abs(background - wall.contract.exteriorBandM) <=
-                                   1e-6 * background);
+    const bool backgroundOk =
+        background >= h * (1 - 1e-6) &&
+        (!wall.hasContract || wall.contract.exteriorBandM <= 0 ||
+         std::abs(background - wall.contract.exteriorBandM) <= 1e-6 * background);
     addItem(report, "background = exterior band", backgroundOk,
             fmt::format("{:.6g} m ({:.3g} voxels)", background, background / h),
             wall.hasContract ? fmt::format("{:.6g} m, ≥ 1 voxel", wall.contract.exteriorBandM)
@@ -187,8 +192,8 @@ void addBackgroundItem(const WallGrid& wall, LevelSetReport& report) {
 }
 
 // The 99th percentile of the eikonal residual (`eikonal` is reordered) against its tolerance.
-void addEikonalItem(std::vector<float>& eikonal, std::size_t kinks,
-                    const LevelSetTolerances& tol, LevelSetReport& report) {
+void addEikonalItem(std::vector<float>& eikonal, std::size_t kinks, const LevelSetTolerances& tol,
+                    LevelSetReport& report) {
     double maxE = 0, meanE = 0;
     for (double e : eikonal) maxE = std::max(maxE, e), meanE += e;
     if (!eikonal.empty()) meanE /= eikonal.size();
@@ -196,13 +201,19 @@ void addEikonalItem(std::vector<float>& eikonal, std::size_t kinks,
     addItem(report, "eikonal | |∇φ| − 1 | (p99)", p99 <= tol.eikonalP99,
             fmt::format("p99 {:.3g}, mean {:.3g}, max {:.3g}", p99, meanE, maxE),
             fmt::format("p99 ≤ {:.3g}", tol.eikonalP99),
-            {{"p99", p99}, {"mean", meanE}, {"max", maxE}, {"voxels", eikonal.size()},
+            {{"p99", p99},
+             {"mean", meanE},
+             {"max", maxE},
+             {"voxels", eikonal.size()},
              {"kinks_excluded", kinks}});
 }
 
 void addContractItem(const WallGrid& wall, LevelSetReport& report) {
-    CheckItem meta{"grid", "contract metadata", Verdict::Pass,
-                   wall.hasContract && wall.missingKeys.empty() ? "all sdf_ keys" : "", "",
+    CheckItem meta{"grid",
+                   "contract metadata",
+                   Verdict::Pass,
+                   wall.hasContract && wall.missingKeys.empty() ? "all sdf_ keys" : "",
+                   "",
                    {{"missing", wall.missingKeys}, {"generator", wall.contract.generator}}};
     if (!wall.missingKeys.empty()) {
         meta.verdict = Verdict::Warn;
@@ -221,9 +232,8 @@ void addItems(const WallGrid& wall, const LevelSetTolerances& tol, const BandCla
     addItem(report, "no active tiles", report.activeTiles == 0, count(report.activeTiles), "0");
     addItem(report, "finite values", report.nonFinite == 0, count(report.nonFinite), "0",
             {{"count", report.nonFinite}, {"at", findingsJson(report.nonFiniteAt, false)}});
-    addItem(report, "active values within the band", report.outOfBand == 0,
-            count(report.outOfBand), "0",
-            {{"count", report.outOfBand}, {"at", findingsJson(report.outOfBandAt, false)}});
+    addItem(report, "active values within the band", report.outOfBand == 0, count(report.outOfBand),
+            "0", {{"count", report.outOfBand}, {"at", findingsJson(report.outOfBandAt, false)}});
     addItem(report, "inactive values = band clamps", report.badInactive == 0,
             count(report.badInactive), "0",
             {{"count", report.badInactive},

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <memory>
+#include <numeric>
 #include <random>
 
 #include <fmt/format.h>
@@ -36,10 +36,12 @@ ErrorStats statsOf(std::vector<float>& v) {
     s.voxels = v.size();
     if (v.empty()) return s;
     double sum = 0, sum2 = 0;
-    for (float e : v) s.max = std::max(s.max, static_cast<double>(e)), sum += e, sum2 += double(e) * e;
+    for (float e : v)
+        s.max = std::max(s.max, static_cast<double>(e)), sum += e, sum2 += double(e) * e;
     s.mean = sum / v.size();
     s.rms = std::sqrt(sum2 / v.size());
-    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(0.99 * (v.size() - 1) + 0.5));
+    const std::size_t k =
+        std::min(v.size() - 1, static_cast<std::size_t>(0.99 * (v.size() - 1) + 0.5));
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
     s.p99 = v[k];
     return s;
@@ -52,7 +54,7 @@ struct LeafSummary {
     std::vector<VoxelFinding> signAt, distanceAt;
     std::vector<std::vector<float>> bands;  // |error| by |d| band
     std::vector<float> angles;
-    std::vector<VoxelResult> worst;          // the leaf's largest |error|, at most `worst`
+    std::vector<VoxelResult> worst;  // the leaf's largest |error|, at most `worst`
     std::vector<std::pair<openvdb::Coord, float>> errors;
 };
 
@@ -180,8 +182,8 @@ struct ExactComparison {
     // candidate list is narrowed once.
     template <typename Accessor>
     void compareLeaf(const openvdb::FloatTree::LeafNodeType& leaf,
-                     std::vector<openvdb::Coord>& voxels, const Accessor& acc,
-                     LeafNearest& search, LeafSummary& sum) const {
+                     std::vector<openvdb::Coord>& voxels, const Accessor& acc, LeafNearest& search,
+                     LeafSummary& sum) const {
         const auto subBlock = [](const openvdb::Coord& c) {
             return c & ~openvdb::Coord::ValueType(3);
         };
@@ -214,8 +216,8 @@ struct ExactComparison {
 };
 
 // The leaves' summaries merged in tree order: counts, findings, statistics, the worst voxels.
-MeshComparison mergeSummaries(std::vector<LeafSummary>& summaries,
-                              const MeshComparisonOptions& o, const openvdb::FloatGrid& grid) {
+MeshComparison mergeSummaries(std::vector<LeafSummary>& summaries, const MeshComparisonOptions& o,
+                              const openvdb::FloatGrid& grid) {
     MeshComparison out;
     std::vector<float> all, angles;
     std::vector<std::vector<float>> bands;
@@ -246,8 +248,8 @@ MeshComparison mergeSummaries(std::vector<LeafSummary>& summaries,
     std::sort(worst.begin(), worst.end(), larger);
     for (std::size_t i = 0; i < std::min(o.worst, worst.size()); ++i) {
         const VoxelResult& v = worst[i];
-        out.worst.push_back({v.ijk, voxelWorld(grid, v.ijk), v.value,
-                             static_cast<double>(v.value) - v.error});
+        out.worst.push_back(
+            {v.ijk, voxelWorld(grid, v.ijk), v.value, static_cast<double>(v.value) - v.error});
     }
     return out;
 }
@@ -264,8 +266,10 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
     const MeshDistance distance(local);
     std::unique_ptr<PseudonormalSign> pseudo;
     std::unique_ptr<WindingNumber> winding;
-    if (o.windingSign) winding = std::make_unique<WindingNumber>(local);
-    else pseudo = std::make_unique<PseudonormalSign>(local);
+    if (o.windingSign)
+        winding = std::make_unique<WindingNumber>(local);
+    else
+        pseudo = std::make_unique<PseudonormalSign>(local);
 
     // The voxels to compare, leaf by leaf in tree order.
     LeafManager leaves(grid.tree());

@@ -11,20 +11,20 @@
 #include <vector>
 
 #include "core/progress.h"
-#include "sdfgrid/grid_validation.h"
 #include "mesh/triangle_mesh.h"
+#include "sdfgrid/grid_validation.h"
 #include "tools/sdfcheck/check_item.h"
 
 namespace sdfdem {
 
 struct MeshComparisonOptions {
-    std::size_t sample = 0;       ///< 0: every active voxel
+    std::size_t sample = 0;  ///< 0: every active voxel
     std::uint64_t seed = 1;
-    double toleranceM = 0;        ///< |error| above this counts as a distance error
-    double signIgnoreM = 0;       ///< sign errors are ignored where |d| is below this
+    double toleranceM = 0;   ///< |error| above this counts as a distance error
+    double signIgnoreM = 0;  ///< sign errors are ignored where |d| is below this
     std::size_t worst = 10;
-    bool windingSign = false;     ///< the mesh is not watertight
-    bool keepErrors = false;      ///< keep every voxel's error (for slice overlays)
+    bool windingSign = false;  ///< the mesh is not watertight
+    bool keepErrors = false;   ///< keep every voxel's error (for slice overlays)
 };
 
 struct ErrorStats {

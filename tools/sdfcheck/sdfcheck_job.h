@@ -28,9 +28,9 @@ namespace sdfdem {
 
 struct SdfCheckOptions {
     std::filesystem::path grid;
-    std::string gridName;             ///< empty: the file's first float grid
-    std::filesystem::path mesh;       ///< optional: compare with the exact distance
-    std::string unit;                 ///< mesh unit; empty: the grid's sdf_source_unit, else mm
+    std::string gridName;        ///< empty: the file's first float grid
+    std::filesystem::path mesh;  ///< optional: compare with the exact distance
+    std::string unit;            ///< mesh unit; empty: the grid's sdf_source_unit, else mm
     /// STEP/IGES --mesh: the body and tessellation; empty: as mesh2sdf made the grid (its
     /// sdf_cad_* metadata), else every body and a tenth of the grid's voxel.
     std::string solid;
@@ -44,7 +44,7 @@ struct SdfCheckOptions {
     std::vector<std::string> slices;  ///< "z=0.012", "x=-3mm", ...
     std::filesystem::path pngDir = ".";
     std::string toleranceDistance = "1e-3vox";
-    double toleranceEikonal = 0.1;    ///< 99th percentile of | |∇φ| − 1 |
+    double toleranceEikonal = 0.1;  ///< 99th percentile of | |∇φ| − 1 |
     std::size_t worst = 10;
     bool quiet = false;
 };

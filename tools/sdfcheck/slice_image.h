@@ -19,9 +19,9 @@ namespace sdfdem {
 struct MeshComparison;
 
 struct SliceSpec {
-    int axis = 2;           ///< 0 x, 1 y, 2 z
-    double positionM = 0;   ///< world coordinate of the plane
-    std::string text;       ///< as given, e.g. "z=0.012"
+    int axis = 2;          ///< 0 x, 1 y, 2 z
+    double positionM = 0;  ///< world coordinate of the plane
+    std::string text;      ///< as given, e.g. "z=0.012"
 };
 
 /// "z=0.012" (metres) or "x=-3.5mm"; throws UsageError naming --slice.
@@ -32,8 +32,7 @@ std::string sliceFileName(const std::string& gridName, const SliceSpec& slice);
 
 /// @param comparison  may be null; then no error overlay
 /// @param toleranceM  the distance tolerance of the overlay
-void writeSlicePng(const WallGrid& wall, const SliceSpec& slice,
-                   const MeshComparison* comparison, double toleranceM,
-                   const std::filesystem::path& path);
+void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshComparison* comparison,
+                   double toleranceM, const std::filesystem::path& path);
 
 }  // namespace sdfdem

@@ -165,8 +165,7 @@ ThinRegion growRegion(const openvdb::Coord& start, FlagMap& flagged,
                 for (int dz = -1; dz <= 1; ++dz) {
                     const openvdb::Coord n = c.offsetBy(dx, dy, dz);
                     auto it = flagged.find(n);
-                    if (it == flagged.end() || it->second.first != kind || seen.count(n))
-                        continue;
+                    if (it == flagged.end() || it->second.first != kind || seen.count(n)) continue;
                     seen.insert(n);
                     stack.push_back(n);
                 }
@@ -190,9 +189,12 @@ ThinFeatureReport groupFlags(const std::vector<std::vector<Flag>>& perLeaf,
                 continue;
             }
             order.push_back(f.ijk);
-            if (f.kind == kWall) ++report.thinWallVoxels;
-            else if (f.kind == kUnresolvedGap) ++report.unresolvedGapVoxels;
-            else ++report.narrowGapVoxels;
+            if (f.kind == kWall)
+                ++report.thinWallVoxels;
+            else if (f.kind == kUnresolvedGap)
+                ++report.unresolvedGapVoxels;
+            else
+                ++report.narrowGapVoxels;
         }
     // 26-connected regions of one kind, seeded in leaf order (deterministic).
     std::unordered_set<openvdb::Coord, CoordHash> seen;

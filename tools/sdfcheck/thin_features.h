@@ -25,7 +25,7 @@
 namespace sdfdem {
 
 struct ThinRegion {
-    std::string kind;          ///< "thin wall", "unresolved gap", "narrow gap"
+    std::string kind;  ///< "thin wall", "unresolved gap", "narrow gap"
     std::size_t voxels = 0;
     double minWidthM = 0;      ///< thinnest estimate in the region
     Eigen::Vector3d centroid;  ///< world, metres
