@@ -122,3 +122,8 @@ gtest_discover_tests(imaging_tests DISCOVERY_TIMEOUT 60)
 # scripts/check-layout on a small project of its own: it must name an upward include and a
 # function over the limit (scripts/test runs it on this repository).
 add_test(NAME check_layout COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layout_test.sh ${PROJECT_SOURCE_DIR})
+
+# scripts/check-format in a small repository of its own: it must name an unformatted file and
+# --fix must format it (skipped, code 77, under a clang-format other than 14).
+add_test(NAME check_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_format PROPERTIES SKIP_RETURN_CODE 77)
