@@ -5,22 +5,38 @@
 #include <exception>
 #include <new>
 
+#include <fmt/format.h>
+
 #include "core/error.h"
 #include "core/stop_signal.h"
 
 namespace sdfdem::cli {
 
+namespace {
+
+/// A message as long as a screen can show: a value echoed from the input (a 10 MB string in a
+/// scenario, a line of binary garbage) is cut, and the message says by how much.
+std::string screenful(const std::string& text) {
+    constexpr std::size_t kMost = 2000;
+    if (text.size() <= kMost) return text;
+    std::size_t cut = kMost;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // UTF-8
+    return text.substr(0, cut) + fmt::format("… ({} more bytes not shown)", text.size() - cut);
+}
+
+}  // namespace
+
 void printError(const std::string& program, const std::string& what, const std::string& hint) {
-    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), what.c_str());
-    if (!hint.empty()) std::fprintf(stderr, "  hint: %s\n", hint.c_str());
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), screenful(what).c_str());
+    if (!hint.empty()) std::fprintf(stderr, "  hint: %s\n", screenful(hint).c_str());
 }
 
 namespace {
 
 // Exit 3: not the user's fault, so no "error:" that asks them to change their input.
 int internalError(const std::string& program, const std::string& what, const char* hint) {
-    std::fprintf(stderr, "%s: internal error: %s\n  hint: %s\n", program.c_str(), what.c_str(),
-                 hint);
+    std::fprintf(stderr, "%s: internal error: %s\n  hint: %s\n", program.c_str(),
+                 screenful(what).c_str(), hint);
     return exit_code::kInternal;
 }
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "cli/thread_count.h"
+#include "core/thread_count.h"
 
 namespace sdfdem::cli {
 

@@ -9,13 +9,14 @@
 #include <string>
 #include <tuple>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "cli/exit_code.h"
-#include "cli/thread_count.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/stop_signal.h"
+#include "core/thread_count.h"
 
 namespace sdfdem {
 namespace {
@@ -47,6 +48,19 @@ TEST(ExitCodes, EachTierHasItsCodeAndMessage) {
     e = endOf([]() -> int { throw UsageError("--voxel 0mm: must be positive", "e.g. 0.1mm"); });
     EXPECT_EQ(e.code, 2);
     EXPECT_EQ(e.err, "prog: error: --voxel 0mm: must be positive\n  hint: e.g. 0.1mm\n");
+}
+
+// A value echoed from the input can be megabytes long: the message is cut to a screenful, on a
+// character boundary, and says how much was left out.
+TEST(ExitCodes, AHugeMessageIsCutAndSaysByHowMuch) {
+    const std::string value = std::string(1999, 'x') + "µ" + std::string(10'000'000, 'y');
+    const Ending e = endOf([&]() -> int { throw UsageError(value); });
+    EXPECT_EQ(e.code, 2);
+    const std::string start = "prog: error: " + std::string(1999, 'x');
+    ASSERT_EQ(e.err.substr(0, start.size()), start);
+    // "µ" is two bytes, the second past the cut: it goes whole.
+    EXPECT_EQ(e.err.substr(start.size()),
+              fmt::format("… ({} more bytes not shown)\n", value.size() - 1999));
 }
 
 TEST(ExitCodes, AnyOtherExceptionIsAnInternalError) {
@@ -101,20 +115,20 @@ TEST(StopSignals, ASecondEndsTheProcessAtOnce) {
 }
 
 TEST(ThreadCount, NegativeIsRefusedAndTooManyAreLowered) {
-    EXPECT_EQ(cli::checkedThreadCount(0, "prog"), 0);
-    EXPECT_EQ(cli::checkedThreadCount(1, "prog"), 1);
-    const int cores = cli::hardwareThreads();
+    EXPECT_EQ(checkedThreadCount(0, "prog"), 0);
+    EXPECT_EQ(checkedThreadCount(1, "prog"), 1);
+    const int cores = hardwareThreads();
     ::testing::internal::CaptureStderr();
-    EXPECT_EQ(cli::checkedThreadCount(cores, "prog"), cores);
+    EXPECT_EQ(checkedThreadCount(cores, "prog"), cores);
     EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
     ::testing::internal::CaptureStderr();
-    EXPECT_EQ(cli::checkedThreadCount(cores + 5, "prog"), cores);
+    EXPECT_EQ(checkedThreadCount(cores + 5, "prog"), cores);
     const std::string warning = ::testing::internal::GetCapturedStderr();
     EXPECT_NE(warning.find("prog: warning: --threads " + std::to_string(cores + 5)),
               std::string::npos)
         << warning;
     try {
-        cli::checkedThreadCount(-1, "prog");
+        checkedThreadCount(-1, "prog");
         ADD_FAILURE() << "no error for --threads -1";
     } catch (const UsageError& e) {
         EXPECT_EQ(e.exitCode(), 2);
