@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <stb_image.h>
 #include <nlohmann/json.hpp>
@@ -332,11 +334,53 @@ TEST(SdfCheck, BadInputIsRefusedWithExitTwo) {
          "other units"},
         {(dir / "box.vdb").string() + " --slice w=3", "AXIS=POSITION"},
         {(dir / "box.vdb").string() + " --bogus", "bogus"},
+        // Numbers that cannot be meant: refused, not taken as 2^64 − 5 or failing a check.
+        {(dir / "box.vdb").string() + " --sample -5", "--sample: '-5' is not a whole number"},
+        {(dir / "box.vdb").string() + " --seed -1", "--seed: '-1' is not a whole number"},
+        {(dir / "box.vdb").string() + " --worst 2.5", "--worst: '2.5' is not a whole number"},
+        {(dir / "box.vdb").string() + " --tolerance-eikonal -0.1",
+         "--tolerance-eikonal: '-0.1' is not a finite number >= 0"},
+        {(dir / "box.vdb").string() + " --tolerance-eikonal nan",
+         "--tolerance-eikonal: 'nan' is not a finite number >= 0"},
+        {(dir / "box.vdb").string() + " --tolerance-distance -1e-3vox",
+         "--tolerance-distance -1e-3vox: must be 0 or more"},
+        {(dir / "box.vdb").string() + " --band-margin -1vox",
+         "--band-margin -1vox: must be 0 or more"},
     };
     for (const auto& [args, message] : cases) {
         const Result r = runTool("sdfcheck", args, dir);
         EXPECT_EQ(r.code, 2) << args << "\n" << r.out << r.err;
         EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+    }
+}
+
+// A stop signal that comes while the checks run stops them between leaves: nothing is written
+// and the exit code is 128 + the signal's. The signal is sent once the thin-feature stage has
+// ended, which the comparison with the mesh still follows, whatever the machine's speed.
+TEST(SdfCheck, AStopSignalDuringTheChecksStopsThemAndWritesNothing) {
+    const auto dir = test::freshDirectory("check_stop");
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.04mm", dir);
+    for (const auto& [signal, code, name] :
+         {std::tuple{SIGINT, 130, "SIGINT"}, std::tuple{SIGTERM, 143, "SIGTERM"}}) {
+        const fs::path report = dir / (std::string(name) + ".json");
+        const fs::path pictures = dir / name;
+        fs::create_directories(pictures);
+        const std::string args = (dir / "box.vdb").string() + " --mesh " +
+                                 (dir / "box.obj").string() + " --report " + report.string() +
+                                 " --slice z=2mm --png-dir " + pictures.string();
+        const fs::path runDir = dir / (std::string(name) + "_run");  // its own stderr.txt
+        fs::create_directories(runDir);
+        const test::SignalledRun r = test::runToolAndSignal(
+            "sdfcheck", args, runDir,
+            [&] { return slurp(runDir / "stderr.txt").find("thin features") != std::string::npos; },
+            signal);
+        ASSERT_TRUE(r.signalSent) << name << ": sdfcheck ended first\n" << r.run.err;
+        EXPECT_EQ(r.run.code, code) << name << "\n" << r.run.err;
+        EXPECT_NE(r.run.err.find(std::string("sdfcheck: stopped by ") + name), std::string::npos)
+            << r.run.err;
+        EXPECT_FALSE(fs::exists(report)) << name;
+        EXPECT_TRUE(fs::is_empty(pictures)) << name;
     }
 }
 
@@ -356,9 +400,22 @@ TEST(SdfCheck, ReadableButBadInputIsExitOne) {
     test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
     mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.5mm", dir);
     std::ofstream(dir / "nofaces.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    // A voxel meant in other units: 6 mm voxels for a part 10 mm across. mesh2sdf warns; the
+    // grid is no picture of the part, which sdfcheck says rather than "other units".
+    const Result coarse = runTool("mesh2sdf",
+                                  (dir / "box.obj").string() + " -o " +
+                                      (dir / "coarse.vdb").string() + " --voxel 6mm --quiet",
+                                  dir);
+    ASSERT_EQ(coarse.code, 0) << coarse.err;
+    EXPECT_NE(coarse.err.find("warning: the voxel, 0.006 m, is larger than a quarter of the part "
+                              "(0.01 m across)"),
+              std::string::npos)
+        << coarse.err;
     const std::vector<std::pair<std::string, std::string>> cases = {
         {(dir / "stretched.vdb").string(), "non-uniform voxels"},
         {(dir / "box.vdb").string() + " --mesh " + (dir / "nofaces.obj").string(), "no faces"},
+        {(dir / "coarse.vdb").string() + " --mesh " + (dir / "box.obj").string(),
+         "the grid's voxel, 0.006 m, is larger than half the part"},
     };
     for (const auto& [args, message] : cases) {
         const Result r = runTool("sdfcheck", args, dir);

@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <openvdb/tree/LeafManager.h>
 
+#include "core/error.h"
+
 namespace sdfdem {
 
 double quantile(std::vector<float>& values, double q) {
@@ -262,6 +264,7 @@ LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol
     progress.beginStage("grid checks", leaves.leafCount());
     const tbb::blocked_range<std::size_t> all(0, leaves.leafCount(), 16);
     tbb::parallel_for(all, [&](const auto& r) {
+        if (progress.wasInterrupted()) return;  // a stop signal: leave the rest undone
         auto acc = grid.getConstUnsafeAccessor();
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             tallyLeaf(leaves.leaf(i), acc, grid, clamps, h, cap, tallies[i]);
@@ -269,6 +272,7 @@ LevelSetReport checkLevelSet(const WallGrid& wall, const LevelSetTolerances& tol
         }
     });
     progress.endStage();
+    if (progress.wasInterrupted()) throw Interrupted();
 
     LevelSetReport report;
     std::vector<float> eikonal;

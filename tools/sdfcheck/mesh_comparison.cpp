@@ -282,6 +282,7 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
     progress.beginStage("mesh distances", leaves.leafCount());
     const tbb::blocked_range<std::size_t> all(0, leaves.leafCount(), 4);
     tbb::parallel_for(all, [&](const auto& r) {
+        if (progress.wasInterrupted()) return;  // a stop signal: leave the rest undone
         auto acc = grid.getConstUnsafeAccessor();
         LeafNearest search(distance, h);
         std::vector<openvdb::Coord> voxels;
@@ -293,6 +294,7 @@ MeshComparison compareWithMesh(const WallGrid& wall, const TriangleMesh& mesh,
         }
     });
     progress.endStage();
+    if (progress.wasInterrupted()) throw Interrupted();
     return mergeSummaries(summaries, o, grid);
 }
 

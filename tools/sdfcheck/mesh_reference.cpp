@@ -75,7 +75,7 @@ ReferenceMesh referenceMeshForGrid(const SdfCheckOptions& o, const WallGrid& wal
     }
     ref.mesh = std::move(imported.mesh);
     // The mesh as mesh2sdf saw it: the same repairs, and --invert from the contract.
-    const MeshPreparation prep = prepareMesh(ref.mesh, wall.contract.inverted);
+    const MeshPreparation prep = prepareMesh(ref.mesh, wall.contract.inverted, o.mesh.string());
     for (const auto& w : prep.warnings) notes.push_back("mesh: " + w);
     if (wall.contract.inverted)
         notes.push_back("the grid was made with --invert; so is the reference");
@@ -95,6 +95,13 @@ void checkReferenceFitsGrid(const ReferenceMesh& reference, const WallGrid& wall
     const double gridExtent = std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z()}) -
                               wall.exteriorBandM - wall.interiorBandM;
     const double meshExtent = mb.extent().maxCoeff();
+    if (meshExtent < 2.0 * wall.voxelM)
+        throw InputError(fmt::format("the grid's voxel, {:.4g} m, is larger than half the part "
+                                     "(--mesh {} is {:.4g} m across): the grid cannot represent "
+                                     "it, so it is not compared",
+                                     wall.voxelM, meshPath.string(), meshExtent),
+                         "make the grid again with a finer --voxel (mesh2sdf --voxel auto takes "
+                         "a 200th of the part)");
     const double ratio = meshExtent / std::max(gridExtent, wall.voxelM);
     bool overlap = true;
     for (int a = 0; a < 3; ++a)

@@ -1,5 +1,6 @@
 #include "tools/sdfcheck/sdfcheck_job.h"
 
+#include <cmath>
 #include <fstream>
 #include <ostream>
 
@@ -91,15 +92,29 @@ void writeReportFile(const fs::path& path, const nlohmann::json& report) {
     file.commit();
 }
 
+/// The length of a tolerance or margin flag, checked before the grid is read: a negative one
+/// cannot be met or is not meant, so it is refused as a bad flag rather than failing a check.
+LengthSpec nonNegativeLength(const std::string& text, const char* flag) {
+    const LengthSpec spec = parseLength(text, flag);
+    if (!(spec.value >= 0.0))
+        throw UsageError(fmt::format("{} {}: must be 0 or more", flag, spec.text),
+                         fmt::format("e.g. {} 1e-3vox or {} 0.01mm", flag, flag));
+    return spec;
+}
+
 }  // namespace
 
 SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::ostream& out) {
     const std::vector<SliceSpec> slices = checkDestinations(o);
-    const LengthSpec marginSpec = parseLength(o.bandMargin, "--band-margin");
+    const LengthSpec marginSpec = nonNegativeLength(o.bandMargin, "--band-margin");
+    const LengthSpec toleranceSpec = nonNegativeLength(o.toleranceDistance, "--tolerance-distance");
+    if (!(o.toleranceEikonal >= 0.0 && std::isfinite(o.toleranceEikonal)))
+        throw UsageError(fmt::format("--tolerance-eikonal {}: must be a finite number, 0 or more",
+                                     o.toleranceEikonal));
     const WallGrid wall = loadWallGrid(o.grid, o.gridName);
     const double h = wall.voxelM;
     SdfCheckFindings f;
-    f.toleranceM = parseLength(o.toleranceDistance, "--tolerance-distance").resolve(h);
+    f.toleranceM = toleranceSpec.resolve(h);
     f.particleDiameterM = particleDiameter(o, h);
     f.notes = wall.warnings;
 
@@ -110,6 +125,8 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
     f.thin = findThinFeatures(wall, f.particleDiameterM, progress);
     append(f.items, fitnessCheckItems(wall, f.thin, f.particleDiameterM, marginSpec.resolve(h)));
     if (!o.mesh.empty()) compareWithReference(o, wall, !slices.empty(), progress, f);
+    // Nothing is written once a stop signal has come: the checks are not all done.
+    if (progress.wasInterrupted()) throw Interrupted();
     f.pictures = writeSlices(o, wall, slices, f);
     f.passed = true;
     for (const CheckItem& c : f.items) f.passed = f.passed && c.verdict != Verdict::Fail;

@@ -11,6 +11,7 @@
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tree/LeafManager.h>
 
+#include "core/error.h"
 #include "tools/sdfcheck/check_item.h"
 
 namespace sdfdem {
@@ -216,6 +217,7 @@ ThinFeatureReport findThinFeatures(const WallGrid& wall, double diameter, Progre
     progress.beginStage("thin features", leaves.leafCount());
     const tbb::blocked_range<std::size_t> all(0, leaves.leafCount(), 16);
     tbb::parallel_for(all, [&](const auto& r) {
+        if (progress.wasInterrupted()) return;  // a stop signal: leave the rest undone
         auto acc = grid.getConstUnsafeAccessor();
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             flagLeaf(leaves.leaf(i), acc, limits, perLeaf[i]);
@@ -223,6 +225,7 @@ ThinFeatureReport findThinFeatures(const WallGrid& wall, double diameter, Progre
         }
     });
     progress.endStage();
+    if (progress.wasInterrupted()) throw Interrupted();
     return groupFlags(perLeaf, grid);
 }
 
