@@ -33,8 +33,10 @@ class Progress {
     void advance(std::uint64_t done = 1);
     void endStage();
 
-    /// Prints a message on its own line without breaking the bar (stderr).
+    /// Prints a message on its own line without breaking the bar (stderr); not when quiet.
     void message(const std::string& text);
+    /// As message(), also when quiet: --quiet silences progress, not warnings.
+    void warning(const std::string& text);
 
     /// Extra text drawn after the bar, e.g. "t = 0.012 s  5400 steps/s  ETA 1m20s".
     void setDetail(const std::string& text);

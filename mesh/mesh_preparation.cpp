@@ -2,15 +2,21 @@
 
 #include <fmt/format.h>
 
+#include "core/error.h"
 #include "mesh/orientation_repair.h"
 
 namespace sdfdem {
 
-MeshPreparation prepareMesh(TriangleMesh& mesh, bool invert) {
+MeshPreparation prepareMesh(TriangleMesh& mesh, bool invert, const std::string& source) {
     MeshPreparation p;
     p.original = diagnoseMesh(mesh);
     MeshDiagnosis& d = p.diagnosis;
     d = p.original;
+    if (!(d.surfaceArea > 0.0))
+        throw InputError(fmt::format("'{}' has no surface: each of its {} faces has zero area "
+                                     "(repeated or collinear corners)",
+                                     source, d.triangles),
+                         "export the part again; check the exporter's units and precision");
     if (d.boundaryEdges > 0) {
         std::string where;
         for (std::size_t i = 0; i < d.boundarySamples.size() && i < 3; ++i) {

@@ -26,6 +26,8 @@ struct MeshPreparation {
 
 /// @param mesh    repaired in place
 /// @param invert  the mesh bounds the cavity (free space), not the solid
-MeshPreparation prepareMesh(TriangleMesh& mesh, bool invert);
+/// @param source  the file it came from, for messages
+/// @throws InputError when no face has an area: there is no surface to take a distance to
+MeshPreparation prepareMesh(TriangleMesh& mesh, bool invert, const std::string& source);
 
 }  // namespace sdfdem

@@ -159,6 +159,9 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
     }
     std::ofstream(dir / "nan.obj") << "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\n";
     std::ofstream(dir / "nofaces.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    // Faces, but each with collinear or repeated corners: no surface to take a distance to.
+    std::ofstream(dir / "degenerate.obj")
+        << "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 3 2 1\nf 1 1 4\n";
     fs::create_directories(dir / "locked");
     fs::permissions(dir / "locked", fs::perms::owner_read | fs::perms::owner_exec);
     const bool root = ::geteuid() == 0;  // root writes anywhere; use a missing directory then
@@ -177,6 +180,7 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
         {(dir / "noise.stl").string() + " -o " + out, 2, "could not be read"},
         {(dir / "nan.obj").string() + " -o " + out, 1, "non-finite"},
         {(dir / "nofaces.obj").string() + " -o " + out, 1, "no faces"},
+        {(dir / "degenerate.obj").string() + " -o " + out, 1, "has no surface: each of its"},
         {box + " -o " + out + " --voxel 0mm", 2, "--voxel"},
         {box + " -o " + out + " --voxel -1mm", 2, "positive"},
         {box + " -o " + out + " --voxel 0.5mm --band 0.2mm", 2, "narrower than one voxel"},
@@ -184,6 +188,12 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
         {box + " -o " + out + " --unit furlong", 2, "unknown unit"},
         {box + " -o " + out + " --no-such-flag", 2, "no-such-flag"},
         {box + " -o " + out + " --voxel 0.02mm --max-memory 1MiB", 2, "more than the limit"},
+        // A band wide against the part grows as its offset volume, not as its area: refused
+        // with the estimate, not after allocating (or, past size_t, with an estimate of 0).
+        {box + " -o " + out + " --voxel 0.5mm --band 1000000vox", 2, "more than the limit"},
+        {box + " -o " + out + " --voxel 0.5mm --band 1e19vox", 2, "more than the limit"},
+        {box + " -o " + out + " --voxel 0.5mm --band 1e19vox --max-memory 1e30G", 2,
+         "more than OpenVDB's 32-bit coordinates address"},
         {box + " -o " +
              (root ? (dir / "absent" / "out.vdb").string() : (dir / "locked" / "out.vdb").string()),
          2, root ? "does not exist" : "not writable"},

@@ -7,14 +7,10 @@
 #pragma once
 
 #include <cstddef>
-#include <string>
+
+#include "core/memory_size.h"  // parseByteSize, defaultMemoryLimit
 
 namespace sdfdem {
-
-/// Bytes from "8GiB", "512MiB", "2G", "1000000" (bytes); throws UsageError.
-std::size_t parseByteSize(const std::string& text, const std::string& what);
-/// 80% of the machine's physical memory.
-std::size_t defaultMemoryLimit();
 
 /// Throws UsageError, with the estimate and what to change, when `estimatedBytes` > `limit`.
 void checkMemoryNeed(std::size_t estimatedBytes, std::size_t limit);

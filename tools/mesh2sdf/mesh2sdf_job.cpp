@@ -139,7 +139,7 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     Mesh2SdfResult result;
     const Warn warn = [&](const std::string& text) {
         result.warnings.push_back(text);
-        progress.message("mesh2sdf: warning: " + text);
+        progress.warning("mesh2sdf: warning: " + text);
     };
     const bool quiet = o.quiet;
 
@@ -150,7 +150,7 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     // The grid is sized from the CAD surfaces themselves when there are any.
     const BoundingBox sizingBox = imported.cad ? imported.cad->exactBoxM : boundingBox(mesh);
 
-    const MeshPreparation prep = prepareMesh(mesh, o.invert);
+    const MeshPreparation prep = prepareMesh(mesh, o.invert, o.input.string());
     double maxChordErrorM = 0;
     if (imported.cad) {
         const double voxel = resolveVoxel(o, sizingBox);
@@ -177,6 +177,13 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
 
     const double voxel = resolveVoxel(o, sizingBox);
     if (o.voxel == "auto" && !quiet) printAutoVoxel(out, voxel);
+    const double across = sizingBox.extent().maxCoeff();
+    if (across < 4.0 * voxel)
+        warn(
+            fmt::format("the voxel, {:.4g} m, is larger than a quarter of the part ({:.4g} m "
+                        "across): the grid cannot represent its shape; was --voxel meant in "
+                        "other units?",
+                        voxel, across));
     const GridLengths lengths = resolveBands(o, voxel);
     result.voxelM = lengths.voxel;
     result.exteriorBandM = lengths.exterior;

@@ -167,6 +167,13 @@ std::vector<CandidateLeaf> findCandidateLeaves(const MeshDistance& distance,
     const double h = options.voxelM;
     const double band = std::max(options.exteriorBandM, options.interiorBandM);
     const BoundingBox box = boundingBox(distance.mesh());
+    // OpenVDB addresses voxels with 32-bit coordinates.
+    const double span = ((box.max - box.min).maxCoeff() + 2.0 * band) / h;
+    if (!(span < 1e9))
+        throw UsageError(fmt::format("the grid would span {:.3g} voxels along an axis, more than "
+                                     "OpenVDB's 32-bit coordinates address",
+                                     span),
+                         "choose a narrower --band or a larger --voxel");
     auto blockIndex = [&](double x, bool up) {
         const double v = up ? std::ceil(x / h) : std::floor(x / h);
         return static_cast<int>(std::floor(v / kBlockDim));
@@ -230,14 +237,23 @@ std::size_t leafBytes(std::size_t leaves) {
 std::size_t estimateNarrowBandBytes(const MeshDiagnosis& d, const NarrowBandOptions& o,
                                     bool winding) {
     const double h = o.voxelM;
-    // Active voxels ≈ surface area × band thickness / h³; leaves are about a third full in a
-    // band six voxels thick (OpenVDB's own level sets of the bunny: 38%), allocate for 25%.
-    const double active = d.surfaceArea * (o.exteriorBandM + o.interiorBandM) / (h * h * h);
-    const double leaves = active / (512.0 * 0.25) + 1.0;
-    double bytes = leafBytes(static_cast<std::size_t>(leaves));
+    const double e = o.exteriorBandM, in = o.interiorBandM;
+    // Active voxels: the band's volume over h³. A band thin against the part is its surface
+    // area times the thickness; a wider one grows as the part's offset surfaces do (Steiner's
+    // formula for a convex body, V(b) = V + A b + M b² + 4π/3 b³ with M ≤ π × its diameter),
+    // so the outer terms keep a band of 10⁶ voxels from being estimated as a thin one.
+    const double diameter = (d.bbox.max - d.bbox.min).norm();
+    const double bandVolume =
+        d.surfaceArea * (e + in) + M_PI * diameter * e * e + 4.0 / 3.0 * M_PI * e * e * e;
+    // Leaves are about a third full in a band six voxels thick (OpenVDB's own level sets of
+    // the bunny: 38%); allocate for 25%.
+    const double leaves = bandVolume / (h * h * h) / (512.0 * 0.25) + 1.0;
+    double bytes = leaves * (sizeof(LeafT) + 96.0);
     bytes += d.vertices * (sizeof(Eigen::Vector3d) * 2.0 + 16.0);  // mesh + normals
     bytes += d.triangles * (12.0 + MeshDistance::bytesPerTriangle() + 24.0 + 72.0);
     if (winding) bytes += d.triangles * (60.0 + 2.0 * 128.0 / 8.0);
+    // Beyond what a size_t holds (a band of 1e19 voxels): as much as can be said.
+    if (!(bytes < 1.8e19)) return std::numeric_limits<std::size_t>::max();
     return static_cast<std::size_t>(bytes);
 }
 
