@@ -1,6 +1,7 @@
 // sdfdem: the DEM solver's command line. A thin main over solver/run/ and solver/diefill/.
 //
-//   sdfdem run SCENARIO.toml [-o DIR] [--threads N] [--end-time T] [--shoe-speed V] [--quiet]
+//   sdfdem run SCENARIO.toml [-o DIR] [--threads N] [--end-time T] [--shoe-speed V]
+//              [--max-memory M] [--quiet]
 //   sdfdem run --restart DIR/checkpoint.h5 [--end-time T]
 //   sdfdem sweep SCENARIO.toml --shoe-speed 0.05,0.1,0.2,0.4 [-o DIR] [--jobs N]
 //
@@ -13,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/number_checks.h"
 #include "cli/program_front.h"
 #include "core/stop_signal.h"
 #include "sdfgrid/grid_io.h"
@@ -26,16 +28,22 @@ int main(int argc, char** argv) {
     CLI::App app{"sdfdem: DEM simulation of spheres against signed-distance walls"};
     cli::ProgramFront front("sdfdem", app);
     app.require_subcommand(1);
-    std::string scenario, output, restart, speeds;
-    double endTime = -1.0, shoeSpeed = -1.0;
+    std::string scenario, output, restart, speeds, maxMemory;
+    double endTime = 0.0, shoeSpeed = 0.0;  // used when their flag is given
     CLI::App* run = app.add_subcommand("run", "run a scenario (or continue from a checkpoint)");
     run->add_option("scenario", scenario, "scenario file (.toml)");
     run->add_option("--restart", restart, "continue from this checkpoint.h5");
     run->add_option("-o,--output", output, "output folder (default out/<scenario name>)");
     front.addThreadsFlag(*run, "threads (default: the scenario's, 0 = all)");
-    run->add_option("--end-time", endTime, "simulated end time in s (overrides the scenario)");
-    run->add_option("--shoe-speed", shoeSpeed,
-                    "die fill: shoe speed in m/s (overrides the scenario)");
+    CLI::Option* runEndTime =
+        run->add_option("--end-time", endTime, "simulated end time in s (overrides the scenario)")
+            ->check(cli::FinitePositive);
+    CLI::Option* runShoeSpeed =
+        run->add_option("--shoe-speed", shoeSpeed,
+                        "die fill: shoe speed in m/s (overrides the scenario)")
+            ->check(cli::FinitePositive);
+    run->add_option("--max-memory", maxMemory,
+                    "refuse a run estimated to need more (default 80% of RAM), e.g. 8GiB");
     front.addQuietFlag(*run, "no progress output");
 
     CLI::App* sweep = app.add_subcommand("sweep",
@@ -45,8 +53,11 @@ int main(int argc, char** argv) {
     sweep->add_option("scenario", scenario, "die-fill scenario file (.toml)")->required();
     sweep->add_option("--shoe-speed", speeds, "speeds in m/s, comma-separated")->required();
     sweep->add_option("-o,--output", output, "output folder (default out/sweep_<name>)");
-    sweep->add_option("--jobs", sweepOptions.jobs, "runs at once (default: one per core)");
-    sweep->add_option("--end-time", endTime, "simulated end time of each run, s");
+    sweep->add_option("--jobs", sweepOptions.jobs, "runs at once (default: one per core)")
+        ->check(cli::WholeNumber);
+    CLI::Option* sweepEndTime =
+        sweep->add_option("--end-time", endTime, "simulated end time of each run, s")
+            ->check(cli::FinitePositive);
     front.addQuietFlag(*sweep, "no progress output");
 
     return front.run(argc, argv, [&] {
@@ -55,7 +66,7 @@ int main(int argc, char** argv) {
             sweepOptions.scenario = scenario;
             sweepOptions.speeds = parseSpeeds(speeds, "--shoe-speed");
             sweepOptions.outputDir = output;
-            if (endTime >= 0.0) sweepOptions.endTime = endTime;
+            if (sweepEndTime->count() > 0) sweepOptions.endTime = endTime;
             const SweepResult r = runSweep(sweepOptions, progress);
             printSweepReport(r, stdout);
             return sweepExitCode(r);
@@ -68,8 +79,9 @@ int main(int argc, char** argv) {
         options.restart = restart;
         options.outputDir = output;
         if (front.threadsGiven()) options.threads = front.threads();
-        if (endTime >= 0.0) options.endTime = endTime;
-        if (shoeSpeed > 0.0) options.shoeSpeed = shoeSpeed;
+        if (runEndTime->count() > 0) options.endTime = endTime;
+        if (runShoeSpeed->count() > 0) options.shoeSpeed = shoeSpeed;
+        options.maxMemory = maxMemory;
         initializeOpenVdb();
         installStopSignalHandlers();  // the step loop polls them and writes its checkpoint
         return reportRunEnd(runScenario(options, progress), front.quiet());

@@ -57,6 +57,22 @@ TEST(Determinism, FixedScenarioEndsInTheCommittedStateHash) {
     EXPECT_EQ(sim.stateHash(), kFinalStateHash) << "engine built at SIMD " << SDFDEM_SIMD_LEVEL;
 }
 
+// Bit-identical whatever the thread count (docs/design.md, "Threads, and why results are
+// bit-identical"): the scenario's two threads above, one, and three — more than this machine's
+// two cores, which the program would lower but the engine takes as asked.
+TEST(Determinism, OneAndThreeThreadsEndInTheSameStateHash) {
+    for (int threads : {1, 3}) {
+        Scenario scenario = loadScenarioFile(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
+        scenario.simulation.threads = threads;
+        Simulation sim(scenario);
+        sim.initialize();
+        const auto steps = static_cast<std::uint64_t>(
+            std::llround(scenario.simulation.endTime / scenario.simulation.timeStep));
+        while (sim.stepCount() < steps) sim.step();
+        EXPECT_EQ(sim.stateHash(), kFinalStateHash) << threads << " threads";
+    }
+}
+
 TEST(Determinism, EngineBuiltAtTheSimdLevelItNames) {
     // The test is compiled with its engine's flags: -march=x86-64-v3 for AVX2, none for SSE2.
 #ifdef __AVX2__

@@ -12,8 +12,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
+#include "core/error.h"
+#include "core/stop_signal.h"
 #include "solver/engine/insertion.h"
 
 namespace sdfdem {
@@ -214,6 +220,64 @@ TEST(InsertionDiameters, OneSidedTruncationCutsOnlyThatSide) {
     EXPECT_NEAR(want.mean, mu + 1.141078 * sigma, 1e-5 * sigma);  // numerical integration
     EXPECT_NEAR(want.variance, 0.268480 * sigma * sigma, 1e-5 * sigma * sigma);
     expectMoments(x, want);
+}
+
+// A random insertion that cannot fit is refused before anything is drawn: its least volume
+// (count spheres of the smallest diameter, or the mass's solid) against 0.38 of the region.
+TEST(RandomInsertionFits, RefusedJustAboveTheRandomPackingLimitAndKeptJustBelow) {
+    InsertionSpec in;
+    in.where = "insertion_test";
+    in.pattern = InsertionSpec::Pattern::Random;
+    in.diameter.value = 1e-3;
+    in.regionMin = {0.0, 0.0, 0.0};
+    in.regionMax = {0.01, 0.01, 0.01};  // 1e-6 m³
+    const double sphere = M_PI / 6.0 * 1e-9;
+    const double limit = kRandomPackingLimit * 1e-6 / sphere;  // 725.7 spheres
+    in.count = static_cast<std::uint64_t>(std::floor(limit));
+    EXPECT_NO_THROW(checkRandomInsertionFits(in, 2500.0));
+    in.count += 1;
+    EXPECT_THROW(checkRandomInsertionFits(in, 2500.0), UsageError);
+    // By mass: 0.38 of the region in solid glass is 0.95 g.
+    in.count = 0;
+    in.mass = 0.99 * kRandomPackingLimit * 1e-6 * 2500.0;
+    EXPECT_NO_THROW(checkRandomInsertionFits(in, 2500.0));
+    in.mass = 1.01 * kRandomPackingLimit * 1e-6 * 2500.0;
+    try {
+        checkRandomInsertionFits(in, 2500.0);
+        ADD_FAILURE() << "a mass above the limit was accepted";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("fills at least 0.384 of the region"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(e.hint().find("at most about 725 spheres"), std::string::npos) << e.hint();
+    }
+    // A lattice places what fits and skips the rest: not refused.
+    in.pattern = InsertionSpec::Pattern::Lattice;
+    EXPECT_NO_THROW(checkRandomInsertionFits(in, 2500.0));
+}
+
+// A stop signal ends a long insertion at its next thousandth sphere (in a child process, as the
+// signal's record is the process's).
+TEST(RandomInsertionStop, AStopSignalEndsTheInsertion) {
+    InsertionSpec in;
+    in.where = "insertion_test";
+    in.pattern = InsertionSpec::Pattern::Random;
+    in.diameter.value = 1e-4;
+    in.regionMin = {0.0, 0.0, 0.0};
+    in.regionMax = {0.1, 0.1, 0.1};
+    in.count = 10'000'000;  // fits (0.005 of the region), and would take minutes
+    EXPECT_EXIT(
+        {
+            installStopSignalHandlers();
+            std::raise(SIGINT);
+            try {
+                placeInsertion(in, 1, 0, 2500.0, InsertionObstacles{});
+            } catch (const Interrupted&) {
+                std::exit(stopSignal() == SIGINT ? 0 : 2);
+            }
+            std::exit(1);
+        },
+        ::testing::ExitedWithCode(0), "");
 }
 
 }  // namespace

@@ -636,9 +636,16 @@ TEST_F(ScenarioFile, MissingSectionIsAnError) {
 
 TEST_F(ScenarioFile, NegativeDensityIsOutOfRange) {
     const std::string text = replaced(kMinimal, "density = 2500.0", "density = -2500");
-    EXPECT_CONTAINS(errorOf(text), at(text, "density = -2500") +
-                                       " [[material]] 'glass' key 'density': must be > 0, got "
-                                       "-2500");
+    EXPECT_CONTAINS(errorOf(text),
+                    at(text, "density = -2500") +
+                        " [[material]] 'glass' key 'density': must be a density from 1 "
+                        "to 100000 kg/m³, got -2500");
+    // Scales no material has, at which the masses and contact times of the run under- or
+    // overflow and its state turns to NaN.
+    EXPECT_CONTAINS(errorOf(replaced(kMinimal, "density = 2500.0", "density = 1e-300")),
+                    "key 'density': must be a density from 1 to 100000 kg/m³, got 1e-300");
+    EXPECT_CONTAINS(errorOf(replaced(kMinimal, "density = 2500.0", "density = 2e5")),
+                    "key 'density': must be a density from 1 to 100000 kg/m³, got 200000");
 }
 
 /// kMinimal with a shoe wall and a [die_fill] section ending in `extra`.
@@ -816,7 +823,16 @@ TEST_F(ScenarioFile, DiameterDistributionsAreChecked) {
                                        "diameter = { distribution = \"normal\", mean = 1e-3 }");
     EXPECT_CONTAINS(errorOf(noStd), "key 'diameter.std': required key is missing");
     const std::string zero = replaced(kMinimal, "diameter = 1e-3", "diameter = 0");
-    EXPECT_CONTAINS(errorOf(zero), "key 'diameter': must be > 0, got 0");
+    const std::string range = "must be a particle diameter from 1e-7 m (0.1 µm) to 10 m, got ";
+    EXPECT_CONTAINS(errorOf(zero), "key 'diameter': " + range + "0");
+    EXPECT_CONTAINS(errorOf(replaced(kMinimal, "diameter = 1e-3", "diameter = 1e-300")),
+                    "key 'diameter': " + range + "1e-300");
+    EXPECT_CONTAINS(errorOf(replaced(kMinimal, "diameter = 1e-3", "diameter = 50")),
+                    "key 'diameter': " + range + "50");
+    EXPECT_CONTAINS(errorOf(replaced(kMinimal, "diameter = 1e-3",
+                                     "diameter = { distribution = \"normal\", mean = 1e-9, "
+                                     "std = 0 }")),
+                    "key 'diameter.mean': " + range + "1e-9");
     const std::string text = replaced(kMinimal, "diameter = 1e-3", "diameter = \"1mm\"");
     EXPECT_CONTAINS(errorOf(text), "key 'diameter': expected a number (m) or a table");
 }

@@ -2,6 +2,7 @@
 // restart; a run stopped by SIGINT, SIGTERM or SIGHUP exits 130, 143 or 129 with a checkpoint
 // that continues it; the common flags (--version, --threads); and bad input: each a clear
 // message naming the file, line and key, exit code 2, and no output directory left behind.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <csignal>
@@ -15,6 +16,7 @@
 #include <openvdb/openvdb.h>
 #include <nlohmann/json.hpp>
 
+#include "core/thread_count.h"
 #include "solver/output/hdf5_file.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
@@ -30,8 +32,7 @@ using test::ToolRun;
 
 /// A granular scenario with every kind of contact: ~3000 frictional, rolling-resistant spheres
 /// of a normal size distribution poured into the SDF box, with a plane wall moving on keyframes.
-/// `threads` > 0 sets [simulation] threads (which, unlike --threads, is not lowered to the
-/// machine's cores, so three threads run as three on a two-core machine too).
+/// `threads` > 0 sets [simulation] threads (lowered to the machine's cores, as --threads is).
 std::string granularScenario(const std::filesystem::path& grid, int threads = 0) {
     return R"([simulation]
 name = "determinism"
@@ -127,12 +128,15 @@ test::SignalledRun stopRunAfterStep(const std::string& args, const fs::path& out
         [&] { return lastSeriesStep(out / "series.csv") >= step; }, signal);
 }
 
-TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
+// Three threads on two cores are tested on the engine (determinism_test.cpp): the program
+// lowers a count above the cores, which the last of these runs checks.
+TEST(SdfdemRun, SameStateForOneTwoAndTooManyThreadsAndAcrossARestart) {
     const auto dir = test::freshDirectory("sdfdem_determinism");
     const fs::path grid = test::boxCavityGrid(20);
     const auto scenario = writeFile(dir / "granular.toml", granularScenario(grid));
     std::vector<std::string> hashes;
-    for (int threads : {1, 2, 3}) {
+    const int cores = hardwareThreads();
+    for (int threads : {1, 2, 100000}) {
         const auto out = dir / ("t" + std::to_string(threads));
         const auto withThreads = writeFile(dir / ("granular_t" + std::to_string(threads) + ".toml"),
                                            granularScenario(grid, threads));
@@ -141,7 +145,15 @@ TEST(SdfdemRun, SameStateForOneTwoAndThreeThreadsAndAcrossARestart) {
         ASSERT_EQ(r.code, 0) << r.err;
         hashes.push_back(finalHash(out));
         const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
-        EXPECT_EQ(j["inputs"]["threads"].get<int>(), threads);
+        EXPECT_EQ(j["inputs"]["threads"].get<int>(), std::min(threads, cores));
+        if (threads > cores) {
+            EXPECT_NE(r.err.find(fmt::format("sdfdem: warning: {}: [simulation] threads = {} is "
+                                             "more than the {} hardware threads of this machine; "
+                                             "using {}",
+                                             withThreads.string(), threads, cores, cores)),
+                      std::string::npos)
+                << r.err;
+        }
         EXPECT_EQ(j["final"]["particles"].get<int>(), 3000);
         EXPECT_EQ(j["final"]["inside_walls"].get<int>(), 0);
         EXPECT_GT(j["final"]["pair_contacts"].get<int>(), 100);
@@ -250,6 +262,18 @@ TEST_P(SdfdemBadInput, ClearErrorExitTwoNoOutput) {
         fog->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
         openvdb::io::File((dir / "fog.vdb").string()).write({fog});
     }
+    if (std::string(c.name) == "two_grids") {
+        // The plate twice, as "top" and "bottom": which is the wall is not guessed.
+        openvdb::initialize();
+        openvdb::io::File plate(test::plateGrid().string());
+        plate.open();
+        openvdb::GridBase::Ptr top = plate.readGrid(plate.beginName().gridName());
+        plate.close();
+        openvdb::GridBase::Ptr bottom = top->deepCopyGrid();
+        top->setName("top");
+        bottom->setName("bottom");
+        openvdb::io::File((dir / "two.vdb").string()).write({top, bottom});
+    }
     if (std::string(c.name) == "band_too_thin") {
         // 0.3 mm of exterior band: particles of radius 0.5 mm plus the skin need 0.6 mm.
         test::writeObj(dir / "thin.obj", test::makeBox({-20, -20, -2}, {20, 20, 0}));
@@ -285,14 +309,22 @@ INSTANTIATE_TEST_SUITE_P(
                               R"(scenario\.toml:19:.*grid.*no such file)"},
                       BadCase{"not_a_level_set", "grid = \"", "grid = \"@DIR@/fog.vdb\" #",
                               R"(scenario\.toml:19.*fog\.vdb.*level set)"},
+                      BadCase{"two_grids", "grid = \"", "grid = \"@DIR@/two.vdb\" #",
+                              R"(scenario\.toml:19.*two\.vdb' holds 2 grids, 'bottom' \(float\), )"
+                              R"('top' \(float\): which one is the wall)"},
                       BadCase{"band_too_thin", "grid = \"", "grid = \"@DIR@/thin.vdb\" #",
                               R"(scenario\.toml:19.*exterior band[\s\S]*mesh2sdf --band)"},
                       BadCase{"time_step_too_large", "time_step = 1e-6", "time_step = 1e-4",
                               R"(scenario\.toml:3.*time_step.*t_c/5)"},
                       BadCase{"insertion_impossible", "count = 20", "count = 20000",
-                              R"(scenario\.toml:2[2-9].*insertion.*only \d+ fit)"},
+                              R"(scenario\.toml:2[2-9].*insertion.*fills at least 26\.2 of)"},
+                      // Refused at once, before a billion diameters are drawn.
+                      BadCase{"a_billion_particles", "count = 20", "count = 1_000_000_000",
+                              R"(scenario\.toml:2[2-9].*insertion.*fills at least 1\.31e\+06)"},
                       BadCase{"negative_density", "density = 2500.0", "density = -2500.0",
-                              R"(scenario\.toml:15:.*density.*> 0)"}),
+                              R"(scenario\.toml:15:.*density.*from 1 to 100000 kg/m³)"},
+                      BadCase{"no_physical_diameter", "diameter = 1e-3", "diameter = 1e-300",
+                              R"(scenario\.toml:\d+:.*diameter.*from 1e-7 m)"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 // A cluster scheduler sends SIGTERM before it kills a job, and a closed terminal SIGHUP: both
@@ -370,6 +402,80 @@ TEST(SdfdemCommandLine, VersionAndThreads) {
     const auto j = nlohmann::json::parse(slurp(dir / "huge" / "summary.json"));
     EXPECT_EQ(j["inputs"]["threads"].get<int>(), cores);
     EXPECT_EQ(j["final"]["step"].get<int>(), 1000);
+}
+
+// A rerun into the same folder replaces what sdfdem wrote there, and only that: a file of the
+// user's in DIR/snapshots/ stays.
+TEST(SdfdemRun, ARerunKeepsTheUsersFilesInSnapshots) {
+    const auto dir = test::freshDirectory("sdfdem_rerun");
+    const auto drop = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    const fs::path out = dir / "out";
+    ToolRun r = runTool("sdfdem", "run " + drop.string() + " -q -o " + out.string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_TRUE(fs::exists(out / "snapshots" / "000000.h5"));
+    std::ofstream(out / "snapshots" / "notes.txt") << "mine\n";
+    std::ofstream(out / "snapshots" / "999999.h5") << "a snapshot of an older, longer run\n";
+    r = runTool("sdfdem", "run " + drop.string() + " -q -o " + out.string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(out / "snapshots" / "notes.txt"), "mine\n");
+    EXPECT_FALSE(fs::exists(out / "snapshots" / "999999.h5")) << "a stale snapshot was kept";
+    EXPECT_TRUE(fs::exists(out / "snapshots" / "000000.h5"));
+}
+
+// A flag's value that cannot be meant is refused, never ignored: exit 2, a message naming the
+// flag and the value, and no output directory.
+TEST(SdfdemCommandLine, BadNumbersInFlagsAreRefused) {
+    const auto dir = test::freshDirectory("sdfdem_flag_values");
+    const auto drop = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    const std::string run = "run " + drop.string() + " -q";
+    struct Case {
+        std::string args, message;
+    };
+    const std::vector<Case> cases = {
+        {run + " --end-time -1", "--end-time: '-1' is not a finite number > 0"},
+        {run + " --end-time 0", "--end-time: '0' is not a finite number > 0"},
+        {run + " --end-time nan", "--end-time: 'nan' is not a finite number > 0"},
+        {run + " --end-time inf", "--end-time: 'inf' is not a finite number > 0"},
+        {run + " --end-time 1s", "--end-time: '1s' is not a finite number > 0"},
+        {run + " --shoe-speed -1", "--shoe-speed: '-1' is not a finite number > 0"},
+        {run + " --shoe-speed 0", "--shoe-speed: '0' is not a finite number > 0"},
+        {run + " --shoe-speed nan", "--shoe-speed: 'nan' is not a finite number > 0"},
+        // Given and valid, but the drop has no shoe: refused, not ignored.
+        {run + " --shoe-speed 0.1", "--shoe-speed: " + drop.string() + " has no [die_fill]"},
+        {"sweep " + drop.string() + " --shoe-speed 0.1 --end-time nan",
+         "--end-time: 'nan' is not a finite number > 0"},
+        {"sweep " + drop.string() + " --shoe-speed 0.1 --jobs -2",
+         "--jobs: '-2' is not a whole number >= 0"},
+    };
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+        const fs::path out = dir / ("out" + std::to_string(k));
+        const ToolRun r = runTool("sdfdem", cases[k].args + " -o " + out.string(), dir);
+        EXPECT_EQ(r.code, 2) << cases[k].args << "\n" << r.err;
+        EXPECT_NE(r.err.find(cases[k].message), std::string::npos) << cases[k].args << "\n"
+                                                                   << r.err;
+        EXPECT_FALSE(fs::exists(out)) << cases[k].args;
+    }
+
+    // A run estimated above --max-memory: refused before a particle is placed, with the need.
+    ToolRun mem = runTool("sdfdem", run + " --max-memory 20KiB -o " + (dir / "mem").string(), dir);
+    EXPECT_EQ(mem.code, 2) << mem.err;
+    EXPECT_NE(mem.err.find("the run would need about "), std::string::npos) << mem.err;
+    EXPECT_NE(mem.err.find("for its 20 particles and walls, more than the limit of 20.0 KiB"),
+              std::string::npos)
+        << mem.err;
+    EXPECT_FALSE(fs::exists(dir / "mem"));
+
+    // A restart cannot end before its checkpoint.
+    const fs::path first = dir / "first";
+    ToolRun r = runTool("sdfdem", run + " --end-time 0.0005 -o " + first.string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = runTool("sdfdem",
+                "run -q --restart " + (first / "checkpoint.h5").string() + " --end-time 0.0002",
+                dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--end-time 0.0002: the checkpoint is already at t = 0.0005 s"),
+              std::string::npos)
+        << r.err;
 }
 
 }  // namespace

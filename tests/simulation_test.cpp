@@ -3,6 +3,9 @@
 // conservation, SDF wall against analytic plane, walls in motion. Every SDF wall here is a grid
 // that mesh2sdf made from a mesh, as users make them.
 #include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -228,6 +231,46 @@ TEST(Energy, ElasticFrictionlessSpheresInAnSdfBoxConserveEnergy) {
     EXPECT_EQ(sim.statistics().insideWalls, 0u);
     std::printf("energy drift over 1e5 steps: %.3g %%, %llu neighbour rebuilds\n", 100 * worst,
                 static_cast<unsigned long long>(sim.rebuildCount()));
+}
+
+// A state that stops being finite ends the run at that step, naming the particle, rather than
+// stepping on with NaN (which compares false to every bound, so no check would ever fire).
+TEST(NonFiniteState, ANaNVelocityStopsTheFirstStepNamingTheParticle) {
+    Scenario s = baseScenario(expectedContactTime(1e4, kMass, 0.5) / 50.0, 1.0, 1e4);
+    s.walls = {gridWall("plate", plateGrid())};
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    s.insertions = {listInsertion({{0, 0, kR + 1e-5}}, kD, {0.0, 0.0, 0.0}),
+                    listInsertion({{0.003, 0, kR + 1e-5}}, kD, {nan, 0.0, 0.0})};
+    Simulation sim(s);
+    sim.initialize();
+    const Particles& p = sim.particles();
+    ASSERT_EQ(p.size(), 2u);
+    const std::uint64_t bad = std::isnan(p.velocity[0].x()) ? p.id[0] : p.id[1];
+    try {
+        sim.step();
+        FAIL() << "a NaN position after the step was not noticed";
+    } catch (const NonFiniteState& e) {
+        EXPECT_EQ(e.exitCode(), 1);
+        const std::string what = e.what();
+        EXPECT_NE(what.find("step 1 (t = "), std::string::npos) << what;
+        EXPECT_NE(what.find(fmt::format("particle {} has the non-finite position (nan, ", bad)),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(std::string(e.hint()).find("time step"), std::string::npos);
+    }
+}
+
+// Infinite is not finite either: a particle thrown at an infinite speed is at infinity after
+// the step, which is an unstable run, not a particle lost through the domain's edge.
+TEST(NonFiniteState, AnInfinitePositionIsNotALostParticle) {
+    Scenario s = baseScenario(expectedContactTime(1e4, kMass, 0.5) / 50.0, 1.0, 1e4);
+    s.walls = {gridWall("plate", plateGrid())};
+    const double inf = std::numeric_limits<double>::infinity();
+    s.insertions = {listInsertion({{0, 0, kR + 1e-3}}, kD, {0.0, 0.0, inf})};
+    Simulation sim(s);
+    sim.initialize();
+    EXPECT_THROW(sim.step(), NonFiniteState);
+    EXPECT_TRUE(sim.lost().empty());
 }
 
 TEST(Reporting, OneParticleAtTheEndOfAStepIsWhatAllParticlesGive) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/stop_signal.h"
 #include "solver/engine/portable_random.h"
 
 namespace sdfdem {
@@ -44,6 +45,12 @@ double drawDiameter(const DiameterSpec& d, PortableRandom& rng) {
                                  "[min, max]",
                                  d.where),
                      "widen min/max or move the mean inside them");
+}
+
+/// A large insertion takes minutes: a stop signal (Ctrl-C) ends it at the next thousandth
+/// sphere, before anything is written.
+void stopIfAsked(std::uint64_t k) {
+    if ((k & 1023u) == 0 && stopRequested()) throw Interrupted();
 }
 
 /// Hash grid of spheres for overlap tests during placement.
@@ -123,6 +130,32 @@ double largestDiameter(const DiameterSpec& d) {
     }
 }
 
+void checkRandomInsertionFits(const InsertionSpec& spec, double density) {
+    if (spec.pattern != InsertionSpec::Pattern::Random) return;
+    const double regionVolume = (toVec(spec.regionMax) - toVec(spec.regionMin)).prod();
+    const double dMin = smallestDiameter(spec.diameter);
+    const double leastSphere = M_PI / 6.0 * dMin * dMin * dMin;
+    // The least volume the request implies: `count` spheres of the smallest diameter, or the
+    // mass's volume of solid.
+    double least = 0.0;
+    if (spec.count > 0) least = static_cast<double>(spec.count) * leastSphere;
+    if (spec.mass > 0.0) least = spec.mass / density;
+    const double fraction = least / regionVolume;
+    if (!(fraction > kRandomPackingLimit)) return;
+    const double fitting = kRandomPackingLimit * regionVolume / leastSphere;
+    throw UsageError(
+        fmt::format("{}: the request fills at least {:.3g} of the region's volume ({}), more "
+                    "than random placement can reach (about {})",
+                    spec.where, fraction,
+                    spec.count > 0
+                        ? fmt::format("{} spheres of {:.4g} mm or more", spec.count, dMin * 1e3)
+                        : fmt::format("{:.4g} kg of solid", spec.mass),
+                    kRandomPackingLimit),
+        fmt::format("ask for at most about {:.0f} spheres, enlarge the region, or use pattern = "
+                    "\"lattice\"",
+                    std::floor(fitting)));
+}
+
 std::vector<NewParticle> placeInsertion(const InsertionSpec& spec, std::uint64_t seed,
                                         std::size_t index, double density,
                                         const InsertionObstacles& obstacles) {
@@ -163,16 +196,20 @@ std::vector<NewParticle> placeInsertion(const InsertionSpec& spec, std::uint64_t
 
     // Random sequential addition. The diameters are drawn first (count, mass or volume
     // target), then placed largest first, which fills a region more easily.
+    checkRandomInsertionFits(spec, density);
     std::vector<double> diameters;
     const double regionVolume = (hi - lo).prod();
     if (spec.count > 0) {
-        for (std::uint64_t k = 0; k < spec.count; ++k)
+        for (std::uint64_t k = 0; k < spec.count; ++k) {
+            stopIfAsked(k);
             diameters.push_back(drawDiameter(spec.diameter, rng));
+        }
     } else {
         const bool byMass = spec.mass > 0.0;
         const double target = byMass ? spec.mass : spec.volumeFraction * regionVolume;
         double total = 0.0;
         while (total < target) {
+            stopIfAsked(diameters.size());
             const double d = drawDiameter(spec.diameter, rng);
             const double v = M_PI / 6.0 * d * d * d;
             total += byMass ? v * density : v;
@@ -182,6 +219,7 @@ std::vector<NewParticle> placeInsertion(const InsertionSpec& spec, std::uint64_t
     std::stable_sort(diameters.begin(), diameters.end(), std::greater<double>());
     constexpr int kAttempts = 2000;
     for (std::size_t k = 0; k < diameters.size(); ++k) {
+        stopIfAsked(k);
         const double r = 0.5 * diameters[k];
         bool placed = false;
         for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {

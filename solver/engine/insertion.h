@@ -28,6 +28,19 @@ double smallestDiameter(const DiameterSpec& d);
 /// The largest diameter a distribution can produce (for the neighbour skin and wall bands).
 double largestDiameter(const DiameterSpec& d);
 
+/// The densest random sequential packing of spheres fills about 0.38 of a box (0.38 for equal
+/// spheres: Cooper 1988, Phys. Rev. A 38, 522; Torquato, Uche & Stillinger 2006, Phys. Rev.
+/// E 74, 061308); no random
+/// insertion can place more.
+constexpr double kRandomPackingLimit = 0.38;
+
+/// Throws UsageError, before anything is drawn or allocated, when a random insertion by count
+/// or mass asks for more sphere volume than random placement can fit in its region: even at
+/// its smallest diameter the request fills more than kRandomPackingLimit of it.
+/// @param spec     the insertion (other patterns pass)
+/// @param density  of its material (for insertion by mass)
+void checkRandomInsertionFits(const InsertionSpec& spec, double density);
+
 /// Everything an insertion must not overlap: existing particles and the walls.
 struct InsertionObstacles {
     const std::vector<Vec3>* positions = nullptr;  ///< existing particles

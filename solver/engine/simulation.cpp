@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/sha256.h"
+#include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
 #include "solver/engine/insertion.h"
 #include "solver/engine/pair_force_batch.h"
@@ -26,9 +27,25 @@ std::uint32_t blockCountOf(std::size_t n) {
     return static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
 }
 
-/// True when x lies outside the box [lo, hi] (the domain: particles there are removed).
+/// True when x lies outside the box [lo, hi] (the domain: particles there are removed), or is
+/// not a point at all: written as "not inside", a NaN coordinate counts as outside, so the one
+/// test of the drift pass also finds a state that stopped being finite (removeLost).
 bool outsideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
-    return (x.array() < lo.array()).any() || (x.array() > hi.array()).any();
+    return !((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all());
+}
+
+/// The grid file of a wall without grid_name must hold one grid: which of several is the wall
+/// is not guessed (a die file with its shoe in it would give the wrong one quietly).
+void requireTheOnlyGrid(const WallSpec& spec) {
+    if (!spec.gridName.empty()) return;
+    const std::vector<GridListing> grids = listGrids(spec.gridFile);
+    if (grids.size() <= 1) return;
+    std::string names;
+    for (const GridListing& g : grids)
+        names += fmt::format("{}'{}' ({})", names.empty() ? "" : ", ", g.name, g.valueType);
+    throw UsageError(fmt::format("'{}' holds {} grids, {}: which one is the wall?",
+                                 spec.gridFile.string(), grids.size(), names),
+                     fmt::format("name it in the wall: grid_name = \"{}\"", grids.front().name));
 }
 
 }  // namespace
@@ -46,6 +63,8 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
     double dMax = 0.0;
     for (const InsertionSpec& ins : scenario_.insertions) {
         insertionMaterial_.push_back(table_.materialIndex(ins.material, ins.where));
+        // Every insertion, also those due later, before any of them allocates.
+        checkRandomInsertionFits(ins, scenario_.materials[insertionMaterial_.back()].density);
         dMax = std::max(dMax, largestDiameter(ins.diameter));
         if ((toVec(ins.regionMin).array() < domainMin_.array()).any() ||
             (toVec(ins.regionMax).array() > domainMax_.array()).any()) {
@@ -82,6 +101,7 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
             need.purpose = fmt::format("particles of radius {:.4g} mm plus the skin {:.4g} mm",
                                        0.5 * dMax * 1e3, skin_ * 1e3);
             try {
+                requireTheOnlyGrid(spec);
                 WallGrid grid = loadWallGrid(spec.gridFile, spec.gridName, need);
                 for (const std::string& w : grid.warnings)
                     if (warn_) warn_(fmt::format("wall '{}': {}", spec.name, w));
@@ -489,6 +509,16 @@ Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
 }
 
 void Simulation::removeLost() {
+    for (std::size_t k = 0; k < particles_.size(); ++k) {
+        const Vec3& x = particles_.position[k];
+        if (x.allFinite()) continue;
+        throw NonFiniteState(
+            fmt::format("step {} (t = {:.6g} s): particle {} has the non-finite position ({}, {}, "
+                        "{}); the run became unstable",
+                        step_, time_, particles_.id[k], x.x(), x.y(), x.z()),
+            "the time step is too large for the contacts, or a value of the scenario is not "
+            "physical: check time_step against the contact time, the stiffness and the materials");
+    }
     takeHistory();
     std::vector<char> keep(particles_.size(), 1);
     for (std::size_t k = 0; k < particles_.size(); ++k) {

@@ -21,6 +21,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
 #include "solver/engine/block_scheduler.h"
 #include "solver/engine/contact_table.h"
 #include "solver/engine/neighbor_list.h"
@@ -59,6 +60,14 @@ struct StepStatistics {
     std::uint64_t insideWalls = 0;  ///< particles whose centre is inside a wall (φ < 0)
     OverlapExtreme maxPairOverlap;  ///< other = particle j's slot
     OverlapExtreme maxWallOverlap;  ///< other = the wall's index
+};
+
+/// The state stopped being finite: after a step a particle's position is NaN or infinite. An
+/// InputError (exit 1): the scenario's physics is unstable (a time step too large for its
+/// contacts), not the program at fault. Thrown by step(); the state is not usable after it.
+class NonFiniteState : public InputError {
+  public:
+    using InputError::InputError;
 };
 
 /// Everything a restart needs to continue bit-identically (checkpoint.h writes it).

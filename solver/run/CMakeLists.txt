@@ -7,6 +7,7 @@ add_library(sdfdem_run STATIC
   overlap_record.cpp
   run_config.cpp
   run_job.cpp
+  run_memory.cpp
   run_outputs.cpp
   run_progress.cpp
   run_report.cpp

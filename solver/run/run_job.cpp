@@ -8,10 +8,13 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/memory_size.h"
 #include "solver/diefill/die_fill_observer.h"
 #include "solver/engine/simulation.h"
+#include "solver/run/checkpoint.h"
 #include "solver/run/overlap_record.h"
 #include "solver/run/run_config.h"
+#include "solver/run/run_memory.h"
 #include "solver/run/run_outputs.h"
 #include "solver/run/run_progress.h"
 #include "solver/run/run_summary.h"
@@ -51,6 +54,37 @@ std::optional<DieFillObserver> startDieFill(const RunConfig& config, Simulation&
     return dieFill;
 }
 
+/// Steps the simulation; a state that stopped being finite ends the run with what the user can
+/// go back to: the last checkpoint, written before the step that failed, if there is one.
+void stepOrSayWhereToGoBack(Simulation& sim, const std::filesystem::path& dir) {
+    try {
+        sim.step();
+    } catch (const NonFiniteState& e) {
+        const std::filesystem::path checkpoint = dir / "checkpoint.h5";
+        std::string back = fmt::format(
+            "; no checkpoint was written before it ([output] checkpoint_interval keeps them)");
+        if (std::filesystem::exists(checkpoint))
+            back = fmt::format("; the last checkpoint, from before it, is {} (step {})",
+                               checkpoint.string(), readCheckpoint(checkpoint).state.step);
+        throw NonFiniteState(e.what(), e.hint() + back);
+    }
+}
+
+/// Refuses, before any particle is placed, a run whose estimated memory is above the limit.
+void checkRunMemory(const Scenario& scenario, const std::string& maxMemory) {
+    const std::size_t limit =
+        maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(maxMemory, "--max-memory");
+    const RunMemory need = estimateRunMemory(scenario);
+    if (!(need.bytes > static_cast<double>(limit))) return;
+    throw UsageError(
+        fmt::format("{}: the run would need about {} for its {:.3g} particles and walls, more "
+                    "than the limit of {}",
+                    scenario.file.string(), formatBytes(need.bytes), need.particles,
+                    formatBytes(static_cast<double>(limit))),
+        "insert fewer or larger particles (a coarse grain), or raise --max-memory (default: 80% "
+        "of the RAM)");
+}
+
 std::vector<std::string> wallNames(const Scenario& scenario) {
     std::vector<std::string> names;
     for (const WallSpec& w : scenario.walls) names.push_back(w.name);
@@ -65,7 +99,9 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     // 1. Everything that can be wrong with the input, before any output exists.
     const RunConfig config = resolveRunConfig(options);
     const Scenario& scenario = config.scenario;
-    Simulation sim(scenario, [&](const std::string& w) { progress.message("warning: " + w); });
+    Simulation sim(scenario,
+                   [&](const std::string& w) { progress.warning("sdfdem: warning: " + w); });
+    checkRunMemory(scenario, options.maxMemory);  // before any particle is placed
     startSimulation(sim, config, options, progress);
     std::optional<DieFillObserver> dieFill = startDieFill(config, sim, progress);
     DieFillObserver* const fill = dieFill ? &*dieFill : nullptr;
@@ -87,7 +123,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     StepLoopProgress loop(progress, scenario.simulation.name, sim, endStep);
     while (sim.stepCount() < endStep && !(fill && fill->done())) {
         const std::string phase = fill ? fill->phaseLabel() : "run";  // this step's phase
-        sim.step();
+        stepOrSayWhereToGoBack(sim, config.outputDir);
         overlaps.observe(sim, phase, walls);
         if (fill) fill->afterStep(sim);
         outputs.afterStep(sim);

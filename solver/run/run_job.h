@@ -31,6 +31,7 @@ struct RunOptions {
     int threads = -1;                 ///< < 0: the scenario's setting
     std::optional<double> endTime;    ///< overrides [simulation] end_time
     std::optional<double> shoeSpeed;  ///< overrides [die_fill] shoe_speed
+    std::string maxMemory;            ///< --max-memory ("8GiB"); empty: 80% of the RAM
 };
 
 struct RunResult {

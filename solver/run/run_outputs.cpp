@@ -67,7 +67,8 @@ void clearPreviousRun(const std::filesystem::path& dir) {
     for (const char* name : {"snapshots.h5", "snapshots.xdmf", "walls.h5", "series.csv",
                              "summary.json", "checkpoint.h5", "diefill.h5"})
         std::filesystem::remove(dir / name);
-    std::filesystem::remove_all(dir / "snapshots");
+    // DIR/snapshots/NNNNNN.h5 of an earlier run are removed by the SnapshotWriter, which knows
+    // its own names; a file of the user's beside them stays.
     // The pictures of an earlier run, whose front views are named by their times and would
     // otherwise stand beside the new ones; anything else in images/ is left alone.
     std::error_code ec;

@@ -17,14 +17,14 @@ namespace {
 void readDistributionParameters(const Section& t, const std::string& why, DiameterSpec& d) {
     using Distribution = DiameterSpec::Distribution;
     if (d.distribution == Distribution::Uniform) {
-        d.min = t.requiredNumber("min", Range::Positive, why);
-        d.max = t.requiredNumber("max", Range::Positive, why);
+        d.min = t.requiredNumber("min", Range::Diameter, why);
+        d.max = t.requiredNumber("max", Range::Diameter, why);
         if (!(d.max > d.min)) {
             t.fail("max", fmt::format("must be > min ({}), got {}", formatNumber(d.min),
                                       formatNumber(d.max)));
         }
     } else {
-        d.mean = t.requiredNumber("mean", Range::Positive, why);
+        d.mean = t.requiredNumber("mean", Range::Diameter, why);
         d.std = t.requiredNumber("std", Range::NonNegative, why);
         d.min = t.number("min", 0.0, Range::NonNegative);
         d.max = t.number("max", 0.0, Range::NonNegative);
@@ -43,7 +43,7 @@ DiameterSpec readDiameter(const Section& s) {
     const toml::node* n = s.get("diameter");
     if (!n) s.missing("diameter");
     if (n->is_number()) {
-        d.value = *s.number("diameter", Range::Positive);
+        d.value = *s.number("diameter", Range::Diameter);
         return d;
     }
     if (!n->is_table()) {

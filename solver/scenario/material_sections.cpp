@@ -17,7 +17,7 @@ MaterialSpec readMaterial(const Section& s, Names& names) {
     MaterialSpec m;
     m.name = s.requiredString("name");
     names.add(s, "name", m.name);
-    m.density = s.requiredNumber("density", Range::Positive);
+    m.density = s.requiredNumber("density", Range::Density);
     m.restitution = s.number("restitution", m.restitution, Range::Restitution);
     m.friction = s.number("friction", m.friction, Range::NonNegative);
     m.rollingFriction = s.number("rolling_friction", m.rollingFriction, Range::NonNegative);

@@ -228,6 +228,21 @@ void Section::checkRange(std::string_view key, double v, Range range) const {
                 fail(key, fmt::format("must be in (0, 1] (0 < e <= 1), got {}", got));
             }
             return;
+        case Range::Diameter:
+            if (!(v >= 1e-7 && v <= 10.0)) {
+                fail(key,
+                     fmt::format("must be a particle diameter from 1e-7 m (0.1 µm) to 10 m, "
+                                 "got {}",
+                                 got),
+                     "the scenario's lengths are in metres: 50 µm is 50e-6");
+            }
+            return;
+        case Range::Density:
+            if (!(v >= 1.0 && v <= 1e5)) {
+                fail(key, fmt::format("must be a density from 1 to 100000 kg/m³, got {}", got),
+                     "e.g. 2500 for glass, 7870 for iron");
+            }
+            return;
         case Range::PackingFraction:
             // Random packings of spheres cannot exceed ~0.64; 0.74 is the densest packing.
             if (!(v > 0.0 && v < 0.74)) {
