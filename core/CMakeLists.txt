@@ -1,11 +1,13 @@
 # sdfdem_core: what every sdfdem program shares and that needs no heavy library:
-# the error tiers, length quantities ("1.5mm", "4vox"), atomic output files, progress and
-# the stop signals it polls, thread counts.
+# the error tiers, length quantities ("1.5mm", "4vox"), atomic output files, the check that no
+# output destroys an input (output_paths.h), memory sizes, progress and the stop signals it
+# polls, thread counts.
 add_library(sdfdem_core STATIC
   atomic_file.cpp
   error.cpp
   length_spec.cpp
   memory_size.cpp
+  output_paths.cpp
   progress.cpp
   sha256.cpp
   stop_signal.cpp

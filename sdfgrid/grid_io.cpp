@@ -1,6 +1,9 @@
 #include "sdfgrid/grid_io.h"
 
 #include <mutex>
+#include <ostream>
+
+#include <openvdb/io/Archive.h>
 
 #include <fmt/format.h>
 
@@ -15,16 +18,35 @@ void initializeOpenVdb() {
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-void writeGridFile(const fs::path& path, const openvdb::GridCPtrVec& grids) {
-    initializeOpenVdb();
-    AtomicFile out(path);
-    try {
-        openvdb::io::File file(out.tempPath().string());
-        file.write(grids);
-        file.close();
-    } catch (const openvdb::Exception& e) {
-        throw FileError(fmt::format("cannot write '{}': {}", path.string(), e.what()));
+namespace {
+
+// io::File::write is Archive::write on an std::ofstream it never checks, so a full disk gives a
+// truncated .vdb and no error. This is the same write (the same bytes: a seekable archive with
+// Archive's defaults, as io::File has them) on a stream that AtomicFile checks.
+class VdbArchiveWriter : public openvdb::io::Archive {
+  public:
+    void writeTo(std::ostream& os, const openvdb::GridCPtrVec& grids) const {
+        Archive::write(os, grids, /*seekable=*/true);
     }
+};
+
+}  // namespace
+
+void writeGrids(AtomicFile& out, const openvdb::GridCPtrVec& grids) {
+    initializeOpenVdb();
+    try {
+        out.writeStream([&](std::ostream& os) { VdbArchiveWriter().writeTo(os, grids); });
+    } catch (const FileError&) {
+        throw;
+    } catch (const std::exception& e) {
+        // OpenVDB may throw once its stream has failed (offsets it cannot tell): the same fault.
+        out.fail(e.what());
+    }
+}
+
+void writeGridFile(const fs::path& path, const openvdb::GridCPtrVec& grids) {
+    AtomicFile out(path);
+    writeGrids(out, grids);
     out.commit();
 }
 

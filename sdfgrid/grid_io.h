@@ -3,6 +3,7 @@
 //
 // Example:
 //   writeGridFile("die.vdb", {grid});                      // atomic: temp file + rename
+//   AtomicFile vdb("die.vdb");  writeGrids(vdb, {grid});   // committed by the caller
 //   openvdb::GridBase::Ptr g = readGridFile("die.vdb", "die");
 #pragma once
 
@@ -12,14 +13,21 @@
 
 #include <openvdb/openvdb.h>
 
+#include "core/atomic_file.h"
+
 namespace sdfdem {
 
 /// openvdb::initialize(), once per process; every function here calls it.
 void initializeOpenVdb();
 
 /// Writes `grids` to `path` through a temporary file in the same directory, renamed into
-/// place when complete. Throws UsageError if the directory is not writable.
+/// place when complete. Throws UsageError if the directory is not writable, FileError if a
+/// write fails (a full disk): then `path` keeps what it held.
 void writeGridFile(const std::filesystem::path& path, const openvdb::GridCPtrVec& grids);
+
+/// Writes `grids` into `out`'s temporary file, for a caller that commits it with its other
+/// outputs (AtomicFile::commitAll). Throws FileError if a write fails.
+void writeGrids(AtomicFile& out, const openvdb::GridCPtrVec& grids);
 
 /// Names and value types of the grids in a file, in file order.
 struct GridListing {

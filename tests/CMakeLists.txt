@@ -2,6 +2,8 @@
 set(SDFDEM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_executable(sdfdem_tests
   test_meshes.cpp
+  atomic_file_test.cpp
+  output_paths_test.cpp
   length_spec_test.cpp
   narrow_band_test.cpp
   mesh_import_test.cpp

@@ -533,3 +533,22 @@ TEST(ImagingPng, AtomicWriteLeavesNoTemporaryFile) {
     EXPECT_THROW(writePng(c, dir / "missing" / "b.png"), UsageError);
     EXPECT_FALSE(fs::exists(dir / "missing"));
 }
+
+// stbi_write_png ignores fwrite's errors: on a full disk (/dev/full under the temporary's
+// name) it would report success for a cut picture. The picture is written by AtomicFile, so
+// the failure is a FileError and the previous picture stays.
+TEST(ImagingPng, AFullDiskIsAnErrorAndKeepsThePreviousPicture) {
+    const fs::path dir = freshDir("full_disk");
+    writePng(Canvas(20, 10, Rgb{10, 200, 30}), dir / "a.png");
+    {
+        AtomicFile out(dir / "a.png");
+        fs::remove(out.tempPath());
+        fs::create_symlink("/dev/full", out.tempPath());
+        EXPECT_THROW(writePng(Canvas(20, 10, Rgb{200, 10, 30}), out), FileError);
+        EXPECT_THROW(out.commit(), FileError);
+    }
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    EXPECT_EQ(names, std::vector<std::string>{"a.png"});
+    EXPECT_EQ(readPng(dir / "a.png").at(3, 3), (Rgb{10, 200, 30}));
+}

@@ -196,7 +196,7 @@ TEST(Mesh2SdfCli, BadInputGivesItsExitCodeAMessageAndNoOutput) {
          "more than OpenVDB's 32-bit coordinates address"},
         {box + " -o " +
              (root ? (dir / "absent" / "out.vdb").string() : (dir / "locked" / "out.vdb").string()),
-         2, root ? "does not exist" : "not writable"},
+         2, root ? "does not exist" : "cannot create a file in"},
     };
     for (const Case& c : cases) {
         const ToolRun r = run(c.args, dir);

@@ -1,4 +1,4 @@
-// The grid file contract: metadata round trip, validation on load, atomic writing.
+// The grid file contract: metadata round trip, validation on load, writing that fails loudly.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -116,29 +116,27 @@ TEST(GridIo, UnreadableFilesNameTheProblem) {
               std::string::npos);
 }
 
-TEST(AtomicFile, LeavesNothingUnlessCommittedAndKeepsTheOldFile) {
-    const auto dir = test::freshDirectory("atomic");
-    std::ofstream(dir / "out.txt") << "old";
+// A disk that fills while the grid is written (/dev/full under the temporary's name): a
+// FileError naming the file, and the grid that was there before stays as it was. OpenVDB's own
+// io::File::write reports nothing and leaves a truncated file.
+TEST(GridIo, AFullDiskIsAnErrorAndKeepsThePreviousFile) {
+    const auto dir = test::freshDirectory("gridio_full");
+    writeGridFile(dir / "g.vdb", {smallLevelSet("g")});
+    const auto size = fs::file_size(dir / "g.vdb");
     {
-        AtomicFile f(dir / "out.txt");
-        std::ofstream(f.tempPath()) << "half-written";
-    }  // no commit: as if an exception had left the scope
-    std::ifstream in(dir / "out.txt");
-    std::string text;
-    in >> text;
-    EXPECT_EQ(text, "old");
+        AtomicFile out(dir / "g.vdb");
+        fs::remove(out.tempPath());
+        fs::create_symlink("/dev/full", out.tempPath());
+        const std::string message = errorOf([&] { writeGrids(out, {smallLevelSet("h")}); });
+        EXPECT_NE(message.find("cannot write"), std::string::npos) << message;
+        EXPECT_NE(message.find("g.vdb"), std::string::npos) << message;
+        EXPECT_THROW(out.commit(), FileError);
+    }
+    EXPECT_EQ(fs::file_size(dir / "g.vdb"), size);
+    EXPECT_EQ(readGridFile(dir / "g.vdb", "")->getName(), "g");
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
-    EXPECT_EQ(files, 1u);
-    {
-        AtomicFile f(dir / "out.txt");
-        std::ofstream(f.tempPath()) << "new";
-        f.commit();
-    }
-    std::ifstream again(dir / "out.txt");
-    again >> text;
-    EXPECT_EQ(text, "new");
-    EXPECT_THROW(AtomicFile(dir / "no" / "such" / "dir.txt"), UsageError);
+    EXPECT_EQ(files, 1u) << "a temporary was left";
 }
 
 }  // namespace

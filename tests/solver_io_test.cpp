@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "sdfgrid/grid_io.h"
 #include "solver/output/hdf5_file.h"
+#include "solver/output/series_file.h"
 #include "solver/output/snapshot_file.h"
 #include "solver/output/wall_surface.h"
 
@@ -261,6 +262,30 @@ TEST(Hdf5File, ErrorsNameFileAndObject) {
             cut.readDoubles("/group/value");
         },
         InputError);
+}
+
+// Every write to /dev/full fails (ENOSPC). Wherever HDF5 notices — creating, writing or
+// flushing at close — it is an output that cannot be written (FileError, exit 2), not bad
+// data (exit 1).
+TEST(Hdf5File, AFullDiskIsAFileErrorNotBadData) {
+    bool fileError = false;
+    try {
+        Hdf5File f = Hdf5File::create("/dev/full");
+        const std::vector<double> values(100000, 1.0);
+        f.writeDoubles("/x", values.data(), {values.size()});
+        f.writeAttribute("/", "time", 0.5);
+        f.close();
+    } catch (const FileError&) {
+        fileError = true;
+    } catch (const InputError& e) {
+        ADD_FAILURE() << "a full disk reported as bad data: " << e.what();
+    }
+    EXPECT_TRUE(fileError);
+}
+
+// series.csv is appended as the run goes; a row the disk did not take stops the run.
+TEST(SeriesFile, AFullDiskIsAFileError) {
+    EXPECT_THROW(SeriesFile::create("/dev/full", ""), FileError);
 }
 
 TEST(Hdf5File, MoveOnlyAndClosedFile) {

@@ -19,6 +19,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_paths.h"
 #include "solver/diefill/die_fill_pictures.h"
 #include "solver/scenario/scenario.h"
 
@@ -171,17 +172,15 @@ SweepResult runSweep(const SweepOptions& o, Progress& progress) {
     if (v.size() >= 3) result.fit = fitCriticalVelocity(v, d);
 
     AtomicFile csv(result.outputDir / "sweep.csv");
-    {
-        std::ofstream out(csv.tempPath());
-        out << "shoe_speed_m_s,fill_ratio,die_mass_kg,wall_clock_s,ok,law_fill_ratio\n";
-        for (const SweepPoint& p : points) {
-            const double law = result.fit && result.fit->ok()
-                                   ? criticalVelocityLaw(p.speed, result.fit->vc, result.fit->n)
-                                   : std::nan("");
-            out << fmt::format("{:.17g},{:.17g},{:.17g},{:.3f},{},{:.17g}\n", p.speed, p.fillRatio,
-                               p.dieMass, p.wallClock, p.ok ? 1 : 0, law);
-        }
+    std::string text = "shoe_speed_m_s,fill_ratio,die_mass_kg,wall_clock_s,ok,law_fill_ratio\n";
+    for (const SweepPoint& p : points) {
+        const double law = result.fit && result.fit->ok()
+                               ? criticalVelocityLaw(p.speed, result.fit->vc, result.fit->n)
+                               : std::nan("");
+        text += fmt::format("{:.17g},{:.17g},{:.17g},{:.3f},{},{:.17g}\n", p.speed, p.fillRatio,
+                            p.dieMass, p.wallClock, p.ok ? 1 : 0, law);
     }
+    csv.write(text);
     csv.commit();
     writeSweepPlot(result, scenario.simulation.name, result.outputDir / "sweep.png");
     return result;

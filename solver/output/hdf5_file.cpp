@@ -167,6 +167,14 @@ void Hdf5File::requireOpen(const std::string& object) const {
     }
 }
 
+void Hdf5File::failWrite(const std::string& what, const std::string& object) const {
+    // A write that fails is an output that cannot be written (a full disk): exit 2, not bad data.
+    const std::string detail = hdf5Detail();
+    throw FileError(fmt::format("'{}': {} '{}'{}", path_.string(), what, object,
+                                detail.empty() ? "" : ": " + detail),
+                    "free space on the disk, or choose an output on another disk");
+}
+
 void Hdf5File::fail(const std::string& what, const std::string& object) const {
     const std::string detail = hdf5Detail();
     throw InputError(fmt::format("'{}': {} '{}'{}", path_.string(), what, object,
@@ -276,12 +284,12 @@ void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType, std::
     Handle dataset(
         H5Dcreate2(id_, p.c_str(), fileType, space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
         H5Dclose);
-    if (!dataset.valid()) fail("cannot create dataset", p);
+    if (!dataset.valid()) failWrite("cannot create dataset", p);
     // An empty dataset needs no write, and H5Dwrite refuses a null buffer even for 0 values.
     if (elementCount(shape) == 0) return;
     if (data == nullptr) fail("no data given for dataset", p);
     if (H5Dwrite(dataset.get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-        fail("cannot write dataset", p);
+        failWrite("cannot write dataset", p);
     }
 }
 
@@ -493,8 +501,8 @@ void Hdf5File::writeScalarAttribute(const std::string& objectPath, const std::st
     Handle attribute(
         H5Acreate2(object.get(), name.c_str(), fileType, space.get(), H5P_DEFAULT, H5P_DEFAULT),
         H5Aclose);
-    if (!attribute.valid()) fail("cannot create attribute", where);
-    if (H5Awrite(attribute.get(), memType, value) < 0) fail("cannot write attribute", where);
+    if (!attribute.valid()) failWrite("cannot create attribute", where);
+    if (H5Awrite(attribute.get(), memType, value) < 0) failWrite("cannot write attribute", where);
 }
 
 void Hdf5File::writeAttribute(const std::string& objectPath, const std::string& name,

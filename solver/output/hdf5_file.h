@@ -1,5 +1,6 @@
 // A small RAII layer over the HDF5 C API: one open file, datasets and attributes by path,
-// every failure an InputError that names the file and the object.
+// every failure an InputError that names the file and the object (a FileError when data
+// cannot be written, as on a full disk).
 //
 // Why not the HDF5 C++ API: Debian's libhdf5-cpp is built separately from the C library and
 // adds nothing we need; the C API is stable across 1.10 and 1.12 for the calls used here.
@@ -142,6 +143,7 @@ class Hdf5File {
     void readScalarAttribute(const std::string& objectPath, const std::string& name,
                              std::int64_t memType, bool integer, void* value) const;
     [[noreturn]] void fail(const std::string& what, const std::string& object) const;
+    [[noreturn]] void failWrite(const std::string& what, const std::string& object) const;
     [[noreturn]] void notA(const char* kind, const std::string& object) const;
     void requireOpen(const std::string& object) const;
 

@@ -1,5 +1,7 @@
 #include "solver/output/series_file.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -17,12 +19,26 @@ std::string SeriesFile::header(const std::string& extraHeader) {
     return h;
 }
 
+namespace {
+
+// Rows are flushed as they are written: a failed write (a full disk) shows at the flush at the
+// latest, and stops the run with the file named rather than leaving a series with rows missing.
+void flushOrThrow(std::FILE* f, const std::filesystem::path& path) {
+    if (std::fflush(f) != 0 || std::ferror(f)) {
+        throw FileError(fmt::format("cannot write '{}': {}", path.string(), std::strerror(errno)),
+                        "free space on the disk, or choose an output on another disk");
+    }
+}
+
+}  // namespace
+
 SeriesFile SeriesFile::create(const std::filesystem::path& path, const std::string& extraHeader) {
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) throw UsageError(fmt::format("cannot write {}", path.string()), "check the -o folder");
+    SeriesFile file(path, f);
     std::fprintf(f, "%s\n", header(extraHeader).c_str());
-    std::fflush(f);
-    return SeriesFile(path, f);
+    flushOrThrow(f, path);
+    return file;
 }
 
 SeriesFile SeriesFile::resume(const std::filesystem::path& path, std::uint64_t step,
@@ -41,9 +57,10 @@ SeriesFile SeriesFile::resume(const std::filesystem::path& path, std::uint64_t s
     in.close();
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) throw UsageError(fmt::format("cannot write {}", path.string()), "check the -o folder");
+    SeriesFile file(path, f);
     std::fputs(kept.c_str(), f);
-    std::fflush(f);
-    return SeriesFile(path, f);
+    flushOrThrow(f, path);
+    return file;
 }
 
 SeriesFile::~SeriesFile() {
@@ -61,7 +78,7 @@ void SeriesFile::append(const Simulation& sim, const std::string& extraValues) {
                  sim.lost().size(), static_cast<unsigned long long>(st.insideWalls));
     if (!extraValues.empty()) std::fprintf(file_, ",%s", extraValues.c_str());
     std::fputc('\n', file_);
-    std::fflush(file_);
+    flushOrThrow(file_, path_);
 }
 
 }  // namespace sdfdem

@@ -439,23 +439,19 @@ void SnapshotWriter::writeIndex() const {
         out.commit();
     }
     AtomicFile out(dir_ / kXdmfFile);
-    {
-        std::ofstream xml(out.tempPath(), std::ios::binary | std::ios::trunc);
-        xml << "<?xml version=\"1.0\" ?>\n"
-               "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-               "<Xdmf Version=\"2.0\">\n"
-               "  <Domain>\n"
-               "    <Grid Name=\"snapshots\" GridType=\"Collection\" "
-               "CollectionType=\"Temporal\">\n";
-        for (const Record& r : records_) xml << r.xdmf;
-        xml << "    </Grid>\n"
-               "  </Domain>\n"
-               "</Xdmf>\n";
-        xml.close();
-        if (!xml) {
-            throw FileError(fmt::format("cannot write '{}'", (dir_ / kXdmfFile).string()));
-        }
-    }
+    std::string xml =
+        "<?xml version=\"1.0\" ?>\n"
+        "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+        "<Xdmf Version=\"2.0\">\n"
+        "  <Domain>\n"
+        "    <Grid Name=\"snapshots\" GridType=\"Collection\" "
+        "CollectionType=\"Temporal\">\n";
+    for (const Record& r : records_) xml += r.xdmf;
+    xml +=
+        "    </Grid>\n"
+        "  </Domain>\n"
+        "</Xdmf>\n";
+    out.write(xml);
     out.commit();
 }
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.h"
+#include "core/output_paths.h"
 #include "sdfgrid/grid_validation.h"
 #include "solver/diefill/die_fill_observer.h"
 

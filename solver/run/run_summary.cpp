@@ -116,10 +116,7 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
 
 void writeRunSummary(const std::filesystem::path& path, const nlohmann::json& summary) {
     AtomicFile file(path);
-    std::ofstream o(file.tempPath());
-    o << summary.dump(2) << "\n";
-    o.close();
-    if (!o) throw UsageError(fmt::format("cannot write {}", path.string()));
+    file.write(summary.dump(2) + "\n");
     file.commit();
 }
 

@@ -3,7 +3,6 @@
 #include <tbb/parallel_invoke.h>
 
 #include <chrono>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <ostream>
@@ -128,7 +127,7 @@ openvdb::FloatGrid::Ptr computeGrid(const TriangleMesh& mesh, bool winding,
 
 void writeReportFile(const std::filesystem::path& path, const json& report) {
     AtomicFile file(path);
-    std::ofstream(file.tempPath()) << report.dump(2) << "\n";
+    file.write(report.dump(2) + "\n");
     file.commit();
 }
 

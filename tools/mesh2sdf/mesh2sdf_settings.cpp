@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_paths.h"
 #include "mesh/angle_spec.h"
 #include "tools/mesh2sdf/memory_limit.h"
 

@@ -1,7 +1,6 @@
 #include "tools/sdfcheck/sdfcheck_job.h"
 
 #include <cmath>
-#include <fstream>
 #include <ostream>
 
 #include <fmt/format.h>
@@ -9,6 +8,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/length_spec.h"
+#include "core/output_paths.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
 #include "tools/sdfcheck/fitness_checks.h"
@@ -88,7 +88,7 @@ std::vector<SlicePicture> writeSlices(const SdfCheckOptions& o, const WallGrid& 
 
 void writeReportFile(const fs::path& path, const nlohmann::json& report) {
     AtomicFile file(path);
-    std::ofstream(file.tempPath()) << report.dump(2) << "\n";
+    file.write(report.dump(2) + "\n");
     file.commit();
 }
 
