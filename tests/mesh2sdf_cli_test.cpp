@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -253,6 +254,72 @@ TEST(Mesh2SdfCli, FailedRunKeepsThePreviousGood) {
 
 std::string bytes(const fs::path& p) {
     return test::slurp(p);
+}
+
+// No output may destroy a file: the input mesh (however its path is spelt, or a hard link to
+// it), the other output, a device or a directory; and a destination that cannot take a file is
+// found before the work. Each is refused with exit 2 and the flag named, before the mesh is
+// even read, and nothing is written.
+TEST(Mesh2SdfCli, OutputsThatWouldDestroyAFileAreRefusedBeforeAnyWork) {
+    const auto dir = test::freshDirectory("cli_destroy");
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    fs::create_hard_link(dir / "box.obj", dir / "link.obj");
+    fs::create_directories(dir / "sub");
+    const std::string mesh = bytes(dir / "box.obj");
+    const std::string in = (dir / "box.obj").string() + " --voxel 0.5mm";
+    const std::string out = (dir / "g.vdb").string();
+    struct Case {
+        std::string args;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {"-o " + (dir / "box.obj").string(), ": is the input mesh"},
+        {"-o " + (dir / "sub" / ".." / "." / "box.obj").string(), ": is the input mesh"},
+        {"-o " + (dir / "link.obj").string(), ": is the input mesh"},
+        {"-o " + out + " --report " + (dir / "box.obj").string(), "--report "},
+        {"-o " + out + " --report " + out, "is the same file as -o"},
+        {"-o /dev/null", "-o /dev/null: exists and is a character device"},
+        {"-o /dev/full", "-o /dev/full: exists and is a character device"},
+        {"-o " + (dir / "sub").string(), "is a directory"},
+        {"-o " + out + " --report /proc/r.json", "--report /proc/r.json: cannot create a file"},
+        {"-o " + (dir / (std::string(300, 'a') + ".vdb")).string(), "more than the 255"},
+    };
+    for (const Case& c : cases) {
+        const ToolRun r = run(in + " " + c.args, dir);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find("hint:"), std::string::npos) << r.err;
+        EXPECT_EQ(r.out, "") << "the mesh was read";
+        EXPECT_EQ(bytes(dir / "box.obj"), mesh) << c.args;
+        EXPECT_FALSE(fs::exists(dir / "g.vdb")) << c.args;
+        EXPECT_TRUE(fs::is_directory(dir / "sub"));
+    }
+}
+
+// A disk that fills while the grid is written. A file size limit makes every write past it fail
+// (EFBIG) as a full disk's do (ENOSPC), without root: exit 2, the previous grid stays as it
+// was, and neither the report nor a temporary file is left.
+TEST(Mesh2SdfCli, AFullDiskExitsTwoAndKeepsThePreviousGrid) {
+    const auto dir = test::freshDirectory("cli_full_disk");
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    const std::string args = (dir / "box.obj").string() + " -o " + (dir / "box.vdb").string() +
+                             " --voxel 0.25mm --quiet";
+    ASSERT_EQ(run(args, dir).code, 0);
+    const std::string good = bytes(dir / "box.vdb");
+    ASSERT_GT(good.size(), 16384u);
+    // 4 KiB: room for the error message, not for the grid.
+    const ToolRun r = test::runToolWithFileSizeLimit(
+        "mesh2sdf", args + " --report " + (dir / "box.json").string(), dir, 4096);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot write '" + (dir / "box.vdb").string()), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.out.find("wrote"), std::string::npos) << r.out;
+    EXPECT_EQ(bytes(dir / "box.vdb"), good);
+    EXPECT_FALSE(fs::exists(dir / "box.json"));
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(names, (std::vector<std::string>{"box.obj", "box.vdb", "stderr.txt", "stdout.txt"}));
 }
 
 TEST(Mesh2SdfCli, OneAndTwoThreadsWriteIdenticalBytesButTheUuid) {

@@ -384,6 +384,67 @@ TEST(SdfCheck, AStopSignalDuringTheChecksStopsThemAndWritesNothing) {
     }
 }
 
+// No output may destroy a file: the grid, the mesh, another output (two slices drawn into one
+// file), a device or a directory. Each is refused with exit 2, the flag named, before any check
+// runs, and the inputs stay as they were.
+TEST(SdfCheck, OutputsThatWouldDestroyAFileAreRefused) {
+    const auto dir = test::freshDirectory("check_destroy");
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.5mm", dir);
+    fs::create_directories(dir / "sub");
+    const std::string grid = slurp(dir / "box.vdb"), mesh = slurp(dir / "box.obj");
+    const std::string box = (dir / "box.vdb").string();
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--report " + box, "--report " + box + ": is the grid"},
+        {"--report " + (dir / "." / "box.vdb").string(), ": is the grid"},
+        {"--mesh " + (dir / "box.obj").string() + " --report " + (dir / "box.obj").string(),
+         ": is --mesh"},
+        {"--report /dev/null", "exists and is a character device"},
+        {"--report " + (dir / "sub").string(), "is a directory"},
+        {"--report /proc/r.json", "--report /proc/r.json: cannot create a file"},
+        {"--slice z=2mm --slice z=0.002 --png-dir " + (dir / "png").string(),
+         "--slice z=0.002 " + (dir / "png" / "box_z2.000mm.png").string() +
+             ": is the same file as --slice z=2mm"},
+        {"--slice z=2mm --png-dir " + box, "--png-dir " + box + ": exists and is a file"},
+        {"--slice z=2mm --png-dir " + dir.string() + " --report " +
+             (dir / "box_z2.000mm.png").string(),
+         "is the same file as --report"},
+    };
+    for (const auto& [args, message] : cases) {
+        const Result r = runTool("sdfcheck", box + " " + args, dir);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+        EXPECT_EQ(r.out, "") << "a check ran: " << args;
+        EXPECT_EQ(slurp(dir / "box.vdb"), grid);
+        EXPECT_EQ(slurp(dir / "box.obj"), mesh);
+        EXPECT_FALSE(fs::exists(dir / "png" / "box_z2.000mm.png")) << args;
+        EXPECT_FALSE(fs::exists(dir / "box_z2.000mm.png")) << args;
+    }
+}
+
+// A disk that fills while the outputs are written (a file size limit: every write past it
+// fails as on a full disk, without root): exit 2, and neither the picture nor the report
+// appears, nor a temporary file — not the picture without the report.
+TEST(SdfCheck, AFullDiskExitsTwoAndWritesNoOutput) {
+    const auto dir = test::freshDirectory("check_full_disk");
+    test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
+    mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.5mm", dir);
+    const std::string args = (dir / "box.vdb").string() + " -q --slice z=2mm --png-dir " +
+                             dir.string() + " --report " + (dir / "box.json").string();
+    ASSERT_EQ(runTool("sdfcheck", args, dir).code, 0);
+    ASSERT_GT(fs::file_size(dir / "box_z2.000mm.png"), 4096u);
+    fs::remove(dir / "box_z2.000mm.png");
+    fs::remove(dir / "box.json");
+    // 2 KiB: room for the error message, not for the picture.
+    const Result r = test::runToolWithFileSizeLimit("sdfcheck", args, dir, 2048);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot write '" + (dir / "box_z2.000mm.png").string()), std::string::npos)
+        << r.err;
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    EXPECT_EQ(names, (std::set<std::string>{"box.obj", "box.vdb", "stderr.txt", "stdout.txt"}));
+}
+
 // Input that sdfcheck reads but cannot use is bad data (exit 1), as in every sdfdem program;
 // input it cannot read at all is exit 2 (above).
 TEST(SdfCheck, ReadableButBadInputIsExitOne) {

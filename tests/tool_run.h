@@ -2,10 +2,12 @@
 #pragma once
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +43,28 @@ inline ToolRun runTool(const std::string& tool, const std::string& args,
                        const std::filesystem::path& dir) {
     const int status = std::system(toolCommand(tool, args, dir).c_str());
     return {WEXITSTATUS(status), slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
+}
+
+/// Runs build/bin/<tool> as runTool does, but unable to make any file longer than `bytes`: a
+/// file size limit (RLIMIT_FSIZE) with SIGXFSZ ignored, so that every write past it fails
+/// (EFBIG) as writes to a full disk do (ENOSPC), without root or a small file system. The limit
+/// holds for the program's stdout and stderr files too: leave room for its messages.
+inline ToolRun runToolWithFileSizeLimit(const std::string& tool, const std::string& args,
+                                        const std::filesystem::path& dir, std::uint64_t bytes) {
+    const std::string command = "exec " + toolCommand(tool, args, dir);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        // Both survive exec: the limit is inherited, and so is an ignored signal.
+        const rlimit limit{static_cast<rlim_t>(bytes), static_cast<rlim_t>(bytes)};
+        ::setrlimit(RLIMIT_FSIZE, &limit);
+        ::signal(SIGXFSZ, SIG_IGN);
+        ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    return {code, slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
 }
 
 struct SignalledRun {

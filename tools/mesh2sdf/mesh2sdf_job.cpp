@@ -5,7 +5,9 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -125,10 +127,20 @@ openvdb::FloatGrid::Ptr computeGrid(const TriangleMesh& mesh, bool winding,
     return buildNarrowBand(distance, pseudo.get(), windingNumber.get(), band, progress, stats);
 }
 
-void writeReportFile(const std::filesystem::path& path, const json& report) {
-    AtomicFile file(path);
-    file.write(report.dump(2) + "\n");
-    file.commit();
+// The grid and the report appear together or not at all: each is written to its temporary
+// name, and both are renamed only once both are complete.
+void writeOutputs(const Mesh2SdfOptions& o, const openvdb::FloatGrid::Ptr& grid,
+                  const json& report) {
+    AtomicFile vdb(o.output);
+    writeGrids(vdb, {grid});
+    std::vector<AtomicFile*> files{&vdb};
+    std::optional<AtomicFile> reportFile;
+    if (!o.report.empty()) {
+        reportFile.emplace(o.report);
+        reportFile->write(report.dump(2) + "\n");
+        files.push_back(&*reportFile);
+    }
+    AtomicFile::commitAll(files);
 }
 
 }  // namespace
@@ -208,9 +220,8 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     result.report = mesh2sdfReport(o, imported, contract, prep.flippedInverted, selfIntersections,
                                    sign, band.gridName, maxChordErrorM, result);
     progress.beginStage("write", 1);
-    writeGridFile(o.output, {grid});
+    writeOutputs(o, grid, result.report);
     progress.endStage();
-    if (!o.report.empty()) writeReportFile(o.report, result.report);
     if (!quiet) printWritten(out, o.output, band.gridName, result.stats, result.seconds);
     return result;
 }

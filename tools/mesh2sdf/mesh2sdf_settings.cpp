@@ -14,8 +14,13 @@ namespace sdfdem {
 
 Mesh2SdfSettings checkMesh2SdfOptions(const Mesh2SdfOptions& o) {
     if (o.output.empty()) throw UsageError("no output file given", "add -o OUT.vdb");
-    checkWritableDestination(o.output, "-o");
-    if (!o.report.empty()) checkWritableDestination(o.report, "--report");
+    // The destinations first: a run that could not write its result computes nothing, and
+    // no output may overwrite the mesh or the other output.
+    OutputPaths paths;
+    paths.addInput(o.input, "the input mesh");
+    paths.addOutput(o.output, "-o");
+    paths.addOutput(o.report, "--report");
+    paths.check();
     if (o.sign != "auto" && o.sign != "pseudonormal" && o.sign != "winding")
         throw UsageError(fmt::format("--sign '{}' is not a sign method", o.sign),
                          "use auto, pseudonormal or winding");

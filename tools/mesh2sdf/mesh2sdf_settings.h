@@ -24,8 +24,8 @@ struct Mesh2SdfSettings {
     std::size_t memoryLimit = 0;      ///< bytes
 };
 
-/// Checks every option (destinations writable, names known, lengths and sizes parsable);
-/// throws UsageError naming the flag.
+/// Checks every option (destinations writable and neither the input nor each other, names
+/// known, lengths and sizes parsable); throws UsageError naming the flag.
 Mesh2SdfSettings checkMesh2SdfOptions(const Mesh2SdfOptions& options);
 
 /// --deflection as given, or its default, 0.1vox.

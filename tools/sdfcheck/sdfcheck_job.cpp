@@ -1,6 +1,7 @@
 #include "tools/sdfcheck/sdfcheck_job.h"
 
 #include <cmath>
+#include <memory>
 #include <ostream>
 
 #include <fmt/format.h>
@@ -27,17 +28,36 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The slices asked for, once the report and the pictures are known to be writable.
+// What sdfcheck reads and the report it writes: no output may be an input or another output.
+OutputPaths inputsAndReport(const SdfCheckOptions& o) {
+    OutputPaths paths;
+    paths.addInput(o.grid, "the grid");
+    paths.addInput(o.mesh, "--mesh");
+    paths.addOutput(o.report, "--report");
+    return paths;
+}
+
+// The slices asked for, once the report and the picture directory are known to be writable.
 std::vector<SliceSpec> checkDestinations(const SdfCheckOptions& o) {
-    if (!o.report.empty()) checkWritableDestination(o.report, "--report");
+    inputsAndReport(o).check();
     std::vector<SliceSpec> slices;
     for (const auto& s : o.slices) slices.push_back(parseSlice(s));
-    if (!slices.empty()) {
-        std::error_code ec;
-        fs::create_directories(o.pngDir, ec);
-        checkWritableDestination(o.pngDir / "slice.png", "--png-dir");
-    }
+    if (!slices.empty()) createOutputDirectory(o.pngDir, "--png-dir");
     return slices;
+}
+
+// The pictures' names depend on the grid's name, known once the grid is read: they are checked
+// then, still before any check runs (two slices may name one file, or a file may be an input).
+std::vector<fs::path> checkSliceDestinations(const SdfCheckOptions& o, const WallGrid& wall,
+                                             const std::vector<SliceSpec>& slices) {
+    OutputPaths paths = inputsAndReport(o);
+    std::vector<fs::path> files;
+    for (const SliceSpec& s : slices) {
+        files.push_back(o.pngDir / sliceFileName(wall.name, s));
+        paths.addOutput(files.back(), "--slice " + s.text);
+    }
+    paths.check();
+    return files;
 }
 
 // --particle-diameter in metres; 0 when not given.
@@ -74,22 +94,27 @@ void compareWithReference(const SdfCheckOptions& o, const WallGrid& wall, bool k
     append(f.items, meshCheckItems(*f.comparison, wall.voxelM, f.toleranceM));
 }
 
-std::vector<SlicePicture> writeSlices(const SdfCheckOptions& o, const WallGrid& wall,
-                                      const std::vector<SliceSpec>& slices,
-                                      const SdfCheckFindings& f) {
+using Outputs = std::vector<std::unique_ptr<AtomicFile>>;
+
+// Each picture into its temporary file; renamed with the report once everything is written.
+std::vector<SlicePicture> writeSlices(const WallGrid& wall, const std::vector<SliceSpec>& slices,
+                                      const std::vector<fs::path>& files, const SdfCheckFindings& f,
+                                      Outputs& outputs) {
     std::vector<SlicePicture> pictures;
-    for (const SliceSpec& s : slices) {
-        const fs::path file = o.pngDir / sliceFileName(wall.name, s);
-        writeSlicePng(wall, s, f.comparison ? &*f.comparison : nullptr, f.toleranceM, file);
-        pictures.push_back({s.text, file});
+    for (std::size_t k = 0; k < slices.size(); ++k) {
+        outputs.push_back(std::make_unique<AtomicFile>(files[k]));
+        writeSlicePng(wall, slices[k], f.comparison ? &*f.comparison : nullptr, f.toleranceM,
+                      *outputs.back());
+        pictures.push_back({slices[k].text, files[k]});
     }
     return pictures;
 }
 
-void writeReportFile(const fs::path& path, const nlohmann::json& report) {
-    AtomicFile file(path);
-    file.write(report.dump(2) + "\n");
-    file.commit();
+// The pictures and the report appear together or not at all.
+void commitOutputs(const Outputs& outputs) {
+    std::vector<AtomicFile*> files;
+    for (const auto& file : outputs) files.push_back(file.get());
+    AtomicFile::commitAll(files);
 }
 
 /// The length of a tolerance or margin flag, checked before the grid is read: a negative one
@@ -112,6 +137,7 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
         throw UsageError(fmt::format("--tolerance-eikonal {}: must be a finite number, 0 or more",
                                      o.toleranceEikonal));
     const WallGrid wall = loadWallGrid(o.grid, o.gridName);
+    const std::vector<fs::path> sliceFiles = checkSliceDestinations(o, wall, slices);
     const double h = wall.voxelM;
     SdfCheckFindings f;
     f.toleranceM = toleranceSpec.resolve(h);
@@ -127,7 +153,8 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
     if (!o.mesh.empty()) compareWithReference(o, wall, !slices.empty(), progress, f);
     // Nothing is written once a stop signal has come: the checks are not all done.
     if (progress.wasInterrupted()) throw Interrupted();
-    f.pictures = writeSlices(o, wall, slices, f);
+    Outputs outputs;
+    f.pictures = writeSlices(wall, slices, sliceFiles, f, outputs);
     f.passed = true;
     for (const CheckItem& c : f.items) f.passed = f.passed && c.verdict != Verdict::Fail;
 
@@ -136,7 +163,11 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
     for (const SlicePicture& p : f.pictures) result.pictures.push_back(p.file);
     if (!o.quiet) printSdfCheckTable(out, o.grid, wall, f);
     result.report = sdfCheckReport(o, wall, f);
-    if (!o.report.empty()) writeReportFile(o.report, result.report);
+    if (!o.report.empty()) {
+        outputs.push_back(std::make_unique<AtomicFile>(o.report));
+        outputs.back()->write(result.report.dump(2) + "\n");
+    }
+    commitOutputs(outputs);
     return result;
 }
 

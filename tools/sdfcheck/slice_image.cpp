@@ -142,7 +142,7 @@ std::string sliceFileName(const std::string& gridName, const SliceSpec& slice) {
 }
 
 void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshComparison* comparison,
-                   double toleranceM, const std::filesystem::path& path) {
+                   double toleranceM, AtomicFile& out) {
     const openvdb::FloatGrid& grid = *wall.grid;
     const double h = wall.voxelM;
     const SliceWindow win = sliceWindow(grid, h, slice);
@@ -174,7 +174,7 @@ void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshCompa
         spec.notes.push_back(fmt::format(
             "black: φ = 0   green: |error| > {:.2g} mm   magenta: sign error   ({} voxels marked)",
             toleranceM * 1e3, overlaid));
-    writePng(composeImageFigure(picture, spec).canvas, path);
+    writePng(composeImageFigure(picture, spec).canvas, out);
 }
 
 }  // namespace sdfdem

@@ -2,16 +2,20 @@
 // white at the surface), the zero contour in black, the voxels whose error against the mesh
 // exceeds the tolerance overlaid (green; sign errors magenta), a colour bar in millimetres,
 // axis ranges and the slice's coordinate. Text is set with stb_truetype in DejaVu Sans; the
-// PNG is written with stb_image_write, atomically.
+// PNG is written with stb_image_write into an AtomicFile that the caller commits with the
+// run's other outputs.
 //
 // Example:
 //   SliceSpec s = parseSlice("z=12mm");
-//   writeSlicePng(wall, s, &comparison, 1e-3 * voxel, "slices/die_z12mm.png");
+//   AtomicFile png("slices/die_z12mm.png");
+//   writeSlicePng(wall, s, &comparison, 1e-3 * voxel, png);
+//   png.commit();
 #pragma once
 
 #include <filesystem>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "sdfgrid/grid_validation.h"
 
 namespace sdfdem {
@@ -33,6 +37,6 @@ std::string sliceFileName(const std::string& gridName, const SliceSpec& slice);
 /// @param comparison  may be null; then no error overlay
 /// @param toleranceM  the distance tolerance of the overlay
 void writeSlicePng(const WallGrid& wall, const SliceSpec& slice, const MeshComparison* comparison,
-                   double toleranceM, const std::filesystem::path& path);
+                   double toleranceM, AtomicFile& out);
 
 }  // namespace sdfdem
