@@ -390,6 +390,23 @@ LawFit leastSquaresLaw(const std::vector<double>& v, const std::vector<double>& 
     return best;
 }
 
+// A file where the sweep's folder should be is refused before any run starts, with -o and the
+// path named (it was "internal error: filesystem error", exit 3).
+TEST(DieFillSweep, AFileAsTheOutputFolderIsRefusedBeforeAnyRun) {
+    const auto dir = test::freshDirectory("die_fill_sweep_destination");
+    std::ofstream(dir / "fill.toml") << smallFillScenario();
+    std::ofstream(dir / "results") << "mine";
+    const auto r = test::runTool("sdfdem",
+                                 "sweep " + (dir / "fill.toml").string() +
+                                     " -q --shoe-speed 0.1,0.2 -o " + (dir / "results").string(),
+                                 dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("-o " + (dir / "results").string() + ": exists and is a file"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(test::slurp(dir / "results"), "mine");
+}
+
 TEST(DieFillSweep, RunsEachSpeedWritesSweepCsvAndPlotAndFits) {
     const auto dir = test::freshDirectory("die_fill_sweep");
     std::ofstream(dir / "fill.toml") << smallFillScenario();

@@ -327,6 +327,62 @@ INSTANTIATE_TEST_SUITE_P(
                               R"(scenario\.toml:\d+:.*diameter.*from 1e-7 m)"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
+// The destination is checked before any work, with a plain message naming -o and the path
+// (not "internal error: filesystem error", exit 3): a file where the folder should be, a folder
+// that cannot be made, a name too long, and a wall's grid that a run's output would replace.
+TEST(SdfdemRun, DestinationsAreCheckedBeforeAnyWork) {
+    const auto dir = test::freshDirectory("sdfdem_destination");
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    writeFile(dir / "notes.txt", "mine");
+    fs::create_directories(dir / "out");
+    fs::copy_file(test::plateGrid(), dir / "out" / "series.csv");
+    const auto gridInOut =
+        writeFile(dir / "grid_in_out.toml", dropScenario(dir / "out" / "series.csv"));
+    struct Case {
+        std::string args;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {scenario.string() + " -o " + (dir / "notes.txt").string(),
+         "-o " + (dir / "notes.txt").string() + ": exists and is a file, not a directory"},
+        {scenario.string() + " -o " + (dir / "notes.txt" / "run").string(), "not a directory"},
+        {scenario.string() + " -o /proc/x", "-o /proc/x: cannot create a file in '/proc'"},
+        {scenario.string() + " -o " + (dir / std::string(300, 'r')).string(), "more than the 255"},
+        {gridInOut.string() + " -o " + (dir / "out").string(), "is the grid of wall 'plate'"},
+    };
+    for (const Case& c : cases) {
+        const ToolRun r = runTool("sdfdem", "run -q " + c.args, dir);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(slurp(dir / "notes.txt"), "mine");
+    EXPECT_EQ(slurp(dir / "out" / "series.csv"), slurp(test::plateGrid()));
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "out")) ++files;
+    EXPECT_EQ(files, 1u) << "the refused run wrote into out/";
+}
+
+// A disk that fills during a run (a file size limit: every write past it fails as a full disk's
+// do, without root): an output that cannot be written is exit 2, not bad data (1) or a bug (3),
+// and no half-written file stands under an output's name.
+TEST(SdfdemRun, AFullDiskExitsTwoWithNoHalfWrittenFile) {
+    const auto dir = test::freshDirectory("sdfdem_full_disk");
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    const auto out = dir / "out";
+    const ToolRun r = test::runToolWithFileSizeLimit(
+        "sdfdem", "run -q " + scenario.string() + " -o " + out.string(), dir, 1024);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("sdfdem: error: "), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "temporary left: " << e.path();
+        if (e.path().extension() == ".h5")
+            EXPECT_NO_THROW(Hdf5File::openReadOnly(e.path())) << "half-written: " << e.path();
+    }
+}
+
 // A cluster scheduler sends SIGTERM before it kills a job, and a closed terminal SIGHUP: both
 // stop the run as Ctrl-C does, at the end of a step with a checkpoint, and exit 143 and 129.
 // The restart goes on to an end it is given (SIGTERM) or, without one, to the end the stopped

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "core/output_paths.h"
 #include "solver/diefill/die_fill_fields.h"
 #include "solver/diefill/die_fill_pictures.h"
 
@@ -64,7 +65,7 @@ void DieFillObserver::saveRecord() const {
 
 void DieFillObserver::finish(const Simulation& sim) {
     FillMaps maps = computeFillMaps(job_, sim, 0.5 * meanDiameter(sim.particles()));
-    std::filesystem::create_directories(images_);
+    createOutputDirectory(images_, "-o");
     writeFillMapPictures(maps, name_, images_);
     record_.setFillMaps(std::move(maps));
     writeDieFillPlots(record_, job_, name_, images_);
@@ -92,7 +93,7 @@ bool DieFillObserver::leaked(const Simulation& sim) const {
 }
 
 void DieFillObserver::frontView(const Simulation& sim, const std::string& label) const {
-    std::filesystem::create_directories(images_);
+    createOutputDirectory(images_, "-o");
     writeFrontView(job_, sim, fmt::format("{}: {} (t = {:.3f} s)", name_, label, sim.time()),
                    images_ / fmt::format("front_{:.3f}s.png", sim.time()));
 }

@@ -33,6 +33,20 @@ std::string speedLabel(double v) {
     return fmt::format("v_{:g}", v);
 }
 
+/// -o DIR is a directory or can be made one, and neither sweep.csv nor sweep.png there is the
+/// scenario or a wall's grid. (Each run checks its own folder, DIR/v_<speed>.)
+void checkSweepDestination(const Scenario& scenario, const SweepOptions& o,
+                           const std::filesystem::path& dir) {
+    checkOutputDirectory(dir, "-o");
+    OutputPaths paths;
+    paths.addInput(o.scenario, "the scenario");
+    for (const WallSpec& w : scenario.walls)
+        paths.addInput(w.gridFile, "the grid of wall '" + w.name + "'");
+    paths.addOutput(dir / "sweep.csv", "-o");
+    paths.addOutput(dir / "sweep.png", "-o");
+    paths.checkNoClashes();
+}
+
 /// Starts `sdfdem run` for one speed; returns its pid.
 pid_t startRun(const SweepOptions& o, double speed, const std::filesystem::path& dir, int threads) {
     std::vector<std::string> args = {"sdfdem",
@@ -52,7 +66,7 @@ pid_t startRun(const SweepOptions& o, double speed, const std::filesystem::path&
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    std::filesystem::create_directories(dir);
+    createOutputDirectory(dir, "-o");
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     const std::string log = (dir / "run.log").string();
@@ -125,8 +139,8 @@ SweepResult runSweep(const SweepOptions& o, Progress& progress) {
     result.outputDir = o.outputDir.empty()
                            ? std::filesystem::path("out") / ("sweep_" + scenario.simulation.name)
                            : o.outputDir;
-    std::filesystem::create_directories(result.outputDir);
-    checkWritableDestination(result.outputDir / "sweep.csv", "-o");
+    checkSweepDestination(scenario, o, result.outputDir);
+    createOutputDirectory(result.outputDir, "-o");
 
     const int cores = std::max(1u, std::thread::hardware_concurrency());
     const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(o.speeds.size()));

@@ -98,6 +98,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
 
     // 1. Everything that can be wrong with the input, before any output exists.
     const RunConfig config = resolveRunConfig(options);
+    checkRunDestination(config, options.restart);  // and the destination, before any work
     const Scenario& scenario = config.scenario;
     Simulation sim(scenario,
                    [&](const std::string& w) { progress.warning("sdfdem: warning: " + w); });

@@ -3,8 +3,12 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "core/error.h"
 #include "core/output_paths.h"
 #include "sdfgrid/grid_validation.h"
 #include "solver/diefill/die_fill_observer.h"
@@ -62,16 +66,27 @@ NamedWallSurfaces wallSurfaces(const Scenario& s) {
     return out;
 }
 
-/// The output files a run writes, removed before a fresh run so nothing stale is mixed in.
+/// The output files a run writes in its directory, removed before a fresh run so nothing stale
+/// is mixed in.
+constexpr std::array<const char*, 7> kRunFiles = {"snapshots.h5", "snapshots.xdmf", "walls.h5",
+                                                  "series.csv",   "summary.json",   "checkpoint.h5",
+                                                  "diefill.h5"};
+
 void clearPreviousRun(const std::filesystem::path& dir) {
-    for (const char* name : {"snapshots.h5", "snapshots.xdmf", "walls.h5", "series.csv",
-                             "summary.json", "checkpoint.h5", "diefill.h5"})
-        std::filesystem::remove(dir / name);
+    const auto refuse = [&](const std::filesystem::path& p, const std::error_code& ec) {
+        throw UsageError(fmt::format("-o {}: cannot remove the earlier run's '{}': {}",
+                                     dir.string(), p.string(), ec.message()),
+                         "remove it yourself, or choose another -o");
+    };
+    std::error_code ec;
+    for (const char* name : kRunFiles) {
+        std::filesystem::remove(dir / name, ec);
+        if (ec) refuse(dir / name, ec);
+    }
     // DIR/snapshots/NNNNNN.h5 of an earlier run are removed by the SnapshotWriter, which knows
     // its own names; a file of the user's beside them stays.
     // The pictures of an earlier run, whose front views are named by their times and would
     // otherwise stand beside the new ones; anything else in images/ is left alone.
-    std::error_code ec;
     const std::filesystem::path images = dir / "images";
     if (std::filesystem::is_directory(images, ec)) {
         std::vector<std::filesystem::path> ours;
@@ -89,6 +104,37 @@ void clearPreviousRun(const std::filesystem::path& dir) {
 
 }  // namespace
 
+void checkRunDestination(const RunConfig& config, const std::filesystem::path& restart) {
+    const std::filesystem::path& dir = config.outputDir;
+    checkOutputDirectory(dir, "-o");
+    std::vector<std::pair<std::filesystem::path, std::string>> inputs = {
+        {config.scenario.file, "the scenario"}, {restart, "--restart"}};
+    for (const WallSpec& w : config.scenario.walls)
+        if (!w.gridFile.empty())
+            inputs.push_back({w.gridFile, "the grid of wall '" + w.name + "'"});
+    OutputPaths paths;
+    for (const auto& [file, what] : inputs) {
+        paths.addInput(file, what);
+        // A fresh run empties snapshots/ (SnapshotWriter): no input may live there.
+        if (!file.empty() && sameFile(file.parent_path(), dir / "snapshots"))
+            throw UsageError(
+                fmt::format("-o {}: {} ({}) is in the run's snapshots/ folder, which the run "
+                            "replaces",
+                            dir.string(), what, file.string()),
+                "move the file out of the output folder, or choose another -o");
+    }
+    for (const char* name : kRunFiles) {
+        // A restart continues its own checkpoint, read whole before it is replaced.
+        if (!restart.empty() && std::string(name) == "checkpoint.h5") continue;
+        paths.addOutput(dir / name, "-o");
+    }
+    paths.checkNoClashes();
+    // What an earlier run left must be files the run can replace (not a directory, say).
+    std::error_code ec;
+    if (std::filesystem::is_directory(dir, ec))
+        for (const char* name : kRunFiles) checkDestinationIsFile(dir / name, "-o");
+}
+
 RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint64_t endStep,
                        DieFillObserver* dieFill)
     : scenario_(config.scenario),
@@ -96,8 +142,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint
       dieFill_(dieFill),
       cadence_(config.scenario, sim.timeStep(), endStep,
                config.checkpoint ? config.checkpoint->counters : OutputCounters{}) {
-    std::filesystem::create_directories(dir_);
-    checkWritableDestination(dir_ / "summary.json", "-o");
+    createOutputDirectory(dir_, "-o");
     const NamedWallSurfaces surfaces = wallSurfaces(scenario_);
     const std::string extraHeader = dieFill_ ? DieFillObserver::seriesHeader() : "";
     if (config.checkpoint) {

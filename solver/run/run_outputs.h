@@ -29,10 +29,17 @@ namespace sdfdem {
 
 class DieFillObserver;
 
+/// Checks the run's destination before any work: -o DIR is a directory or can be made one,
+/// and none of the files the run writes there is its scenario, a wall's grid or (but for a
+/// restart's own checkpoint.h5) the checkpoint it restarts from. Throws UsageError naming -o.
+/// @param restart  the checkpoint of a restart; empty for a fresh run
+void checkRunDestination(const RunConfig& config, const std::filesystem::path& restart);
+
 class RunOutputs {
   public:
-    /// Creates the output directory and checks it is writable, extracts the walls' surfaces, and
-    /// starts or resumes snapshots and series.csv. `config` and `dieFill` must outlive this.
+    /// Creates the output directory (checked by checkRunDestination before), extracts the walls'
+    /// surfaces, and starts or resumes snapshots and series.csv. `config` and `dieFill` must
+    /// outlive this.
     /// @param config   the run's scenario, checkpoint (restart) and output directory
     /// @param sim      initialised or restored
     /// @param endStep  the run's last step (no interval checkpoint is taken there)
