@@ -431,7 +431,9 @@ TEST(SdfCheck, AFullDiskExitsTwoAndWritesNoOutput) {
     mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.5mm", dir);
     const std::string args = (dir / "box.vdb").string() + " -q --slice z=2mm --png-dir " +
                              dir.string() + " --report " + (dir / "box.json").string();
-    ASSERT_EQ(runTool("sdfcheck", args, dir).code, 0);
+    // Exit 0 or 1 (a coarse grid may fail a tolerance): the outputs are written either way.
+    const Result unlimited = runTool("sdfcheck", args, dir);
+    ASSERT_LE(unlimited.code, 1) << unlimited.err;
     ASSERT_GT(fs::file_size(dir / "box_z2.000mm.png"), 4096u);
     fs::remove(dir / "box_z2.000mm.png");
     fs::remove(dir / "box.json");
