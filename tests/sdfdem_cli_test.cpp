@@ -363,6 +363,26 @@ TEST(SdfdemRun, DestinationsAreCheckedBeforeAnyWork) {
     EXPECT_EQ(files, 1u) << "the refused run wrote into out/";
 }
 
+// A disk that fills during a run (a file size limit: every write past it fails as a full disk's
+// do, without root): an output that cannot be written is exit 2, not bad data (1) or a bug (3),
+// and no half-written file stands under an output's name.
+TEST(SdfdemRun, AFullDiskExitsTwoWithNoHalfWrittenFile) {
+    const auto dir = test::freshDirectory("sdfdem_full_disk");
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    const auto out = dir / "out";
+    const ToolRun r = test::runToolWithFileSizeLimit(
+        "sdfdem", "run -q " + scenario.string() + " -o " + out.string(), dir, 1024);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("sdfdem: error: "), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "temporary left: " << e.path();
+        if (e.path().extension() == ".h5")
+            EXPECT_NO_THROW(Hdf5File::openReadOnly(e.path())) << "half-written: " << e.path();
+    }
+}
+
 // A cluster scheduler sends SIGTERM before it kills a job, and a closed terminal SIGHUP: both
 // stop the run as Ctrl-C does, at the end of a step with a checkpoint, and exit 143 and 129.
 // The restart goes on to an end it is given (SIGTERM) or, without one, to the end the stopped

@@ -2,9 +2,14 @@
 
 #include <hdf5.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <type_traits>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -83,14 +88,24 @@ std::string joinShape(const Hdf5Shape& shape) {
 
 // ---- files ---------------------------------------------------------------------------------
 
+// A new file is built in memory (HDF5's core driver without a backing store) and written out
+// whole by close(), through a write whose every error is checked. HDF5 writing to the disk
+// itself cannot be trusted to fail cleanly: when the disk fills, HDF5 1.10 reports the error
+// and then crashes flushing the dataset whose write failed (H5Dclose, H5D__flush_real).
 Hdf5File Hdf5File::create(const fs::path& path) {
     silenceHdf5();
-    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), 1 << 20, /*backing_store=*/0) < 0)
+        throw FileError(
+            fmt::format("cannot create HDF5 file '{}' in memory: {}", path.string(), hdf5Detail()));
+    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
     if (id < 0) {
         throw FileError(
             fmt::format("cannot create HDF5 file '{}': {}", path.string(), hdf5Detail()));
     }
-    return Hdf5File(path, id);
+    Hdf5File file(path, id);
+    file.inMemory_ = true;
+    return file;
 }
 
 namespace {
@@ -130,7 +145,8 @@ Hdf5File::~Hdf5File() {
     if (id_ >= 0) H5Fclose(id_);
 }
 
-Hdf5File::Hdf5File(Hdf5File&& other) noexcept : path_(std::move(other.path_)), id_(other.id_) {
+Hdf5File::Hdf5File(Hdf5File&& other) noexcept
+    : path_(std::move(other.path_)), id_(other.id_), inMemory_(other.inMemory_) {
     other.id_ = -1;
 }
 
@@ -139,15 +155,57 @@ Hdf5File& Hdf5File::operator=(Hdf5File&& other) noexcept {
         if (id_ >= 0) H5Fclose(id_);
         path_ = std::move(other.path_);
         id_ = other.id_;
+        inMemory_ = other.inMemory_;
         other.id_ = -1;
     }
     return *this;
 }
 
+namespace {
+
+// The whole of `bytes` into `path`, every write checked (a full disk is ENOSPC here).
+void writeWholeFile(const fs::path& path, const std::vector<unsigned char>& bytes) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    bool ok = fd >= 0;
+    const unsigned char* p = bytes.data();
+    std::size_t left = bytes.size();
+    while (ok && left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            if (n == 0) errno = EIO;
+            ok = false;
+            break;
+        }
+        p += n;
+        left -= static_cast<std::size_t>(n);
+    }
+    const int writeErrno = errno;
+    if (fd >= 0 && ::close(fd) != 0 && ok) ok = false;
+    if (!ok)
+        throw FileError(fmt::format("cannot write '{}': {}", path.string(),
+                                    std::strerror(left > 0 ? writeErrno : errno)),
+                        "free space on the disk, or choose an output on another disk");
+}
+
+}  // namespace
+
 void Hdf5File::close() {
     if (id_ < 0) return;
     const hid_t id = id_;
     id_ = -1;
+    if (inMemory_) {
+        // The image of the finished file, then the file itself.
+        Handle file(id, H5Fclose);
+        const ssize_t size =
+            H5Fflush(id, H5F_SCOPE_GLOBAL) < 0 ? -1 : H5Fget_file_image(id, nullptr, 0);
+        std::vector<unsigned char> image(size > 0 ? static_cast<std::size_t>(size) : 0);
+        if (size <= 0 || H5Fget_file_image(id, image.data(), image.size()) != size)
+            throw FileError(
+                fmt::format("cannot finish HDF5 file '{}': {}", path_.string(), hdf5Detail()));
+        writeWholeFile(path_, image);
+        return;
+    }
     if (H5Fclose(id) < 0) {
         throw FileError(
             fmt::format("cannot close HDF5 file '{}': {}", path_.string(), hdf5Detail()));

@@ -32,7 +32,8 @@ using Hdf5Shape = std::vector<std::uint64_t>;
 
 class Hdf5File {
   public:
-    /// Creates `path`, truncating an existing file. Throws FileError if it cannot.
+    /// A new file for `path`, built in memory and written there, whole and every write checked,
+    /// by close() (truncating an existing file); destroyed unclosed, it writes nothing.
     static Hdf5File create(const std::filesystem::path& path);
     /// Opens an existing file. Throws FileError for a missing file or one that is not HDF5.
     static Hdf5File openReadOnly(const std::filesystem::path& path);
@@ -47,8 +48,9 @@ class Hdf5File {
     const std::filesystem::path& path() const { return path_; }
     bool isOpen() const { return id_ >= 0; }
 
-    /// Closes the file now and reports a failure to flush it, which the destructor cannot.
-    /// Call it before AtomicFile::commit(). Idempotent.
+    /// Closes the file now and reports a failure to write it (FileError: a full disk, a path
+    /// that cannot be created), which the destructor cannot. Call it before
+    /// AtomicFile::commit(). Idempotent.
     void close();
 
     // ---- datasets -------------------------------------------------------------------------
@@ -148,7 +150,8 @@ class Hdf5File {
     void requireOpen(const std::string& object) const;
 
     std::filesystem::path path_;
-    std::int64_t id_ = -1;  ///< hid_t of the file (int64_t in HDF5 ≥ 1.10), -1 when closed
+    std::int64_t id_ = -1;   ///< hid_t of the file (int64_t in HDF5 ≥ 1.10), -1 when closed
+    bool inMemory_ = false;  ///< made by create(): written to path_ by close(), not before
 };
 
 }  // namespace sdfdem
