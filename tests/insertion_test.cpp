@@ -222,15 +222,21 @@ TEST(InsertionDiameters, OneSidedTruncationCutsOnlyThatSide) {
     expectMoments(x, want);
 }
 
-// A random insertion that cannot fit is refused before anything is drawn: its least volume
-// (count spheres of the smallest diameter, or the mass's solid) against 0.38 of the region.
-TEST(RandomInsertionFits, RefusedJustAboveTheRandomPackingLimitAndKeptJustBelow) {
+/// A random insertion of spheres of diameter d in the cube [0, side]³.
+InsertionSpec randomInCube(double d, double side) {
     InsertionSpec in;
     in.where = "insertion_test";
     in.pattern = InsertionSpec::Pattern::Random;
-    in.diameter.value = 1e-3;
+    in.diameter.value = d;
     in.regionMin = {0.0, 0.0, 0.0};
-    in.regionMax = {0.01, 0.01, 0.01};  // 1e-6 m³
+    in.regionMax = {side, side, side};
+    return in;
+}
+
+// A random insertion that cannot fit is refused before anything is drawn: its least volume
+// (count spheres of the smallest diameter, or the mass's solid) against 0.38 of the region.
+TEST(RandomInsertionFits, RefusedJustAboveTheRandomPackingLimitAndKeptJustBelow) {
+    InsertionSpec in = randomInCube(1e-3, 0.01);  // 1e-6 m³
     const double sphere = M_PI / 6.0 * 1e-9;
     const double limit = kRandomPackingLimit * 1e-6 / sphere;  // 725.7 spheres
     in.count = static_cast<std::uint64_t>(std::floor(limit));
@@ -259,12 +265,7 @@ TEST(RandomInsertionFits, RefusedJustAboveTheRandomPackingLimitAndKeptJustBelow)
 // A stop signal ends a long insertion at its next thousandth sphere (in a child process, as the
 // signal's record is the process's).
 TEST(RandomInsertionStop, AStopSignalEndsTheInsertion) {
-    InsertionSpec in;
-    in.where = "insertion_test";
-    in.pattern = InsertionSpec::Pattern::Random;
-    in.diameter.value = 1e-4;
-    in.regionMin = {0.0, 0.0, 0.0};
-    in.regionMax = {0.1, 0.1, 0.1};
+    InsertionSpec in = randomInCube(1e-4, 0.1);
     in.count = 10'000'000;  // fits (0.005 of the region), and would take minutes
     EXPECT_EXIT(
         {
