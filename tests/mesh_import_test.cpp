@@ -171,5 +171,41 @@ TEST(MeshImport, BadFilesNameTheProblem) {
     EXPECT_NE(points.find("no faces"), std::string::npos) << points;
 }
 
+// The tetrahedron of ReadsOffAndAppliesTheUnit as an ASCII PLY whose header says `vertices`.
+std::string tetPly(int vertices) {
+    return "ply\nformat ascii 1.0\ncomment a tetrahedron\nelement vertex " +
+           std::to_string(vertices) +
+           "\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
+           "property list uchar int vertex_indices\nend_header\n"
+           "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+}
+
+// assimp reads what a PLY header's counts say: one vertex too many and the first face line
+// becomes a vertex, every face shifts. The lines are checked against the header first.
+TEST(MeshImport, AnAsciiPlyWhoseHeaderLiesIsRefusedAtTheLine) {
+    const auto dir = test::freshDirectory("import_ply_header");
+    std::ofstream(dir / "tet.ply") << tetPly(4);
+    const ImportedMesh in = importMesh(dir / "tet.ply", {});
+    EXPECT_EQ(in.mesh.triangles.size(), 4u);
+    EXPECT_TRUE(diagnoseMesh(in.mesh).watertight());
+
+    std::ofstream(dir / "more.ply") << tetPly(5);  // line 15 is "3 0 2 1", read as vertex 5
+    const std::string more = importError(dir / "more.ply", 1);
+    EXPECT_NE(more.find("more.ply:15: vertex 5 of 5 has 4 numbers"), std::string::npos) << more;
+
+    std::ofstream(dir / "fewer.ply") << tetPly(3);  // line 14 "0 0 1" read as a face
+    const std::string fewer = importError(dir / "fewer.ply", 1);
+    EXPECT_NE(fewer.find("fewer.ply:14: face 1 of 4 has 3 numbers"), std::string::npos) << fewer;
+
+    std::ofstream(dir / "short.ply") << tetPly(4).substr(0, tetPly(4).size() - 8);
+    const std::string cut = importError(dir / "short.ply", 1);
+    EXPECT_NE(cut.find("declares 4 face elements, but the file ends after 3"), std::string::npos)
+        << cut;
+
+    std::ofstream(dir / "extra.ply") << tetPly(4) << "3 0 1 2\n";
+    const std::string extra = importError(dir / "extra.ply", 1);
+    EXPECT_NE(extra.find("extra.ply:19: data after the last element"), std::string::npos) << extra;
+}
+
 }  // namespace
 }  // namespace sdfdem
