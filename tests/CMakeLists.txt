@@ -75,6 +75,7 @@ add_executable(solver_tests
   die_fill_test.cpp
   output_cadence_test.cpp
   run_memory_test.cpp
+  checkpoint_test.cpp
   sdfdem_cli_test.cpp)
 target_link_libraries(solver_tests PRIVATE sdfdem_run sdfdem_diefill sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
 target_compile_definitions(solver_tests PRIVATE

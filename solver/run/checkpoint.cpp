@@ -30,6 +30,81 @@ void writeSizes(Hdf5File& f, const std::string& path, const std::vector<double>&
     f.writeDoubles(path, v.data(), {v.size()});
 }
 
+// A checkpoint is read whole before any of it is used: every array that describes the same
+// things (particles, pair springs, wall springs, lost particles) must have one length, or the
+// file is refused here instead of being indexed past its end later.
+void requireLength(const Hdf5File& f, const std::string& dataset, std::size_t size,
+                   std::size_t expected, const char* what) {
+    if (size != expected)
+        throw InputError(fmt::format("{}: dataset {} has {} entries but there are {} {}",
+                                     f.path().string(), dataset, size, expected, what),
+                         "the checkpoint is damaged; restart from an earlier one or rerun");
+}
+
+std::string readOneString(const Hdf5File& f, const std::string& dataset) {
+    const std::vector<std::string> strings = f.readStrings(dataset);
+    requireLength(f, dataset, strings.size(), 1, "strings expected");
+    return strings[0];
+}
+
+void readParticles(const Hdf5File& f, SimulationState& s) {
+    Particles& p = s.particles;
+    p.position = readVec3s(f, "/particles/position");
+    p.velocity = readVec3s(f, "/particles/velocity");
+    p.angularVelocity = readVec3s(f, "/particles/angular_velocity");
+    p.force = readVec3s(f, "/particles/force");
+    p.torque = readVec3s(f, "/particles/torque");
+    s.referencePositions = readVec3s(f, "/particles/reference_position");
+    p.radius = f.readDoubles("/particles/radius");
+    p.mass = f.readDoubles("/particles/mass");
+    p.invMass = f.readDoubles("/particles/inv_mass");
+    p.invInertia = f.readDoubles("/particles/inv_inertia");
+    p.id = f.readUInt64s("/particles/id");
+    p.material = f.readUInt32s("/particles/material");
+    const std::size_t n = p.position.size();
+    const std::pair<const char*, std::size_t> arrays[] = {
+        {"/particles/velocity", p.velocity.size()},
+        {"/particles/angular_velocity", p.angularVelocity.size()},
+        {"/particles/force", p.force.size()},
+        {"/particles/torque", p.torque.size()},
+        {"/particles/reference_position", s.referencePositions.size()},
+        {"/particles/radius", p.radius.size()},
+        {"/particles/mass", p.mass.size()},
+        {"/particles/inv_mass", p.invMass.size()},
+        {"/particles/inv_inertia", p.invInertia.size()},
+        {"/particles/id", p.id.size()},
+        {"/particles/material", p.material.size()}};
+    for (const auto& [dataset, size] : arrays) requireLength(f, dataset, size, n, "particles");
+}
+
+void readHistories(const Hdf5File& f, SimulationState& s) {
+    const auto lo = f.readUInt64s("/history/pairs/id_low");
+    const auto hi = f.readUInt64s("/history/pairs/id_high");
+    const auto springs = readVec3s(f, "/history/pairs/spring");
+    requireLength(f, "/history/pairs/id_high", hi.size(), lo.size(), "pair springs");
+    requireLength(f, "/history/pairs/spring", springs.size(), lo.size(), "pair springs");
+    for (std::size_t k = 0; k < lo.size(); ++k) s.pairHistory.push_back({lo[k], hi[k], springs[k]});
+
+    const auto ids = f.readUInt64s("/history/walls/id");
+    const auto walls = f.readUInt32s("/history/walls/wall");
+    const auto wallSprings = readVec3s(f, "/history/walls/spring");
+    requireLength(f, "/history/walls/wall", walls.size(), ids.size(), "wall springs");
+    requireLength(f, "/history/walls/spring", wallSprings.size(), ids.size(), "wall springs");
+    for (std::size_t k = 0; k < ids.size(); ++k)
+        s.wallHistory.push_back({ids[k], walls[k], wallSprings[k]});
+
+    for (std::uint8_t d : f.readUInt8s("/insertions/done"))
+        s.insertionDone.push_back(static_cast<char>(d));
+
+    const auto lostIds = f.readUInt64s("/lost/id");
+    const auto lostTimes = f.readDoubles("/lost/time");
+    const auto lostWhere = readVec3s(f, "/lost/position");
+    requireLength(f, "/lost/time", lostTimes.size(), lostIds.size(), "lost particles");
+    requireLength(f, "/lost/position", lostWhere.size(), lostIds.size(), "lost particles");
+    for (std::size_t k = 0; k < lostIds.size(); ++k)
+        s.lost.push_back({lostIds[k], lostTimes[k], lostWhere[k]});
+}
+
 }  // namespace
 
 void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
@@ -135,47 +210,10 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         static_cast<std::uint64_t>(f.readAttributeInt("/", "next_checkpoint"));
     c.counters.lastSnapshotStep =
         static_cast<std::uint64_t>(f.readAttributeInt("/", "last_snapshot_step"));
-    c.scenarioFile = f.readStrings("/scenario/file").at(0);
-    c.scenarioText = f.readStrings("/scenario/text").at(0);
-
-    Particles& p = s.particles;
-    p.position = readVec3s(f, "/particles/position");
-    p.velocity = readVec3s(f, "/particles/velocity");
-    p.angularVelocity = readVec3s(f, "/particles/angular_velocity");
-    p.force = readVec3s(f, "/particles/force");
-    p.torque = readVec3s(f, "/particles/torque");
-    s.referencePositions = readVec3s(f, "/particles/reference_position");
-    p.radius = f.readDoubles("/particles/radius");
-    p.mass = f.readDoubles("/particles/mass");
-    p.invMass = f.readDoubles("/particles/inv_mass");
-    p.invInertia = f.readDoubles("/particles/inv_inertia");
-    p.id = f.readUInt64s("/particles/id");
-    p.material = f.readUInt32s("/particles/material");
-    const std::size_t n = p.position.size();
-    for (std::size_t size : {p.velocity.size(), p.angularVelocity.size(), p.force.size(),
-                             p.torque.size(), p.radius.size(), p.mass.size(), p.invMass.size(),
-                             p.invInertia.size(), p.id.size(), p.material.size()})
-        if (size != n)
-            throw InputError(
-                fmt::format("{}: particle arrays of different lengths", path.string()));
-
-    const auto lo = f.readUInt64s("/history/pairs/id_low");
-    const auto hi = f.readUInt64s("/history/pairs/id_high");
-    const auto springs = readVec3s(f, "/history/pairs/spring");
-    for (std::size_t k = 0; k < lo.size(); ++k)
-        s.pairHistory.push_back({lo[k], hi[k], springs.at(k)});
-    const auto ids = f.readUInt64s("/history/walls/id");
-    const auto walls = f.readUInt32s("/history/walls/wall");
-    const auto wallSprings = readVec3s(f, "/history/walls/spring");
-    for (std::size_t k = 0; k < ids.size(); ++k)
-        s.wallHistory.push_back({ids[k], walls.at(k), wallSprings.at(k)});
-    for (std::uint8_t d : f.readUInt8s("/insertions/done"))
-        s.insertionDone.push_back(static_cast<char>(d));
-    const auto lostIds = f.readUInt64s("/lost/id");
-    const auto lostTimes = f.readDoubles("/lost/time");
-    const auto lostWhere = readVec3s(f, "/lost/position");
-    for (std::size_t k = 0; k < lostIds.size(); ++k)
-        s.lost.push_back({lostIds[k], lostTimes.at(k), lostWhere.at(k)});
+    c.scenarioFile = readOneString(f, "/scenario/file");
+    c.scenarioText = readOneString(f, "/scenario/text");
+    readParticles(f, s);
+    readHistories(f, s);
     return c;
 }
 
