@@ -312,6 +312,34 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     EXPECT_DOUBLE_EQ(largest, overlap["max_over_r"].get<double>());
 }
 
+/// Runs `sdfdem ARGS -q` in `dir`; a non-zero exit fails the test.
+void expectSdfdemRuns(const std::filesystem::path& dir, const std::string& args) {
+    const auto r = test::runTool("sdfdem", args + " -q", dir);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+}
+
+/// A die fill stopped mid-stroke and restarted ends in the state of the run that was not
+/// stopped, bit for bit. The restart must rebuild the neighbour and wall-contact lists with
+/// the shoe moving, as the stopped run had them, not at its start pose.
+TEST(DieFillRun, ARestartMidStrokeContinuesAsIfItHadNotStopped) {
+    const auto dir = test::freshDirectory("die_fill_restart");
+    std::ofstream(dir / "fill.toml") << smallFillScenario();
+    const std::string fill = (dir / "fill.toml").string();
+    const auto summary = [&](const char* out) {
+        return nlohmann::json::parse(test::slurp(dir / out / "summary.json"));
+    };
+    // The stroke of this fill starts at t = 0.0858 s and ends at 0.2058 s.
+    expectSdfdemRuns(dir, "run " + fill + " --end-time 0.125 -o " + (dir / "straight").string());
+    expectSdfdemRuns(dir, "run " + fill + " --end-time 0.11 -o " + (dir / "stopped").string());
+    ASSERT_EQ(summary("stopped")["die_fill"]["phase"].get<std::string>(), "stroke");
+    expectSdfdemRuns(
+        dir, "run --restart " + (dir / "stopped" / "checkpoint.h5").string() + " --end-time 0.125");
+    const auto straight = summary("straight"), restarted = summary("stopped");
+    EXPECT_EQ(straight["final"]["time"], restarted["final"]["time"]);
+    EXPECT_EQ(straight["final"]["state_sha256"].get<std::string>(),
+              restarted["final"]["state_sha256"].get<std::string>());
+}
+
 /// One row of sweep.csv: shoe_speed_m_s, fill_ratio, die_mass_kg, wall_clock_s, ok,
 /// law_fill_ratio (the fitted law at that speed; NaN without a fit).
 struct SweepRow {

@@ -11,7 +11,8 @@
 namespace sdfdem {
 
 DieFillObserver::DieFillObserver(const Scenario& scenario, Simulation& sim,
-                                 std::filesystem::path outputDir, const DieFillState* restored)
+                                 std::filesystem::path outputDir, const DieFillState* restored,
+                                 double restoredTime)
     : job_(scenario, sim),
       name_(scenario.simulation.name),
       dir_(std::move(outputDir)),
@@ -21,12 +22,12 @@ DieFillObserver::DieFillObserver(const Scenario& scenario, Simulation& sim,
       measureInterval_(scenario.dieFill.measureInterval) {
     if (!restored) return;
     job_.restore(*restored, sim);
-    record_ = DieFillRecord::read(dir_ / "diefill.h5", sim.time());
+    record_ = DieFillRecord::read(dir_ / "diefill.h5", restoredTime);
     // The stroke's front views already drawn before the checkpoint.
     const double strokeStart = job_.state().strokeStart;
     if (strokeStart >= 0.0)
         while (strokeViewsShown_ < strokeViews_.size() &&
-               sim.time() > strokeStart + strokeViews_[strokeViewsShown_] * strokeDuration_)
+               restoredTime > strokeStart + strokeViews_[strokeViewsShown_] * strokeDuration_)
             ++strokeViewsShown_;
 }
 

@@ -7,7 +7,7 @@
 // images/front_<t>.png named by its time. A restart skips the fractions its stroke has passed.
 //
 // Example:
-//   DieFillObserver fill(scenario, sim, "out/diefill_cylinder", nullptr);  // a fresh run
+//   DieFillObserver fill(scenario, sim, "out/diefill_cylinder", nullptr, 0.0);  // a fresh run
 //   series.append(sim, fill.measure(sim));
 //   while (!fill.done()) {
 //       sim.step();
@@ -32,12 +32,15 @@ class DieFillObserver {
   public:
     /// Integrates the cavity volume (DieFill's constructor); a restart also restores the job's
     /// phase (restarting the shoe's motion) and reads back what diefill.h5 recorded up to now.
-    /// @param scenario   a scenario with a [die_fill] section
-    /// @param sim        initialised, or restored from the checkpoint
-    /// @param outputDir  the run's directory: diefill.h5 and images/ go there
-    /// @param restored   the checkpoint's die-fill state; null for a fresh run
+    /// Made before the simulation is initialised or restored: the shoe's motion is part of the
+    /// state a restore rebuilds the neighbour lists with.
+    /// @param scenario      a scenario with a [die_fill] section
+    /// @param sim           constructed, not yet initialised or restored
+    /// @param outputDir     the run's directory: diefill.h5 and images/ go there
+    /// @param restored      the checkpoint's die-fill state; null for a fresh run
+    /// @param restoredTime  s, the checkpoint's time (used when `restored` is given)
     DieFillObserver(const Scenario& scenario, Simulation& sim, std::filesystem::path outputDir,
-                    const DieFillState* restored);
+                    const DieFillState* restored, double restoredTime);
 
     /// After each step: the job's phases, and the front views that became due.
     void afterStep(Simulation& sim);

@@ -48,7 +48,8 @@ std::optional<DieFillObserver> startDieFill(const RunConfig& config, Simulation&
     if (!config.scenario.dieFill.enabled) return dieFill;
     progress.beginStage("cavity volume", 1);
     dieFill.emplace(config.scenario, sim, config.outputDir,
-                    config.checkpoint ? &config.checkpoint->dieFill : nullptr);
+                    config.checkpoint ? &config.checkpoint->dieFill : nullptr,
+                    config.checkpoint ? config.checkpoint->state.time : 0.0);
     progress.endStage();
     reportDieFillStart(progress, config.scenario, *dieFill);
     return dieFill;
@@ -103,8 +104,9 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     Simulation sim(scenario,
                    [&](const std::string& w) { progress.warning("sdfdem: warning: " + w); });
     checkRunMemory(scenario, options.maxMemory);  // before any particle is placed
-    startSimulation(sim, config, options, progress);
+    // The die fill first: a restart mid-stroke must rebuild its lists with the shoe moving.
     std::optional<DieFillObserver> dieFill = startDieFill(config, sim, progress);
+    startSimulation(sim, config, options, progress);
     DieFillObserver* const fill = dieFill ? &*dieFill : nullptr;
     reportRunStart(progress, scenario, sim);
 
