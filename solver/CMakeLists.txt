@@ -12,5 +12,10 @@ add_subdirectory(output)
 add_subdirectory(diefill)
 add_subdirectory(run)
 
+# sdfdem_program: the command line (subcommands and flags), which main.cpp and fuzz/ share.
+add_library(sdfdem_program STATIC sdfdem_command_line.cpp)
+target_link_libraries(sdfdem_program PUBLIC sdfdem_run sdfdem_diefill sdfdem_cli
+                                     PRIVATE sdfdem_warnings)
+
 add_executable(sdfdem main.cpp)
-target_link_libraries(sdfdem PRIVATE sdfdem_run sdfdem_diefill sdfdem_cli sdfdem_warnings)
+target_link_libraries(sdfdem PRIVATE sdfdem_program sdfdem_warnings)

@@ -8,10 +8,11 @@ add_library(sdfdem_mesh2sdf STATIC
   grid_metadata.cpp
   mesh2sdf_summary.cpp
   mesh2sdf_report.cpp
-  mesh2sdf_job.cpp)
+  mesh2sdf_job.cpp
+  mesh2sdf_command_line.cpp)
 target_link_libraries(sdfdem_mesh2sdf
-  PUBLIC sdfdem_core sdfdem_mesh sdfdem_sdfgrid Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC sdfdem_core sdfdem_cli sdfdem_mesh sdfdem_sdfgrid Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb sdfdem_warnings)
 
 add_executable(mesh2sdf main.cpp)
-target_link_libraries(mesh2sdf PRIVATE sdfdem_mesh2sdf sdfdem_cli sdfdem_warnings)
+target_link_libraries(mesh2sdf PRIVATE sdfdem_mesh2sdf sdfdem_warnings)

@@ -10,10 +10,11 @@ add_library(sdfdem_sdfcheck STATIC
   mesh_checks.cpp
   sdfcheck_table.cpp
   sdfcheck_report.cpp
-  sdfcheck_job.cpp)
+  sdfcheck_job.cpp
+  sdfcheck_command_line.cpp)
 target_link_libraries(sdfdem_sdfcheck
-  PUBLIC sdfdem_mesh sdfdem_sdfgrid nlohmann_json::nlohmann_json
+  PUBLIC sdfdem_cli sdfdem_mesh sdfdem_sdfgrid nlohmann_json::nlohmann_json
   PRIVATE sdfdem_imaging TBB::tbb sdfdem_warnings)
 
 add_executable(sdfcheck main.cpp)
-target_link_libraries(sdfcheck PRIVATE sdfdem_sdfcheck sdfdem_cli sdfdem_warnings)
+target_link_libraries(sdfcheck PRIVATE sdfdem_sdfcheck sdfdem_warnings)
