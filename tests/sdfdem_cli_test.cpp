@@ -378,8 +378,9 @@ TEST(SdfdemRun, AFullDiskExitsTwoWithNoHalfWrittenFile) {
     for (const auto& e : fs::recursive_directory_iterator(out)) {
         const std::string name = e.path().filename().string();
         EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "temporary left: " << e.path();
-        if (e.path().extension() == ".h5")
+        if (e.path().extension() == ".h5") {
             EXPECT_NO_THROW(Hdf5File::openReadOnly(e.path())) << "half-written: " << e.path();
+        }
     }
 }
 
