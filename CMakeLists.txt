@@ -19,6 +19,7 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/c
 include(Warnings)
 include(Sanitizers)
 include(Simd)
+include(Fuzzing)
 
 # ---- dependencies (all Debian packages; scripts/install-deps installs them) ----
 find_package(TBB REQUIRED)
@@ -55,3 +56,5 @@ if(SDFDEM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# After enable_testing(): the ordinary build runs each fuzz target over its seed corpus.
+add_subdirectory(fuzz)

@@ -3,5 +3,8 @@
 # stay quiet.
 add_library(sdfdem_warnings INTERFACE)
 target_compile_options(sdfdem_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor>
+  # clang has no -Wshadow=local (its -Wshadow also warns on members and globals)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wnon-virtual-dtor>
   $<$<BOOL:${SDFDEM_WERROR}>:-Werror>)
