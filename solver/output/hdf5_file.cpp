@@ -94,6 +94,13 @@ std::string joinShape(const Hdf5Shape& shape) {
 // and then crashes flushing the dataset whose write failed (H5Dclose, H5D__flush_real).
 Hdf5File Hdf5File::create(const fs::path& path) {
     silenceHdf5();
+    // The file is built in memory and written by close(); a folder that is not there is said
+    // now, before the work that fills the file.
+    const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec))
+        throw FileError(fmt::format("cannot create HDF5 file '{}': its folder '{}' does not exist",
+                                    path.string(), folder.string()));
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), 1 << 20, /*backing_store=*/0) < 0)
         throw FileError(
