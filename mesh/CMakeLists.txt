@@ -4,7 +4,7 @@
 # CGAL, assimp and OpenCASCADE stay inside this library.
 add_library(sdfdem_mesh STATIC
   mesh_import.cpp
-  ply_ascii_check.cpp
+  ply_check.cpp
   cad_format.cpp
   angle_spec.cpp
   mesh_diagnosis.cpp

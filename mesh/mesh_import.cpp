@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/length_spec.h"
 #include "mesh/cad_format.h"
-#include "mesh/ply_ascii_check.h"
+#include "mesh/ply_check.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -259,7 +259,7 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
     const CadSniff sniff = sniffCadFormat(path);
     if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
     checkMeshFileIsNoCad(path, sniff, options);
-    checkAsciiPly(path);  // assimp trusts a PLY header's counts
+    checkPlyFile(path);  // assimp trusts a PLY header
 
     ImportedMesh result;
     const std::string ext = lowerExtension(path);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <assimp/Exporter.hpp>
+#include <cstdint>
 #include <fstream>
 
 #include "core/error.h"
@@ -205,6 +206,66 @@ TEST(MeshImport, AnAsciiPlyWhoseHeaderLiesIsRefusedAtTheLine) {
     std::ofstream(dir / "extra.ply") << tetPly(4) << "3 0 1 2\n";
     const std::string extra = importError(dir / "extra.ply", 1);
     EXPECT_NE(extra.find("extra.ply:19: data after the last element"), std::string::npos) << extra;
+}
+
+// The tetrahedron as a binary little-endian PLY whose header says `vertices`, with `extra`
+// bytes after its data.
+std::string binaryTetPly(int vertices, int extra = 0) {
+    std::string text = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                       std::to_string(vertices) +
+                       "\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
+                       "property list uchar int vertex_indices\nend_header\n";
+    const float v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    text.append(reinterpret_cast<const char*>(v), sizeof v);
+    const std::int32_t f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    for (const auto& face : f) {
+        text.push_back(3);
+        text.append(reinterpret_cast<const char*>(face), sizeof face);
+    }
+    text.append(static_cast<std::size_t>(extra), '\0');
+    return text;
+}
+
+// A binary PLY shorter or longer than its header says, or a header that is not PLY's, crashed
+// assimp or was misread; each is refused before assimp sees it.
+TEST(MeshImport, ABinaryPlyThatDisagreesWithItsHeaderIsRefused) {
+    const auto dir = test::freshDirectory("import_ply_binary");
+    std::ofstream(dir / "tet.ply", std::ios::binary) << binaryTetPly(4);
+    EXPECT_TRUE(diagnoseMesh(importMesh(dir / "tet.ply", {}).mesh).watertight());
+
+    // One vertex too many: the 5th is read from face 1's bytes, and "face 1" begins with the
+    // last byte of the real one's indices, 0.
+    std::ofstream(dir / "more.ply", std::ios::binary) << binaryTetPly(5);
+    const std::string more = importError(dir / "more.ply", 1);
+    EXPECT_NE(more.find("more.ply (byte 229): face 1 has no vertices"), std::string::npos) << more;
+    std::ofstream(dir / "short.ply", std::ios::binary) << binaryTetPly(4).substr(0, 260);
+    const std::string cut = importError(dir / "short.ply", 1);
+    EXPECT_NE(cut.find("short.ply (byte 260): the header declares 4 face elements, but the "
+                       "file ends in number 4"),
+              std::string::npos)
+        << cut;
+    std::string far = binaryTetPly(4);
+    far[far.size() - 4] = 9;  // the last face's last index: vertex 9 of 4
+    std::ofstream(dir / "far.ply", std::ios::binary) << far;
+    const std::string beyond = importError(dir / "far.ply", 1);
+    EXPECT_NE(beyond.find("face 4 names vertex 9, but the header declares 4 vertices (0 to 3)"),
+              std::string::npos)
+        << beyond;
+    std::ofstream(dir / "extra.ply", std::ios::binary) << binaryTetPly(4, 7);
+    const std::string extra = importError(dir / "extra.ply", 1);
+    EXPECT_NE(extra.find("7 bytes after the last element"), std::string::npos) << extra;
+
+    std::ofstream(dir / "garbled.ply", std::ios::binary) << "format ascii 1.0\n" << tetPly(4);
+    const std::string garbled = importError(dir / "garbled.ply", 1);
+    EXPECT_NE(garbled.find("garbled.ply:1: a PLY file begins with the line 'ply'"),
+              std::string::npos)
+        << garbled;
+    std::string badType = binaryTetPly(4);
+    badType.replace(badType.find("float y"), 7, "flaot y");
+    std::ofstream(dir / "type.ply", std::ios::binary) << badType;
+    const std::string type = importError(dir / "type.ply", 1);
+    EXPECT_NE(type.find("type.ply:5: 'property flaot y': unknown property type"), std::string::npos)
+        << type;
 }
 
 }  // namespace
