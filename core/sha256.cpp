@@ -22,16 +22,21 @@ std::string toHex(const unsigned char* digest, unsigned int length) {
 
 }  // namespace
 
-std::string sha256Hex(const std::string& bytes) {
+std::string sha256Hex(const void* data, std::size_t size) {
     unsigned char digest[EVP_MAX_MD_SIZE];
     unsigned int length = 0;
-    EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
+    EVP_Digest(data, size, digest, &length, EVP_sha256(), nullptr);
     return toHex(digest, length);
 }
 
-std::string sha256OfFile(const std::filesystem::path& path) {
+std::string sha256Hex(const std::string& bytes) {
+    return sha256Hex(bytes.data(), bytes.size());
+}
+
+std::string sha256OfFile(const std::filesystem::path& path, std::uint64_t offset) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw FileError(fmt::format("cannot read '{}' to hash it", path.string()));
+    in.seekg(static_cast<std::streamoff>(offset));
     std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
     EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
     std::vector<char> buffer(1 << 16);

@@ -16,6 +16,7 @@
 #include <openvdb/tools/LevelSetSphere.h>
 
 #include "core/error.h"
+#include "core/sha256.h"
 #include "sdfgrid/grid_io.h"
 #include "solver/output/hdf5_file.h"
 #include "solver/output/series_file.h"
@@ -262,6 +263,50 @@ TEST(Hdf5File, ErrorsNameFileAndObject) {
             cut.readDoubles("/group/value");
         },
         InputError);
+}
+
+// Every file sdfdem writes carries the SHA-256 of its bytes in HDF5's user block. A file
+// changed after it was written is refused before HDF5 reads it (HDF5 1.10 can crash on damaged
+// metadata); one changed in place through HDF5 loses its checksum and is read as any other.
+TEST(Hdf5File, AFileDamagedAfterItWasWrittenIsRefusedByItsChecksum) {
+    const TempDir dir;
+    const auto slurp = [](const fs::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    const std::vector<double> values = {1, 2, 3, 4};
+    {
+        Hdf5File f = Hdf5File::create(dir / "ok.h5");
+        f.writeDoubles("/values", values.data(), {4});
+        f.close();
+    }
+    std::string bytes = slurp(dir / "ok.h5");
+    ASSERT_EQ(bytes.compare(0, 14, "sdfdem-sha256 "), 0);
+    EXPECT_EQ(bytes.substr(14, 64), sha256Hex(bytes.substr(512)));
+    EXPECT_EQ(Hdf5File::openReadOnly(dir / "ok.h5").readDoubles("/values"), values);
+
+    const auto damaged = [&](const std::string& name, const std::string& content) {
+        std::ofstream(dir / name, std::ios::binary) << content;
+        try {
+            Hdf5File::openReadOnly(dir / name);
+        } catch (const FileError& e) {
+            return std::string(e.what());
+        }
+        return std::string("opened");
+    };
+    std::string flipped = bytes;
+    flipped[flipped.size() - 1] ^= 0x40;
+    EXPECT_NE(damaged("flipped.h5", flipped).find("flipped.h5' is damaged"), std::string::npos);
+    EXPECT_NE(damaged("cut.h5", bytes.substr(0, bytes.size() - 100)).find("is damaged"),
+              std::string::npos);
+
+    {
+        Hdf5File f = Hdf5File::openReadWrite(dir / "ok.h5");
+        f.writeDoubles("/more", values.data(), {4});
+        f.close();
+    }
+    EXPECT_NE(slurp(dir / "ok.h5").compare(0, 14, "sdfdem-sha256 "), 0);
+    EXPECT_EQ(Hdf5File::openReadOnly(dir / "ok.h5").readDoubles("/more"), values);
 }
 
 // Every write to /dev/full fails (ENOSPC). Wherever HDF5 notices — creating, writing or

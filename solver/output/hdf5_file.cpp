@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "core/sha256.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -92,6 +95,54 @@ std::string joinShape(const Hdf5Shape& shape) {
 // whole by close(), through a write whose every error is checked. HDF5 writing to the disk
 // itself cannot be trusted to fail cleanly: when the disk fills, HDF5 1.10 reports the error
 // and then crashes flushing the dataset whose write failed (H5Dclose, H5D__flush_real).
+namespace {
+
+// Every file sdfdem writes begins with a 512-byte user block: "sdfdem-sha256 " and the SHA-256
+// of the bytes after the block, then zeros. A reader checks it before HDF5 sees the file, so
+// a file damaged after it was written (a bad copy, a truncation, a stray write) is refused
+// with a message instead of being given to HDF5, whose reader can crash on damaged metadata.
+constexpr hsize_t kChecksumBlock = 512;
+constexpr std::string_view kChecksumTag = "sdfdem-sha256 ";
+
+// The file's bytes: the user block (which the core driver's image leaves out: its addresses
+// start after it) with the checksum of the image, then the image.
+std::vector<unsigned char> withChecksum(const std::vector<unsigned char>& image) {
+    std::vector<unsigned char> file(kChecksumBlock, 0);
+    const std::string line =
+        std::string(kChecksumTag) + sha256Hex(image.data(), image.size()) + "\n";
+    std::copy(line.begin(), line.end(), file.begin());
+    file.insert(file.end(), image.begin(), image.end());
+    return file;
+}
+
+// Verifies the checksum of a file that has one; a file without (written by another program,
+// or changed in place since) is left to HDF5. Returns whether there was one.
+bool verifyChecksum(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string block(kChecksumBlock, '\0');
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    if (in.gcount() != static_cast<std::streamsize>(kChecksumBlock) ||
+        block.compare(0, kChecksumTag.size(), kChecksumTag) != 0)
+        return false;
+    const std::string stored = block.substr(kChecksumTag.size(), 64);
+    if (sha256OfFile(path, kChecksumBlock) != stored)
+        throw FileError(fmt::format("'{}' is damaged: its bytes no longer match the checksum "
+                                    "sdfdem wrote with it",
+                                    path.string()),
+                        "the file was truncated or changed after it was written; use an "
+                        "earlier copy, or rerun");
+    return true;
+}
+
+// Blanks the checksum of a file about to be changed in place: it would no longer match.
+void dropChecksum(const fs::path& path) {
+    std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
+    const std::string zeros(kChecksumTag.size(), '\0');
+    f.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+}
+
+}  // namespace
+
 Hdf5File Hdf5File::create(const fs::path& path) {
     silenceHdf5();
     // The file is built in memory and written by close(); a folder that is not there is said
@@ -105,7 +156,13 @@ Hdf5File Hdf5File::create(const fs::path& path) {
     if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), 1 << 20, /*backing_store=*/0) < 0)
         throw FileError(
             fmt::format("cannot create HDF5 file '{}' in memory: {}", path.string(), hdf5Detail()));
-    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+    // A user block (HDF5's own place for other programs' data, skipped by every HDF5 reader)
+    // holds the file's checksum, written by close().
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    if (!fcpl.valid() || H5Pset_userblock(fcpl.get(), kChecksumBlock) < 0)
+        throw FileError(fmt::format("cannot create HDF5 file '{}' with a user block: {}",
+                                    path.string(), hdf5Detail()));
+    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
     if (id < 0) {
         throw FileError(
             fmt::format("cannot create HDF5 file '{}': {}", path.string(), hdf5Detail()));
@@ -125,6 +182,7 @@ hid_t openExisting(const fs::path& path, unsigned flags) {
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not an HDF5 file", path.string()));
     }
+    if (verifyChecksum(path) && (flags & H5F_ACC_RDWR)) dropChecksum(path);
     // H5Fis_hdf5 reads only the signature, so a text file gets a message in plain words.
     if (H5Fis_hdf5(path.c_str()) <= 0) {
         hdf5Detail();
@@ -210,7 +268,7 @@ void Hdf5File::close() {
         if (size <= 0 || H5Fget_file_image(id, image.data(), image.size()) != size)
             throw FileError(
                 fmt::format("cannot finish HDF5 file '{}': {}", path_.string(), hdf5Detail()));
-        writeWholeFile(path_, image);
+        writeWholeFile(path_, withChecksum(image));
         return;
     }
     if (H5Fclose(id) < 0) {
