@@ -25,9 +25,16 @@ std::optional<CommandLine> CommandLine::parse(const std::string& program, const 
         }
     }
     if (line.words_.size() > 65) return std::nullopt;
-    for (auto& w : line.words_) line.pointers_.push_back(w.data());
-    line.pointers_.push_back(nullptr);
     return line;
+}
+
+char** CommandLine::argv() {
+    // Made here, not in parse(): a moved string's characters may move with it (short strings
+    // live inside the string object).
+    pointers_.clear();
+    for (auto& w : words_) pointers_.push_back(w.data());
+    pointers_.push_back(nullptr);
+    return pointers_.data();
 }
 
 void enterFreshScratchWithFixtures() {

@@ -21,12 +21,13 @@ class CommandLine {
     /// more than 64 of them.
     static std::optional<CommandLine> parse(const std::string& program, const std::uint8_t* data,
                                             std::size_t size);
-    int argc() const { return static_cast<int>(pointers_.size()) - 1; }
-    char** argv() { return pointers_.data(); }
+    int argc() const { return static_cast<int>(words_.size()); }
+    /// Pointers into the words, ending with nullptr; valid until the CommandLine moves.
+    char** argv();
 
   private:
     std::vector<std::string> words_;
-    std::vector<char*> pointers_;  ///< into words_, ending with nullptr
+    std::vector<char*> pointers_;
 };
 
 /// Empties the scratch folder, copies the fixtures into it and makes it the working directory.
