@@ -46,7 +46,7 @@ gtest_discover_tests(solver_io_tests DISCOVERY_TIMEOUT 60)
 
 # The engine's pieces against analytic answers: insertion's diameter distributions, wall
 # motion, the time-step check's thresholds.
-add_executable(engine_tests insertion_test.cpp wall_motion_test.cpp time_step_check_test.cpp)
+add_executable(engine_tests insertion_test.cpp stream_insertion_test.cpp wall_motion_test.cpp time_step_check_test.cpp)
 target_link_libraries(engine_tests PRIVATE sdfdem_engine GTest::gtest_main sdfdem_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 

@@ -31,7 +31,8 @@ Checkpoint threeParticles() {
     s.particles.torque.assign(3, Vec3(1e-9, 0, 0));
     s.pairHistory = {{0, 1, Vec3(1e-7, 0, 0)}, {1, 2, Vec3(0, 2e-7, 0)}};
     s.wallHistory = {{2, 0, Vec3(0, 0, 3e-7)}};
-    s.insertionDone = {1};
+    s.insertionDone = {1, 0};
+    s.streams = {StreamState{}, StreamState{12, 3456, 4.5e-3, 2, false}};
     s.lost = {{7, 0.05, Vec3(0.1, 0, 0)}};
     c.endTime = 0.5;
     c.scenarioFile = "/somewhere/drop.toml";
@@ -58,6 +59,12 @@ TEST(Checkpoint, ReadsBackWhatWasWritten) {
     ASSERT_EQ(r.state.lost.size(), 1u);
     EXPECT_EQ(r.state.lost[0].time, 0.05);
     EXPECT_EQ(r.scenarioText, c.scenarioText);
+    ASSERT_EQ(r.state.streams.size(), 2u);  // a stream's progress, for a restart mid-pour
+    EXPECT_EQ(r.state.streams[1].batches, 12u);
+    EXPECT_EQ(r.state.streams[1].particles, 3456u);
+    EXPECT_EQ(r.state.streams[1].mass, 4.5e-3);
+    EXPECT_EQ(r.state.streams[1].idle, 2u);
+    EXPECT_FALSE(r.state.streams[1].done);
 }
 
 // Each dataset replaced by one of another length: the message names the dataset. Before the
@@ -87,6 +94,8 @@ TEST(Checkpoint, ArraysOfDifferentLengthsAreRefusedNamingTheDataset) {
                  f.writeDoubles(d, oneVec3.data(), {1, 3});
              }},
             {"/particles/mass",
+             [&](Hdf5File& f, const std::string& d) { f.writeDoubles(d, oneDouble.data(), {1}); }},
+            {"/insertions/stream_mass",
              [&](Hdf5File& f, const std::string& d) { f.writeDoubles(d, oneDouble.data(), {1}); }},
             {"/scenario/text",
              [&](Hdf5File& f, const std::string& d) {

@@ -312,6 +312,43 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     EXPECT_DOUBLE_EQ(largest, overlap["max_over_r"].get<double>());
 }
 
+/// The small fill poured by rate into the top 2.5 mm of the shoe instead of placed at once:
+/// two batches 0.2 s apart (the region holds about 170 spheres, the total is about 200), so
+/// that the first batch has come to rest in the shoe before the second arrives.
+std::string pouredFillScenario() {
+    std::string text = smallFillScenario();
+    const std::string placed =
+        "region = { min = [-0.0175, -0.0055, 0.0006], max = [-0.0065, 0.0055, 0.0075] }\n"
+        "volume_fraction = 0.25\n";
+    const std::size_t at = text.find(placed);
+    EXPECT_NE(at, std::string::npos);
+    text.replace(at, placed.size(),
+                 "pattern = \"stream\"\n"
+                 "region = { min = [-0.0175, -0.0055, 0.005], max = [-0.0065, 0.0055, 0.0075] }\n"
+                 "mass_rate = 0.02\ntotal_mass = 2.6e-4\nbatch_interval = 0.2\n");
+    return text;
+}
+
+/// A shoe filled by pouring: all of the mass arrives, and the settling test starts only when
+/// the pouring has ended, though the first batch was at rest before the second came.
+TEST(DieFillRun, APouredShoeSettlesOnlyAfterThePourEnds) {
+    const auto dir = test::freshDirectory("die_fill_poured");
+    std::ofstream(dir / "fill.toml") << pouredFillScenario();
+    const auto r = test::runTool(
+        "sdfdem", "run " + (dir / "fill.toml").string() + " -q -o " + (dir / "out").string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
+    const auto& fill = j["die_fill"];
+    const double pourEnd = fill["pour_end"].get<double>();
+    EXPECT_DOUBLE_EQ(pourEnd, 0.2);                                 // the second batch
+    EXPECT_GE(fill["settled_time"].get<double>(), pourEnd + 0.02);  // min_settle_time after it
+    EXPECT_EQ(fill["phase"].get<std::string>(), "done");
+    EXPECT_TRUE(fill["mass_balance"]["exact"].get<bool>());
+    const double sphereMass = 2500.0 * M_PI / 6.0 * 1e-9;  // about: diameters are 1 ± 0.05 mm
+    EXPECT_GT(fill["mass_balance"]["inserted"].get<int>(), 0.9 * 2.6e-4 / sphereMass);
+    EXPECT_GT(fill["mass_balance"]["in_die"].get<int>(), 20);
+}
+
 /// Runs `sdfdem ARGS -q` in `dir`; a non-zero exit fails the test.
 void expectSdfdemRuns(const std::filesystem::path& dir, const std::string& args) {
     const auto r = test::runTool("sdfdem", args + " -q", dir);

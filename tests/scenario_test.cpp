@@ -803,6 +803,43 @@ TEST_F(ScenarioFile, RandomInsertionTakesExactlyOneAmount) {
     EXPECT_CONTAINS(errorOf(badRegion), "key 'region.max': must be > min in every axis, but y");
 }
 
+TEST_F(ScenarioFile, StreamTakesOneRateAndAnEnd) {
+    const std::string stream = replaced(
+        kMinimal, "pattern = \"list\"\npositions = [[0, 0, 0.005]]",
+        "time = 0.01\npattern = \"stream\"\nregion = { min = [0, 0, 0], max = [0.01, 0.01, "
+        "0.01] }\nmass_rate = 0.05\ntotal_mass = 0.002\nvelocity = [0, 0, -0.1]");
+    const Scenario sc = parseScenario(stream, dir_ / "drop.toml");
+    const InsertionSpec& in = sc.insertions.at(0);
+    EXPECT_EQ(in.pattern, InsertionSpec::Pattern::Stream);
+    EXPECT_EQ(in.massRate, 0.05);
+    EXPECT_EQ(in.totalMass, 0.002);
+    EXPECT_EQ(in.stop, 0.0);
+    EXPECT_EQ(in.time, 0.01);
+    EXPECT_EQ(in.batchInterval, 0.0);
+
+    const std::string both = replaced(stream, "mass_rate = 0.05", "mass_rate = 0.05\nrate = 100");
+    EXPECT_CONTAINS(errorOf(both), at(both, "rate = 100") +
+                                       " [[insertion]] #1 key 'rate': give exactly one of "
+                                       "'mass_rate' (kg/s) and 'rate' (particles/s)");
+    const std::string noRate = replaced(stream, "mass_rate = 0.05\n", "");
+    EXPECT_CONTAINS(errorOf(noRate), "key 'mass_rate': required key is missing");
+    const std::string endless = replaced(stream, "total_mass = 0.002\n", "");
+    EXPECT_CONTAINS(errorOf(endless), "key 'total_mass': required key is missing");
+    EXPECT_CONTAINS(errorOf(endless), "a stream needs an end");
+    const std::string early = replaced(stream, "total_mass = 0.002", "stop = 0.005");
+    EXPECT_CONTAINS(errorOf(early), at(early, "stop =") +
+                                        " [[insertion]] #1 key 'stop': must be after the "
+                                        "stream's start (time = 0.01 s), got 0.005");
+    const std::string negative = replaced(stream, "mass_rate = 0.05", "mass_rate = -1");
+    EXPECT_CONTAINS(errorOf(negative), "key 'mass_rate': must be > 0, got -1");
+    const std::string randomKey = replaced(stream, "total_mass = 0.002", "stop = 1\ncount = 3");
+    EXPECT_CONTAINS(errorOf(randomKey),
+                    "key 'count': this key is for pattern = \"random\", "
+                    "but pattern = \"stream\"");
+    const std::string streamKey = replaced(stream, "pattern = \"stream\"", "pattern = \"random\"");
+    EXPECT_CONTAINS(errorOf(streamKey), "key 'mass_rate': this key is for pattern = \"stream\"");
+}
+
 TEST_F(ScenarioFile, LatticeSpacingMustHoldTheLargestParticle) {
     const std::string text = replaced(kMinimal, "pattern = \"list\"\npositions = [[0, 0, 0.005]]",
                                       "pattern = \"lattice\"\nregion = { min = [0, 0, 0], max = "

@@ -233,6 +233,67 @@ TEST(Energy, ElasticFrictionlessSpheresInAnSdfBoxConserveEnergy) {
                 static_cast<unsigned long long>(sim.rebuildCount()));
 }
 
+/// A 20 mm box cavity and a stream of 1 mm glass spheres into a 10 × 10 × 4 mm region near
+/// its top, at 0.1 kg/s until `count` spheres' mass: random placement fits about 230 of them
+/// into the region at once.
+Scenario streamIntoBox(std::uint64_t count) {
+    const double k = 1e3;
+    Scenario s = baseScenario(expectedContactTime(k, 0.5 * kMass, 0.5) / 20.0, 1.0, k);
+    for (auto& m : s.materials) m.restitution = 0.5;
+    s.walls = {gridWall("box", test::boxCavityGrid(20))};
+    InsertionSpec in;
+    in.name = "pour";
+    in.material = "glass";
+    in.pattern = InsertionSpec::Pattern::Stream;
+    in.diameter.value = kD;
+    in.regionMin = {0.005, 0.005, 0.015};
+    in.regionMax = {0.015, 0.015, 0.019};
+    in.massRate = 0.1;
+    in.totalMass = static_cast<double>(count) * kMass;
+    in.where = "test [[insertion]] 'pour'";
+    s.insertions = {in};
+    return s;
+}
+
+// A stream pours four times what its region holds at once: each batch goes where the last one
+// fell out. All of it arrives, nothing inside the walls, and the pour ends at its last batch.
+TEST(StreamPour, PoursMoreThanTheRegionHoldsAtOnce) {
+    Simulation sim(streamIntoBox(1000));
+    sim.initialize();
+    const double interval = std::sqrt(2.0 * 0.004 / 9.81);  // the fall time through 4 mm
+    EXPECT_LT(sim.particles().size(), 400u);                // the first batch only
+    while (sim.insertionsPending()) {
+        sim.step();
+        ASSERT_LT(sim.time(), 0.5) << sim.particles().size() << " poured";
+    }
+    EXPECT_GE(sim.particles().size(), 1000u);
+    EXPECT_LE(sim.particles().size(), 1001u);  // the last batch passes the total by < 1
+    const double last = sim.lastInsertionTime();
+    EXPECT_NEAR(std::fmod(last + 0.25 * interval, interval), 0.25 * interval, 1e-12);
+    EXPECT_GE(last, 1000 * kMass / 0.1 - interval);  // the rate's time for the total mass
+    for (int n = 0; n < 2000; ++n) sim.step();
+    EXPECT_EQ(sim.statistics().insideWalls, 0u);
+}
+
+// Stopped mid-pour and restored, a stream pours the batches the uninterrupted run pours.
+TEST(StreamPour, ARestoreMidPourContinuesBitIdentically) {
+    const Scenario s = streamIntoBox(600);
+    Simulation a(s);
+    a.initialize();
+    while (a.particles().size() < 300) a.step();
+    ASSERT_TRUE(a.insertionsPending());
+    Simulation b(s);
+    b.restore(a.state());
+    while (a.insertionsPending()) {
+        a.step();
+        b.step();
+        ASSERT_LT(a.time(), 0.5);
+    }
+    EXPECT_FALSE(b.insertionsPending());
+    EXPECT_EQ(a.particles().size(), b.particles().size());
+    EXPECT_EQ(a.stateHash(), b.stateHash());
+}
+
 // A state that stops being finite ends the run at that step, naming the particle, rather than
 // stepping on with NaN (which compares false to every bound, so no check would ever fire).
 TEST(NonFiniteState, ANaNVelocityStopsTheFirstStepNamingTheParticle) {

@@ -222,7 +222,10 @@ void DieFill::afterStep(Simulation& sim) {
     const bool check = sim.stepCount() % kCheckEvery == 0;
     switch (phase()) {
         case DieFillPhase::Settle: {
-            if (!check || t < spec_.minSettleTime) break;
+            // Settling starts when the pouring ends: the last insertion (a stream's last batch).
+            if (!check || sim.insertionsPending() ||
+                t < sim.lastInsertionTime() + spec_.minSettleTime)
+                break;
             const double ke = reducedKineticEnergy(sim, [](const Vec3&) { return true; });
             if (ke < spec_.settledKineticEnergy) {
                 state_.settledTime = t;

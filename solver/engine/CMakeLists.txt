@@ -16,6 +16,7 @@ set(SDFDEM_ENGINE_SOURCES
   particles.cpp
   simulation.cpp
   spatial_order.cpp
+  stream_insertion.cpp
   time_step_check.cpp
   wall.cpp
   wall_contact_list.cpp

@@ -2,17 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/stop_signal.h"
 #include "solver/engine/portable_random.h"
+#include "solver/engine/sphere_grid.h"
 
 namespace sdfdem {
 
 namespace {
+
+/// A large insertion takes minutes: a stop signal (Ctrl-C) ends it at the next thousandth
+/// sphere, before anything is written.
+void stopIfAsked(std::uint64_t k) {
+    if ((k & 1023u) == 0 && stopRequested()) throw Interrupted();
+}
+
+Vec3 toVec(const Vec3Spec& v) {
+    return Vec3(v[0], v[1], v[2]);
+}
+
+}  // namespace
 
 double drawDiameter(const DiameterSpec& d, PortableRandom& rng) {
     auto inRange = [&](double x) {
@@ -47,64 +59,6 @@ double drawDiameter(const DiameterSpec& d, PortableRandom& rng) {
                      "widen min/max or move the mean inside them");
 }
 
-/// A large insertion takes minutes: a stop signal (Ctrl-C) ends it at the next thousandth
-/// sphere, before anything is written.
-void stopIfAsked(std::uint64_t k) {
-    if ((k & 1023u) == 0 && stopRequested()) throw Interrupted();
-}
-
-/// Hash grid of spheres for overlap tests during placement.
-class SphereGrid {
-  public:
-    explicit SphereGrid(double cell) : cell_(cell) {}
-    void add(const Vec3& x, double r) {
-        const std::size_t k = centres_.size();
-        centres_.push_back(x);
-        radii_.push_back(r);
-        cells_[key(x)].push_back(k);
-    }
-    bool overlaps(const Vec3& x, double r) const {
-        const auto c = coords(x);
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    auto it = cells_.find(pack(c[0] + dx, c[1] + dy, c[2] + dz));
-                    if (it == cells_.end()) continue;
-                    for (std::size_t k : it->second) {
-                        const double reach = r + radii_[k];
-                        if ((centres_[k] - x).squaredNorm() < reach * reach) return true;
-                    }
-                }
-        return false;
-    }
-
-  private:
-    std::array<std::int64_t, 3> coords(const Vec3& x) const {
-        return {static_cast<std::int64_t>(std::floor(x.x() / cell_)),
-                static_cast<std::int64_t>(std::floor(x.y() / cell_)),
-                static_cast<std::int64_t>(std::floor(x.z() / cell_))};
-    }
-    static std::uint64_t pack(std::int64_t i, std::int64_t j, std::int64_t k) {
-        return (static_cast<std::uint64_t>(i & 0x1fffff) << 42) |
-               (static_cast<std::uint64_t>(j & 0x1fffff) << 21) |
-               static_cast<std::uint64_t>(k & 0x1fffff);
-    }
-    std::uint64_t key(const Vec3& x) const {
-        const auto c = coords(x);
-        return pack(c[0], c[1], c[2]);
-    }
-    double cell_;
-    std::vector<Vec3> centres_;
-    std::vector<double> radii_;
-    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
-};
-
-Vec3 toVec(const Vec3Spec& v) {
-    return Vec3(v[0], v[1], v[2]);
-}
-
-}  // namespace
-
 double smallestDiameter(const DiameterSpec& d) {
     switch (d.distribution) {
         case DiameterSpec::Distribution::Fixed:
@@ -131,7 +85,7 @@ double largestDiameter(const DiameterSpec& d) {
 }
 
 void checkRandomInsertionFits(const InsertionSpec& spec, double density) {
-    if (spec.pattern != InsertionSpec::Pattern::Random) return;
+    if (spec.pattern != InsertionSpec::Pattern::Random) return;  // a stream waits for room
     const double regionVolume = (toVec(spec.regionMax) - toVec(spec.regionMin)).prod();
     const double dMin = smallestDiameter(spec.diameter);
     const double leastSphere = M_PI / 6.0 * dMin * dMin * dMin;

@@ -23,6 +23,12 @@ struct NewParticle {
     double radius;
 };
 
+class PortableRandom;
+
+/// One diameter drawn from the distribution (truncated ones by rejection). Throws UsageError
+/// when a truncated distribution almost never falls inside its [min, max].
+double drawDiameter(const DiameterSpec& d, PortableRandom& rng);
+
 /// The smallest diameter a distribution can produce (for the time-step check).
 double smallestDiameter(const DiameterSpec& d);
 /// The largest diameter a distribution can produce (for the neighbour skin and wall bands).

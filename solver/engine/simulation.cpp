@@ -74,6 +74,9 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
                                              ins.where, scenario_.domain.where),
                                  "enlarge [domain] or move the region into it");
         }
+        batchInterval_.push_back(ins.pattern == InsertionSpec::Pattern::Stream
+                                     ? streamBatchInterval(ins, gravity_)
+                                     : 0.0);
         for (const Vec3Spec& p : ins.positions)
             if ((toVec(p).array() < domainMin_.array()).any() ||
                 (toVec(p).array() > domainMax_.array()).any())
@@ -115,6 +118,9 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
     wallNow_.resize(walls_.size());
     wallAtRebuild_.resize(walls_.size());
     insertionDone_.assign(scenario_.insertions.size(), 0);
+    streams_.assign(scenario_.insertions.size(), StreamState{});
+    for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(0.0);
+    checkStreamRegionsAreFree();
 }
 
 Simulation::~Simulation() = default;
@@ -132,30 +138,89 @@ void Simulation::initialize() {
     });
 }
 
+InsertionObstacles Simulation::insertionObstacles() const {
+    InsertionObstacles obstacles;
+    obstacles.positions = &particles_.position;
+    obstacles.radii = &particles_.radius;
+    if (!walls_.empty())
+        obstacles.wallDistance = [this](const Vec3& x) {
+            double phi = std::numeric_limits<double>::infinity();
+            for (std::size_t w = 0; w < walls_.size(); ++w) {
+                WallSample s;
+                if (walls_[w].shape.sample(wallNow_[w].pose.toWall(x), s))
+                    phi = std::min(phi, s.phi);
+            }
+            return phi;
+        };
+    return obstacles;
+}
+
+void Simulation::addInserted(const std::vector<NewParticle>& placed, std::size_t k) {
+    const InsertionSpec& ins = scenario_.insertions[k];
+    const double density = scenario_.materials[insertionMaterial_[k]].density;
+    for (const NewParticle& p : placed)
+        particles_.add(nextId_++, p.position, toVec(ins.velocity), toVec(ins.angularVelocity),
+                       p.radius, density, insertionMaterial_[k]);
+}
+
 void Simulation::insertDue(double upToTime) {
     for (std::size_t k = 0; k < scenario_.insertions.size(); ++k) {
         const InsertionSpec& ins = scenario_.insertions[k];
         if (insertionDone_[k] || ins.time > upToTime) continue;
-        const MaterialSpec& mat = scenario_.materials[insertionMaterial_[k]];
-        InsertionObstacles obstacles;
-        obstacles.positions = &particles_.position;
-        obstacles.radii = &particles_.radius;
-        if (!walls_.empty())
-            obstacles.wallDistance = [&](const Vec3& x) {
-                double phi = std::numeric_limits<double>::infinity();
-                for (std::size_t w = 0; w < walls_.size(); ++w) {
-                    WallSample s;
-                    if (walls_[w].shape.sample(wallNow_[w].pose.toWall(x), s))
-                        phi = std::min(phi, s.phi);
-                }
-                return phi;
-            };
-        const auto placed =
-            placeInsertion(ins, scenario_.simulation.seed, k, mat.density, obstacles);
-        for (const NewParticle& p : placed)
-            particles_.add(nextId_++, p.position, toVec(ins.velocity), toVec(ins.angularVelocity),
-                           p.radius, mat.density, insertionMaterial_[k]);
+        const double density = scenario_.materials[insertionMaterial_[k]].density;
+        if (ins.pattern == InsertionSpec::Pattern::Stream) {
+            // Every batch due by now, each seeing the ones before it as obstacles.
+            StreamState& st = streams_[k];
+            while (!st.done && streamBatchTime(ins, batchInterval_[k], st.batches) <= upToTime)
+                addInserted(placeStreamBatch(ins, batchInterval_[k], scenario_.simulation.seed, k,
+                                             density, insertionObstacles(), st, warn_),
+                            k);
+            insertionDone_[k] = st.done ? 1 : 0;
+            continue;
+        }
+        addInserted(
+            placeInsertion(ins, scenario_.simulation.seed, k, density, insertionObstacles()), k);
         insertionDone_[k] = 1;
+    }
+}
+
+bool Simulation::insertionsPending() const {
+    return std::any_of(insertionDone_.begin(), insertionDone_.end(), [](char d) { return !d; });
+}
+
+double Simulation::lastInsertionTime() const {
+    double last = 0.0;
+    for (std::size_t k = 0; k < scenario_.insertions.size(); ++k) {
+        const InsertionSpec& ins = scenario_.insertions[k];
+        if (ins.pattern == InsertionSpec::Pattern::Stream) {
+            if (streams_[k].batches > 0)
+                last = std::max(last,
+                                streamBatchTime(ins, batchInterval_[k], streams_[k].batches - 1));
+        } else if (insertionDone_[k]) {
+            last = std::max(last, ins.time);
+        }
+    }
+    return last;
+}
+
+void Simulation::checkStreamRegionsAreFree() const {
+    for (const InsertionSpec& ins : scenario_.insertions) {
+        if (ins.pattern != InsertionSpec::Pattern::Stream || !ins.avoidWalls || walls_.empty())
+            continue;
+        // 5 × 5 × 5 points of the region: one in the walls' free space is enough to pour.
+        const Vec3 lo = toVec(ins.regionMin), hi = toVec(ins.regionMax);
+        const double r = 0.5 * smallestDiameter(ins.diameter);
+        const auto phi = insertionObstacles().wallDistance;
+        bool free = false;
+        for (int i = 0; i < 125 && !free; ++i) {
+            const Vec3 f((i % 5) / 4.0, (i / 5 % 5) / 4.0, (i / 25) / 4.0);
+            free = phi(lo + f.cwiseProduct(hi - lo)) > r;
+        }
+        if (!free)
+            throw UsageError(fmt::format("{}: the stream's region lies inside the walls: no point "
+                                         "of it has room for a particle",
+                                         ins.where),
+                             "move the region into the free space above the shoe or die");
     }
 }
 
@@ -575,6 +640,7 @@ SimulationState Simulation::state() const {
     s.pairHistory = pairs_.history(particles_.id);
     s.wallHistory = wallContacts_.history(particles_.id);
     s.insertionDone = insertionDone_;
+    s.streams = streams_;
     s.lost = lost_;
     return s;
 }
@@ -590,6 +656,8 @@ void Simulation::restore(const SimulationState& s) {
         kickPending_ = false;
         crossPending_ = false;
         insertionDone_ = s.insertionDone;
+        streams_ = s.streams;
+        streams_.resize(insertionDone_.size());
         lost_ = s.lost;
         for (std::size_t w = 0; w < walls_.size(); ++w) {
             wallNow_[w] = walls_[w].motion.at(time_);

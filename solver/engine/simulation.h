@@ -26,6 +26,7 @@
 #include "solver/engine/contact_table.h"
 #include "solver/engine/neighbor_list.h"
 #include "solver/engine/particles.h"
+#include "solver/engine/stream_insertion.h"
 #include "solver/engine/wall.h"
 #include "solver/engine/wall_contact_list.h"
 #include "solver/scenario/scenario.h"
@@ -82,6 +83,7 @@ struct SimulationState {
     std::vector<PairHistory> pairHistory;
     std::vector<WallHistory> wallHistory;
     std::vector<char> insertionDone;
+    std::vector<StreamState> streams;  ///< per insertion; used by pattern = "stream"
     std::vector<LostParticle> lost;
 };
 
@@ -124,6 +126,10 @@ class Simulation {
     const StepStatistics& statistics() const { return stats_; }
     const std::vector<LostParticle>& lost() const { return lost_; }
     std::uint64_t insertedCount() const { return nextId_; }
+    /// True while an insertion (a stream still pouring, or one due later) has not been made.
+    bool insertionsPending() const;
+    /// When the last insertion made so far was made (a stream: its last batch); 0 if none.
+    double lastInsertionTime() const;
     const Scenario& scenario() const { return scenario_; }
 
     SimulationState state() const;
@@ -139,6 +145,12 @@ class Simulation {
 
   private:
     void insertDue(double upToTime);
+    /// The particles and walls a new particle must not overlap, at the current wall poses.
+    InsertionObstacles insertionObstacles() const;
+    /// Adds insertion k's placed particles with its velocity and material.
+    void addInserted(const std::vector<NewParticle>& placed, std::size_t k);
+    /// UsageError for a stream region with no room outside the walls (at their start poses).
+    void checkStreamRegionsAreFree() const;
     void takeHistory();
     void rebuild(bool reorder, const std::vector<Vec3>* listPositions);
     void rebuildNow(bool reorder);
@@ -177,6 +189,8 @@ class Simulation {
     std::vector<WallHistory> pendingWallHistory_;
     bool historyTaken_ = false;
     std::vector<char> insertionDone_;
+    std::vector<StreamState> streams_;   ///< per insertion (pattern = "stream")
+    std::vector<double> batchInterval_;  ///< per insertion: a stream's, else 0
     std::vector<LostParticle> lost_;
     struct CrossForce {
         Vec3 force, torqueI, torqueJ;

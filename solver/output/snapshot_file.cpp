@@ -238,7 +238,9 @@ SnapshotWriter::Record SnapshotWriter::readKeptSnapshot(const Hdf5File& f, std::
     const Hdf5Shape shape = f.datasetShape("/radius");
     rec.particles = shape.empty() ? 1 : shape[0];
     for (std::size_t i = 0; i < surfaces_.size(); ++i) {
-        const auto& [name, surface] = surfaces_[i];
+        // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
+        const std::string& name = surfaces_[i].first;
+        const WallSurface& surface = surfaces_[i].second;
         const std::string group = "/walls/" + name;
         WallVertices& state = wallState_[i];
         if (!f.hasAttribute(group, "vertices")) {  // a wall added since: at the identity
@@ -313,7 +315,9 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
         f.writeDoubles("/walls/" + w.name + "/pose", w.pose.data(), {4, 4});
     }
     for (std::size_t i = 0; i < surfaces_.size(); ++i) {
-        const auto& [name, surface] = surfaces_[i];
+        // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
+        const std::string& name = surfaces_[i].first;
+        const WallSurface& surface = surfaces_[i].second;
         const std::string group = "/walls/" + name;
         auto it = std::find_if(frame.walls.begin(), frame.walls.end(),
                                [&](const WallFrame& w) { return w.name == name; });

@@ -47,6 +47,47 @@ std::string readOneString(const Hdf5File& f, const std::string& dataset) {
     return strings[0];
 }
 
+// What each stream insertion has poured (stream_insertion.h), one entry per insertion.
+void writeStreams(Hdf5File& f, const std::vector<StreamState>& streams) {
+    std::vector<std::uint64_t> batches, particles, idle;
+    std::vector<double> mass;
+    std::vector<std::uint8_t> done;
+    for (const StreamState& st : streams) {
+        batches.push_back(st.batches);
+        particles.push_back(st.particles);
+        idle.push_back(st.idle);
+        mass.push_back(st.mass);
+        done.push_back(st.done ? 1 : 0);
+    }
+    f.writeUInt64s("/insertions/stream_batches", batches.data(), {batches.size()});
+    f.writeUInt64s("/insertions/stream_particles", particles.data(), {particles.size()});
+    f.writeUInt64s("/insertions/stream_idle", idle.data(), {idle.size()});
+    f.writeDoubles("/insertions/stream_mass", mass.data(), {mass.size()});
+    f.writeUInt8s("/insertions/stream_done", done.data(), {done.size()});
+}
+
+// A checkpoint written before streams existed has none of these: no stream has poured.
+std::vector<StreamState> readStreams(const Hdf5File& f, std::size_t insertions) {
+    std::vector<StreamState> streams(insertions);
+    if (!f.exists("/insertions/stream_batches")) return streams;
+    const auto batches = f.readUInt64s("/insertions/stream_batches");
+    const auto particles = f.readUInt64s("/insertions/stream_particles");
+    const auto idle = f.readUInt64s("/insertions/stream_idle");
+    const auto mass = f.readDoubles("/insertions/stream_mass");
+    const auto done = f.readUInt8s("/insertions/stream_done");
+    const std::pair<const char*, std::size_t> arrays[] = {
+        {"/insertions/stream_batches", batches.size()},
+        {"/insertions/stream_particles", particles.size()},
+        {"/insertions/stream_idle", idle.size()},
+        {"/insertions/stream_mass", mass.size()},
+        {"/insertions/stream_done", done.size()}};
+    for (const auto& [dataset, size] : arrays)
+        requireLength(f, dataset, size, insertions, "insertions");
+    for (std::size_t k = 0; k < insertions; ++k)
+        streams[k] = {batches[k], particles[k], mass[k], idle[k], done[k] != 0};
+    return streams;
+}
+
 void readParticles(const Hdf5File& f, SimulationState& s) {
     Particles& p = s.particles;
     p.position = readVec3s(f, "/particles/position");
@@ -95,6 +136,7 @@ void readHistories(const Hdf5File& f, SimulationState& s) {
 
     for (std::uint8_t d : f.readUInt8s("/insertions/done"))
         s.insertionDone.push_back(static_cast<char>(d));
+    s.streams = readStreams(f, s.insertionDone.size());
 
     const auto lostIds = f.readUInt64s("/lost/id");
     const auto lostTimes = f.readDoubles("/lost/time");
@@ -169,6 +211,7 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
 
         std::vector<std::uint8_t> done(s.insertionDone.begin(), s.insertionDone.end());
         f.writeUInt8s("/insertions/done", done.data(), {done.size()});
+        writeStreams(f, s.streams);
         ids.clear();
         std::vector<double> times;
         std::vector<Vec3> where;

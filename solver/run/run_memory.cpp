@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <system_error>
 
 namespace sdfdem {
@@ -33,11 +34,22 @@ double expectedParticleCount(const InsertionSpec& spec, double density) {
             return n;
         }
         case InsertionSpec::Pattern::Random:
+        case InsertionSpec::Pattern::Stream:
             break;
     }
     if (spec.count > 0) return static_cast<double>(spec.count);
     const double d = meanDiameter(spec.diameter);
     const double sphere = M_PI / 6.0 * d * d * d;
+    if (spec.pattern == InsertionSpec::Pattern::Stream) {
+        // All it may pour: the total mass, or its rate until the stop, whichever is less.
+        double n = std::numeric_limits<double>::infinity();
+        if (spec.totalMass > 0.0) n = spec.totalMass / (density * sphere);
+        const double duration = spec.stop - spec.time;
+        if (spec.stop > 0.0)
+            n = std::min(n, spec.massRate > 0.0 ? spec.massRate * duration / (density * sphere)
+                                                : spec.particleRate * duration);
+        return n;
+    }
     if (spec.mass > 0.0) return spec.mass / (density * sphere);
     double region = 1.0;
     for (int a = 0; a < 3; ++a) region *= spec.regionMax[a] - spec.regionMin[a];

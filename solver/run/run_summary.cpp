@@ -65,6 +65,8 @@ nlohmann::json dieFillSummary(const Scenario& scenario, const Simulation& sim,
     return {{"phase", phaseName(job.phase())},
             {"shoe_speed", scenario.dieFill.shoeSpeed},
             {"cavity_volume_m3", job.cavityVolume()},
+            // The end of pouring (the last insertion, a stream's last batch): settling starts.
+            {"pour_end", sim.insertionsPending() ? -1.0 : sim.lastInsertionTime()},
             {"settled_time", ds.settledTime},
             {"stroke_start", ds.strokeStart},
             {"stroke_end", ds.strokeStart >= 0.0 ? ds.strokeStart + scenario.dieFill.stroke /

@@ -95,6 +95,29 @@ void readRandomAmount(const Section& s, InsertionSpec& in) {
     in.volumeFraction = s.number("volume_fraction", 0.0, Range::PackingFraction);
 }
 
+/// pattern = "stream": one rate, and an end (a stop time, a total mass or both).
+void readStream(const Section& s, InsertionSpec& in) {
+    in.massRate = s.number("mass_rate", 0.0, Range::Positive);
+    in.particleRate = s.number("rate", 0.0, Range::Positive);
+    if (s.has("mass_rate") == s.has("rate")) {
+        if (s.has("rate"))
+            s.fail("rate", fmt::format("give exactly one of 'mass_rate' (kg/s) and 'rate' "
+                                       "(particles/s), but 'mass_rate' is also given (line {})",
+                                       s.lineOfKey("mass_rate")));
+        s.missing("mass_rate",
+                  "pattern = \"stream\" pours at 'mass_rate' (kg/s) or 'rate' "
+                  "(particles/s)");
+    }
+    in.stop = s.number("stop", 0.0, Range::Positive);
+    in.totalMass = s.number("total_mass", 0.0, Range::Positive);
+    if (!s.has("stop") && !s.has("total_mass"))
+        s.missing("total_mass", "a stream needs an end: 'stop' (s), 'total_mass' (kg) or both");
+    if (s.has("stop") && !(in.stop > in.time))
+        s.fail("stop", fmt::format("must be after the stream's start (time = {} s), got {}",
+                                   formatNumber(in.time), formatNumber(in.stop)));
+    in.batchInterval = s.number("batch_interval", 0.0, Range::Positive);
+}
+
 /// pattern = "lattice": a spacing no smaller than the largest diameter.
 void readLatticeSpacing(const Section& s, const std::string& why, InsertionSpec& in) {
     in.latticeSpacing = s.requiredNumber("spacing", Range::Positive, why);
@@ -110,7 +133,7 @@ void readLatticeSpacing(const Section& s, const std::string& why, InsertionSpec&
 void readPlacement(const Section& s, const std::string& patternName, InsertionSpec& in) {
     using Pattern = InsertionSpec::Pattern;
     const std::string why = fmt::format("pattern = \"{}\"", patternName);
-    if (in.pattern == Pattern::Random || in.pattern == Pattern::Lattice) {
+    if (in.pattern != Pattern::List) {
         const auto region = s.table("region", {"min", "max"});
         if (!region) s.missing("region", why);
         in.regionMin = region->requiredVec3("min");
@@ -124,6 +147,9 @@ void readPlacement(const Section& s, const std::string& patternName, InsertionSp
             break;
         case Pattern::Lattice:
             readLatticeSpacing(s, why, in);
+            break;
+        case Pattern::Stream:
+            readStream(s, in);
             break;
         case Pattern::List:
             if (!s.has("positions")) s.missing("positions", why);
@@ -144,19 +170,25 @@ InsertionSpec readInsertion(const Section& s, std::size_t index, Names& names,
     in.time = s.number("time", 0.0, Range::NonNegative);
     in.diameter = readDiameter(s);
 
-    const auto pattern = s.choice<Pattern>(
-        "pattern",
-        {{"random", Pattern::Random}, {"lattice", Pattern::Lattice}, {"list", Pattern::List}});
+    const auto pattern = s.choice<Pattern>("pattern", {{"random", Pattern::Random},
+                                                       {"lattice", Pattern::Lattice},
+                                                       {"list", Pattern::List},
+                                                       {"stream", Pattern::Stream}});
     in.pattern = pattern.value_or(Pattern::Random);
     const std::string patternName = s.string("pattern").value_or("random");
     s.rejectKeysNotFor("pattern", patternName, pattern.has_value(),
-                       {{"region", {"random", "lattice"}},
-                        {"avoid_walls", {"random", "lattice"}},
+                       {{"region", {"random", "lattice", "stream"}},
+                        {"avoid_walls", {"random", "lattice", "stream"}},
                         {"count", {"random"}},
                         {"mass", {"random"}},
                         {"volume_fraction", {"random"}},
                         {"spacing", {"lattice"}},
-                        {"positions", {"list"}}});
+                        {"positions", {"list"}},
+                        {"mass_rate", {"stream"}},
+                        {"rate", {"stream"}},
+                        {"stop", {"stream"}},
+                        {"total_mass", {"stream"}},
+                        {"batch_interval", {"stream"}}});
     readPlacement(s, patternName, in);
     in.velocity = s.vec3("velocity", in.velocity);
     in.angularVelocity = s.vec3("angular_velocity", in.angularVelocity);
@@ -170,12 +202,13 @@ std::vector<InsertionSpec> readInsertions(const SourceFile& f, const toml::table
     std::vector<InsertionSpec> insertions;
     Names names("insertion");
     forEachElement(root, "insertion", [&](const toml::table& t, std::size_t i) {
-        insertions.push_back(
-            readInsertion(Section(f, t, elementLabel("insertion", t, i), "",
-                                  {"name", "material", "time", "diameter", "pattern", "region",
-                                   "avoid_walls", "count", "mass", "volume_fraction", "spacing",
-                                   "positions", "velocity", "angular_velocity"}),
-                          i, names, materials));
+        insertions.push_back(readInsertion(
+            Section(
+                f, t, elementLabel("insertion", t, i), "",
+                {"name", "material", "time", "diameter", "pattern", "region", "avoid_walls",
+                 "count", "mass", "volume_fraction", "spacing", "positions", "velocity",
+                 "angular_velocity", "mass_rate", "rate", "stop", "total_mass", "batch_interval"}),
+            i, names, materials));
     });
     return insertions;
 }

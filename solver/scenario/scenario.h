@@ -119,7 +119,7 @@ struct DiameterSpec {
 };
 
 struct InsertionSpec {
-    enum class Pattern { Random, Lattice, List };
+    enum class Pattern { Random, Lattice, List, Stream };
     std::string name;  ///< default "insertion N"
     std::string material;
     double time = 0.0;  ///< s, when the particles appear
@@ -133,6 +133,13 @@ struct InsertionSpec {
     double volumeFraction = 0.0;      ///< of the region's volume
     double latticeSpacing = 0.0;      ///< Lattice: simple cubic, first point spacing/2 in
     std::vector<Vec3Spec> positions;  ///< List
+    // Stream: batches into the region from `time` on, at exactly one of two rates, until
+    // `stop` or `totalMass` (at least one is given).
+    double massRate = 0.0;       ///< kg/s
+    double particleRate = 0.0;   ///< particles/s
+    double stop = 0.0;           ///< s; 0: none (then totalMass > 0)
+    double totalMass = 0.0;      ///< kg; 0: none (then stop > 0)
+    double batchInterval = 0.0;  ///< s between batches; 0: the fall time through the region
     Vec3Spec velocity{};
     Vec3Spec angularVelocity{};
     std::string where;
@@ -157,7 +164,7 @@ struct DieFillSpec {
     double stroke = 0.0;                      ///< m the shoe travels
     double settledKineticEnergy = 1e-3;       ///< settled when KE/N < this × m̄ g d̄
     double restKineticEnergy = 1e-3;          ///< the die at rest when its KE/N < this × m̄ g d̄
-    double minSettleTime = 0.02;              ///< s before the settling test applies
+    double minSettleTime = 0.02;              ///< s after the pouring ends before the settling test
     double measureInterval = 0.01;            ///< s
     /// Front views during the stroke, at these fractions of it (0 < f < 1), as the frames a
     /// high-speed camera would keep; the settled state, the stroke's end and the end are
