@@ -37,11 +37,17 @@ char** CommandLine::argv() {
     return pointers_.data();
 }
 
-void enterFreshScratchWithFixtures() {
-    std::filesystem::current_path(scratchDirectory());
+FreshScratchWithFixtures::FreshScratchWithFixtures()
+    : previous_(std::filesystem::current_path()) {
     clearScratch();
     for (const auto& e : std::filesystem::directory_iterator(SDFDEM_FUZZ_FIXTURES))
         std::filesystem::copy_file(e.path(), scratchDirectory() / e.path().filename());
+    std::filesystem::current_path(scratchDirectory());
+}
+
+FreshScratchWithFixtures::~FreshScratchWithFixtures() {
+    std::error_code ignored;
+    std::filesystem::current_path(previous_, ignored);
 }
 
 void abortOnInternalError(int exitCode) {

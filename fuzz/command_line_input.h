@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,8 +31,18 @@ class CommandLine {
     std::vector<char*> pointers_;
 };
 
-/// Empties the scratch folder, copies the fixtures into it and makes it the working directory.
-void enterFreshScratchWithFixtures();
+/// Empties the scratch folder, copies the fixtures into it and makes it the working directory
+/// until the object is destroyed (libFuzzer reads its corpus by relative paths).
+class FreshScratchWithFixtures {
+  public:
+    FreshScratchWithFixtures();
+    ~FreshScratchWithFixtures();
+    FreshScratchWithFixtures(const FreshScratchWithFixtures&) = delete;
+    FreshScratchWithFixtures& operator=(const FreshScratchWithFixtures&) = delete;
+
+  private:
+    std::filesystem::path previous_;
+};
 
 /// Aborts (a finding) when a program's exit code says "internal error": a failure that none of
 /// the error tiers named, which a user would see as exit 3.

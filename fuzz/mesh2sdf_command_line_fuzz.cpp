@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace sdfdem;
     auto words = fuzz::CommandLine::parse("mesh2sdf", data, size);
     if (!words) return -1;  // not a command line this target runs: not added to the corpus
-    fuzz::enterFreshScratchWithFixtures();
+    const fuzz::FreshScratchWithFixtures scratch;
     CLI::App app{"mesh2sdf"};
     cli::ProgramFront front("mesh2sdf", app);
     Mesh2SdfCommandLine line;

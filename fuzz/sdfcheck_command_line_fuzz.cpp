@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace sdfdem;
     auto words = fuzz::CommandLine::parse("sdfcheck", data, size);
     if (!words) return -1;
-    fuzz::enterFreshScratchWithFixtures();
+    const fuzz::FreshScratchWithFixtures scratch;
     CLI::App app{"sdfcheck"};
     cli::ProgramFront front("sdfcheck", app);
     SdfCheckCommandLine line;

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace sdfdem;
     auto words = fuzz::CommandLine::parse("sdfdem", data, size);
     if (!words) return -1;
-    fuzz::enterFreshScratchWithFixtures();
+    const fuzz::FreshScratchWithFixtures scratch;
     CLI::App app{"sdfdem"};
     cli::ProgramFront front("sdfdem", app);
     SdfdemCommandLine line;
