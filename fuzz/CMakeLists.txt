@@ -8,6 +8,13 @@ target_link_libraries(sdfdem_fuzz_support PUBLIC sdfdem_core PRIVATE sdfdem_warn
 target_compile_definitions(sdfdem_fuzz_support PRIVATE
   SDFDEM_FUZZ_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 
+# The libraries the targets read with, by name: each target links the one it fuzzes, and this
+# interface library says which folders fuzz/'s code may include from (scripts/check-layout).
+add_library(sdfdem_fuzz_readers INTERFACE)
+target_link_libraries(sdfdem_fuzz_readers INTERFACE
+  sdfdem_mesh sdfdem_sdfgrid sdfdem_scenario sdfdem_output sdfdem_run sdfdem_mesh2sdf
+  sdfdem_sdfcheck sdfdem_program)
+
 set(SDFDEM_FUZZ_TARGETS "" CACHE INTERNAL "")
 # sdfdem_fuzz_target(NAME SOURCE LIBRARY [DEFINITION]): fuzz_NAME or fuzz_replay_NAME.
 function(sdfdem_fuzz_target name source library)

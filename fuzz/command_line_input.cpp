@@ -37,8 +37,7 @@ char** CommandLine::argv() {
     return pointers_.data();
 }
 
-FreshScratchWithFixtures::FreshScratchWithFixtures()
-    : previous_(std::filesystem::current_path()) {
+FreshScratchWithFixtures::FreshScratchWithFixtures() : previous_(std::filesystem::current_path()) {
     clearScratch();
     for (const auto& e : std::filesystem::directory_iterator(SDFDEM_FUZZ_FIXTURES))
         std::filesystem::copy_file(e.path(), scratchDirectory() / e.path().filename());
