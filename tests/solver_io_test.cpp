@@ -266,8 +266,9 @@ TEST(Hdf5File, ErrorsNameFileAndObject) {
 }
 
 // Every file sdfdem writes carries the SHA-256 of its bytes in HDF5's user block. A file
-// changed after it was written is refused before HDF5 reads it (HDF5 1.10 can crash on damaged
-// metadata); one changed in place through HDF5 loses its checksum and is read as any other.
+// changed after it was written, or one without the checksum, is refused before HDF5 reads it
+// (HDF5 1.10 can crash on damaged metadata); one changed through openReadWrite gets the
+// checksum of its new bytes.
 TEST(Hdf5File, AFileDamagedAfterItWasWrittenIsRefusedByItsChecksum) {
     const TempDir dir;
     const auto slurp = [](const fs::path& path) {
@@ -305,8 +306,15 @@ TEST(Hdf5File, AFileDamagedAfterItWasWrittenIsRefusedByItsChecksum) {
         f.writeDoubles("/more", values.data(), {4});
         f.close();
     }
-    EXPECT_NE(slurp(dir / "ok.h5").compare(0, 14, "sdfdem-sha256 "), 0);
+    const std::string changed = slurp(dir / "ok.h5");
+    EXPECT_EQ(changed.substr(14, 64), sha256Hex(changed.substr(512)));
+    EXPECT_NE(changed.substr(512), bytes.substr(512));
     EXPECT_EQ(Hdf5File::openReadOnly(dir / "ok.h5").readDoubles("/more"), values);
+
+    std::string untagged = bytes;
+    untagged[5] = '`';  // "sdfde`-sha256": the fuzzer's way past a check that is optional
+    EXPECT_NE(damaged("untagged.h5", untagged).find("untagged.h5' has no sdfdem checksum"),
+              std::string::npos);
 }
 
 // Every write to /dev/full fails (ENOSPC). Wherever HDF5 notices — creating, writing or

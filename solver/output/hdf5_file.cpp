@@ -115,8 +115,7 @@ std::vector<unsigned char> withChecksum(const std::vector<unsigned char>& image)
     return file;
 }
 
-// Verifies the checksum of a file that has one; a file without (written by another program,
-// or changed in place since) is left to HDF5. Returns whether there was one.
+// Verifies a file's checksum; returns false when it has none.
 bool verifyChecksum(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     std::string block(kChecksumBlock, '\0');
@@ -134,7 +133,16 @@ bool verifyChecksum(const fs::path& path) {
     return true;
 }
 
-// Blanks the checksum of a file about to be changed in place: it would no longer match.
+// Writes the checksum of the bytes after the user block into it (a file changed in place).
+void restampChecksum(const fs::path& path) {
+    const std::string line = std::string(kChecksumTag) + sha256OfFile(path, kChecksumBlock) + "\n";
+    std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
+    f.write(line.data(), static_cast<std::streamsize>(line.size()));
+    f.close();
+    if (!f) throw FileError(fmt::format("cannot write the checksum of '{}'", path.string()));
+}
+
+// Blanks the checksum of a file about to be changed in place; close() writes the new one.
 void dropChecksum(const fs::path& path) {
     std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
     const std::string zeros(kChecksumTag.size(), '\0');
@@ -182,13 +190,21 @@ hid_t openExisting(const fs::path& path, unsigned flags) {
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not an HDF5 file", path.string()));
     }
-    if (verifyChecksum(path) && (flags & H5F_ACC_RDWR)) dropChecksum(path);
     // H5Fis_hdf5 reads only the signature, so a text file gets a message in plain words.
     if (H5Fis_hdf5(path.c_str()) <= 0) {
         hdf5Detail();
         throw FileError(fmt::format("'{}' is not an HDF5 file", path.string()),
                         "the file may be truncated or of another format");
     }
+    // sdfdem reads only files it wrote, and so only files with its checksum: HDF5 never
+    // parses a file whose bytes are not exactly those written.
+    if (!verifyChecksum(path))
+        throw FileError(fmt::format("'{}' has no sdfdem checksum: it was not written by this "
+                                    "sdfdem, or its first bytes are damaged",
+                                    path.string()),
+                        "use the file sdfdem wrote (a checkpoint of an earlier sdfdem version "
+                        "cannot be read), or rerun");
+    if (flags & H5F_ACC_RDWR) dropChecksum(path);
     const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
     if (id < 0) {
         throw FileError(fmt::format("cannot open HDF5 file '{}': {}", path.string(), hdf5Detail()),
@@ -203,24 +219,42 @@ Hdf5File Hdf5File::openReadOnly(const fs::path& path) {
 }
 
 Hdf5File Hdf5File::openReadWrite(const fs::path& path) {
-    return Hdf5File(path, openExisting(path, H5F_ACC_RDWR));
+    Hdf5File file(path, openExisting(path, H5F_ACC_RDWR));
+    file.writable_ = true;
+    return file;
 }
 
 Hdf5File::~Hdf5File() {
-    if (id_ >= 0) H5Fclose(id_);
+    if (id_ < 0) return;
+    H5Fclose(id_);
+    if (!writable_) return;
+    try {
+        restampChecksum(path_);
+    } catch (...) {  // a destructor does not throw; close() reports this
+    }
 }
 
 Hdf5File::Hdf5File(Hdf5File&& other) noexcept
-    : path_(std::move(other.path_)), id_(other.id_), inMemory_(other.inMemory_) {
+    : path_(std::move(other.path_)),
+      id_(other.id_),
+      inMemory_(other.inMemory_),
+      writable_(other.writable_) {
     other.id_ = -1;
 }
 
 Hdf5File& Hdf5File::operator=(Hdf5File&& other) noexcept {
     if (this != &other) {
         if (id_ >= 0) H5Fclose(id_);
+        if (id_ >= 0 && writable_) {
+            try {
+                restampChecksum(path_);
+            } catch (...) {  // noexcept; close() reports this
+            }
+        }
         path_ = std::move(other.path_);
         id_ = other.id_;
         inMemory_ = other.inMemory_;
+        writable_ = other.writable_;
         other.id_ = -1;
     }
     return *this;
@@ -275,6 +309,7 @@ void Hdf5File::close() {
         throw FileError(
             fmt::format("cannot close HDF5 file '{}': {}", path_.string(), hdf5Detail()));
     }
+    if (writable_) restampChecksum(path_);  // the checksum of what it holds now
 }
 
 void Hdf5File::notA(const char* kind, const std::string& object) const {

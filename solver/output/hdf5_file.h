@@ -35,8 +35,11 @@ class Hdf5File {
     /// A new file for `path`, built in memory and written there, whole and every write checked,
     /// by close() (truncating an existing file); destroyed unclosed, it writes nothing.
     static Hdf5File create(const std::filesystem::path& path);
-    /// Opens an existing file. Throws FileError for a missing file or one that is not HDF5.
+    /// Opens a file sdfdem wrote. Throws FileError for a missing file, one that is not HDF5,
+    /// one without sdfdem's checksum in its user block, or one whose bytes no longer match it:
+    /// HDF5 never parses a damaged file (HDF5 1.10 can crash on damaged metadata).
     static Hdf5File openReadOnly(const std::filesystem::path& path);
+    /// The same, for changing it in place; close() writes the checksum of the changed file.
     static Hdf5File openReadWrite(const std::filesystem::path& path);
 
     ~Hdf5File();
@@ -152,6 +155,7 @@ class Hdf5File {
     std::filesystem::path path_;
     std::int64_t id_ = -1;   ///< hid_t of the file (int64_t in HDF5 ≥ 1.10), -1 when closed
     bool inMemory_ = false;  ///< made by create(): written to path_ by close(), not before
+    bool writable_ = false;  ///< opened by openReadWrite(): its checksum is rewritten at close
 };
 
 }  // namespace sdfdem
