@@ -10,9 +10,10 @@
 
 namespace sdfdem {
 
-/// @return 64 hex digits of the file's bytes from `offset` on; throws InputError if the file
-///         cannot be read.
-std::string sha256OfFile(const std::filesystem::path& path, std::uint64_t offset = 0);
+/// @return 64 hex digits of `length` of the file's bytes from `offset` on (all of them by
+///         default); throws InputError if the file cannot be read.
+std::string sha256OfFile(const std::filesystem::path& path, std::uint64_t offset = 0,
+                         std::uint64_t length = UINT64_MAX);
 
 /// @return 64 hex digits of the SHA-256 of `bytes` (e.g. a solver state, for determinism).
 std::string sha256Hex(const std::string& bytes);

@@ -1,7 +1,10 @@
 #include "sdfgrid/grid_io.h"
 
+#include <fstream>
 #include <mutex>
 #include <ostream>
+#include <sstream>
+#include <string_view>
 
 #include <openvdb/io/Archive.h>
 
@@ -9,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -30,12 +34,47 @@ class VdbArchiveWriter : public openvdb::io::Archive {
     }
 };
 
+// A .vdb that mesh2sdf writes ends with "\nsdfdem-sha256 <64 hex>\n", the SHA-256 of every
+// byte before it. OpenVDB's reader ignores bytes after the grids (it reads by the offsets in
+// the file's header), and a reader of ours checks the digest before OpenVDB parses the file:
+// OpenVDB 10.0 can spend minutes and gigabytes on a damaged metadata length before it fails.
+constexpr std::string_view kTrailerTag = "\nsdfdem-sha256 ";
+constexpr std::size_t kTrailerSize = kTrailerTag.size() + 64 + 1;
+
+std::string trailerOf(const std::string& bytes) {
+    return std::string(kTrailerTag) + sha256Hex(bytes) + "\n";
+}
+
+// FileError when the file ends with a trailer whose digest its bytes no longer have. A file
+// without one (another tool's grid) is left to OpenVDB.
+void verifyTrailer(const fs::path& path) {
+    std::error_code ec;
+    const std::uint64_t size = fs::file_size(path, ec);
+    if (ec || size < kTrailerSize) return;
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(size - kTrailerSize));
+    std::string trailer(kTrailerSize, '\0');
+    in.read(trailer.data(), static_cast<std::streamsize>(kTrailerSize));
+    if (trailer.compare(0, kTrailerTag.size(), kTrailerTag) != 0 || trailer.back() != '\n') return;
+    const std::string stored = trailer.substr(kTrailerTag.size(), 64);
+    if (sha256OfFile(path, 0, size - kTrailerSize) != stored)
+        throw FileError(fmt::format("'{}' is damaged: its bytes no longer match the checksum "
+                                    "mesh2sdf wrote at its end",
+                                    path.string()),
+                        "the file was truncated or changed after it was written; make it "
+                        "again with mesh2sdf");
+}
+
 }  // namespace
 
 void writeGrids(AtomicFile& out, const openvdb::GridCPtrVec& grids) {
     initializeOpenVdb();
     try {
-        out.writeStream([&](std::ostream& os) { VdbArchiveWriter().writeTo(os, grids); });
+        std::ostringstream archive;
+        VdbArchiveWriter().writeTo(archive, grids);
+        std::string bytes = archive.str();
+        bytes += trailerOf(bytes);
+        out.write(bytes);  // one write: AtomicFile::write replaces what the file held
     } catch (const FileError&) {
         throw;
     } catch (const std::exception& e) {
@@ -62,6 +101,7 @@ void openForReading(openvdb::io::File& file, const fs::path& path) {
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
     }
+    verifyTrailer(path);
     try {
         file.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {

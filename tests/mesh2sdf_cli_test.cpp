@@ -341,6 +341,9 @@ TEST(Mesh2SdfCli, OneAndTwoThreadsWriteIdenticalBytesButTheUuid) {
     EXPECT_NE(a.substr(uuid, 36), b.substr(uuid, 36)) << "UUIDs are random; the offset is wrong";
     a.replace(uuid, 36, 36, '-');
     b.replace(uuid, 36, 36, '-');
+    // The checksum at the end (the last 80 bytes) covers the UUID, so it differs as well.
+    a.replace(a.size() - 65, 64, 64, '-');
+    b.replace(b.size() - 65, 64, 64, '-');
     EXPECT_TRUE(a == b) << "grids written with 1 and 2 threads differ";
 }
 

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
 #include "sdfgrid/grid_contract.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
@@ -114,6 +116,30 @@ TEST(GridIo, UnreadableFilesNameTheProblem) {
     std::ofstream(dir / "text.vdb") << "not a vdb file at all";
     EXPECT_NE(errorOf([&] { readGridFile(dir / "text.vdb", ""); }).find("not a readable OpenVDB"),
               std::string::npos);
+}
+
+// A grid sdfdem writes ends with the SHA-256 of its bytes. OpenVDB ignores it; our readers check
+// it before OpenVDB parses the file, because OpenVDB 10.0 can spend minutes and gigabytes on a
+// damaged metadata length. A file without it (another tool's grid) is read as before.
+TEST(GridIo, AGridDamagedAfterItWasWrittenIsRefusedByItsChecksum) {
+    const auto dir = test::freshDirectory("gridio_checksum");
+    writeGridFile(dir / "good.vdb", {smallLevelSet("g")});
+    std::ifstream in(dir / "good.vdb", std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    const std::string trailer = bytes.substr(bytes.size() - 80);
+    ASSERT_EQ(trailer.substr(0, 15), "\nsdfdem-sha256 ");
+    EXPECT_EQ(trailer.substr(15, 64), sha256Hex(bytes.substr(0, bytes.size() - 80)));
+    EXPECT_EQ(trailer.back(), '\n');
+    EXPECT_TRUE(readGridFile(dir / "good.vdb", "g"));
+
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 0x10;
+    std::ofstream(dir / "flipped.vdb", std::ios::binary) << flipped;
+    const std::string e = errorOf([&] { listGrids(dir / "flipped.vdb"); });
+    EXPECT_NE(e.find("flipped.vdb' is damaged"), std::string::npos) << e;
+
+    std::ofstream(dir / "foreign.vdb", std::ios::binary) << bytes.substr(0, bytes.size() - 80);
+    EXPECT_TRUE(readGridFile(dir / "foreign.vdb", "g"));
 }
 
 // A disk that fills while the grid is written (/dev/full under the temporary's name): a
