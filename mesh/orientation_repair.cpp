@@ -18,9 +18,17 @@ std::size_t repairOrientation(TriangleMesh& mesh, bool closed) {
     std::vector<Kernel::Point_3> points;
     points.reserve(mesh.vertices.size());
     for (const auto& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+    // A triangle that names one vertex twice has no orientation, and CGAL's soup orienter can
+    // loop forever on one (found by fuzzing): such triangles are left out and left as they are.
     std::vector<std::vector<std::size_t>> polygons;
+    std::vector<std::size_t> source;  // polygon → its triangle in `mesh`
     polygons.reserve(mesh.triangles.size());
-    for (const auto& t : mesh.triangles) polygons.push_back({t[0], t[1], t[2]});
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const auto& t = mesh.triangles[i];
+        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
+        polygons.push_back({t[0], t[1], t[2]});
+        source.push_back(i);
+    }
 
     PMP::orient_polygon_soup(points, polygons);
     // Points the soup orientation duplicated (at non-manifold vertices) map back by coordinate.
@@ -54,9 +62,9 @@ std::size_t repairOrientation(TriangleMesh& mesh, bool closed) {
     }
 
     std::size_t flipped = 0;
-    for (std::size_t i = 0; i < mesh.triangles.size() && i < oriented.size(); ++i) {
-        auto& t = mesh.triangles[i];
-        const auto& o = oriented[i];
+    for (std::size_t k = 0; k < source.size() && k < oriented.size(); ++k) {
+        auto& t = mesh.triangles[source[k]];
+        const auto& o = oriented[k];
         // Same orientation when o is a cyclic rotation of t.
         const bool same = (o[0] == t[0] && o[1] == t[1]) || (o[0] == t[1] && o[1] == t[2]) ||
                           (o[0] == t[2] && o[1] == t[0]);

@@ -66,6 +66,19 @@ TEST(OrientationRepair, MakesFacesAgreeAndKeepsCavitiesInward) {
     EXPECT_NEAR(d.signedVolume, volume, 1e-12);
 }
 
+// A triangle that names a vertex twice has no orientation: it is left as it is and the rest
+// is oriented (CGAL's soup orienter looped forever on a soup holding one; fuzz_replay_mesh_stl
+// replays the inputs that found it).
+TEST(OrientationRepair, ATriangleThatNamesAVertexTwiceIsLeftAsItIs) {
+    TriangleMesh box = test::makeBox(Vector3d(0, 0, 0), Vector3d(1, 2, 3));
+    std::swap(box.triangles[5][1], box.triangles[5][2]);
+    box.triangles.push_back({0, 4, 4});
+    EXPECT_EQ(repairOrientation(box, false), 1u);
+    EXPECT_EQ(box.triangles.back(), (std::array<std::uint32_t, 3>{0, 4, 4}));
+    box.triangles.pop_back();
+    EXPECT_EQ(diagnoseMesh(box).inconsistentEdges, 0u);
+}
+
 TEST(SelfIntersections, FindsCrossingBoxesAndNoneInOne) {
     const TriangleMesh a = test::makeBox(Vector3d(0, 0, 0), Vector3d(2, 2, 2));
     EXPECT_EQ(findSelfIntersections(a).pairs, 0u);
