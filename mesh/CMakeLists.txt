@@ -5,6 +5,7 @@
 add_library(sdfdem_mesh STATIC
   mesh_import.cpp
   ply_check.cpp
+  gltf_check.cpp
   cad_format.cpp
   angle_spec.cpp
   mesh_diagnosis.cpp
@@ -17,7 +18,7 @@ add_library(sdfdem_mesh STATIC
   leaf_nearest.cpp)
 target_link_libraries(sdfdem_mesh
   PUBLIC sdfdem_core Eigen3::Eigen
-  PRIVATE assimp::assimp CGAL::CGAL TBB::tbb sdfdem_warnings)
+  PRIVATE assimp::assimp CGAL::CGAL TBB::tbb nlohmann_json::nlohmann_json sdfdem_warnings)
 
 # STEP and IGES through OpenCASCADE (Debian libocct-*-dev, 7.6): optional, on by default. Without
 # it mesh2sdf still recognises STEP/IGES files and says how to get a build that reads them.

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/length_spec.h"
 #include "mesh/cad_format.h"
+#include "mesh/gltf_check.h"
 #include "mesh/ply_check.h"
 
 namespace sdfdem {
@@ -259,7 +260,8 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
     const CadSniff sniff = sniffCadFormat(path);
     if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
     checkMeshFileIsNoCad(path, sniff, options);
-    checkPlyFile(path);  // assimp trusts a PLY header
+    checkPlyFile(path);   // assimp trusts a PLY header
+    checkGltfFile(path);  // and a glTF's references
 
     ImportedMesh result;
     const std::string ext = lowerExtension(path);

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "mesh/gltf_check.h"
 #include "mesh/mesh_diagnosis.h"
 #include "test_meshes.h"
 
@@ -266,6 +267,43 @@ TEST(MeshImport, ABinaryPlyThatDisagreesWithItsHeaderIsRefused) {
     const std::string type = importError(dir / "type.ply", 1);
     EXPECT_NE(type.find("type.ply:5: 'property flaot y': unknown property type"), std::string::npos)
         << type;
+}
+
+// A triangle as glTF 2.0: one buffer (3 float positions), one view, one accessor, one mesh.
+std::string triangleGltf(const std::string& attributes, int count) {
+    return R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": )" +
+           attributes +
+           R"(}]}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" +
+           std::to_string(count) +
+           R"(, "type": "VEC3"}], "bufferViews": [{"buffer": 0, "byteLength": 36}], "buffers": )"
+           R"([{"byteLength": 36, "uri": "data:application/octet-stream;base64,)"
+           R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]})";
+}
+
+// assimp's glTF 2 importer dereferences a null pointer for a primitive without positions and
+// allocates an accessor's count whatever its buffer holds; such files are refused first.
+TEST(MeshImport, AGltfWhoseReferencesDoNotFitIsRefused) {
+    const auto dir = test::freshDirectory("import_gltf_refs");
+    std::ofstream(dir / "ok.gltf") << triangleGltf(R"({"POSITION": 0})", 3);
+    EXPECT_NO_THROW(checkGltfFile(dir / "ok.gltf"));
+    std::ofstream(dir / "nopos.gltf") << triangleGltf(R"({"NORMAL": 0})", 3);
+    const std::string nopos = importError(dir / "nopos.gltf", 1);
+    EXPECT_NE(nopos.find("meshes[0].primitives[0] has no attributes.POSITION"), std::string::npos)
+        << nopos;
+    std::ofstream(dir / "past.gltf") << triangleGltf(R"({"POSITION": 1})", 3);
+    const std::string past = importError(dir / "past.gltf", 1);
+    EXPECT_NE(past.find("attributes.POSITION must be the index of one of the 1 accessors"),
+              std::string::npos)
+        << past;
+    std::ofstream(dir / "count.gltf") << triangleGltf(R"({"POSITION": 0})", 1000000000);
+    const std::string count = importError(dir / "count.gltf", 1);
+    EXPECT_NE(count.find("accessors[0] holds 1000000000 elements of 12 bytes, more than its "
+                         "buffer view's 36 bytes"),
+              std::string::npos)
+        << count;
+    std::ofstream(dir / "broken.gltf") << triangleGltf(R"({"POSITION": 0})", 3).substr(0, 80);
+    EXPECT_NE(importError(dir / "broken.gltf", 1).find("its JSON does not parse"),
+              std::string::npos);
 }
 
 }  // namespace
