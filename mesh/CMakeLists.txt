@@ -2,10 +2,15 @@
 # OpenCASCADE), preparation (orientation repair, inversion), diagnosis, exact point–triangle
 # distances through CGAL's AABB tree, and the two signs (pseudonormals, winding number).
 # CGAL, assimp and OpenCASCADE stay inside this library.
+# minizip (Debian libminizip-dev, which assimp itself uses): the 3MF package check.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
+
 add_library(sdfdem_mesh STATIC
   mesh_import.cpp
   ply_check.cpp
   gltf_check.cpp
+  threemf_check.cpp
   cad_format.cpp
   angle_spec.cpp
   mesh_diagnosis.cpp
@@ -18,7 +23,8 @@ add_library(sdfdem_mesh STATIC
   leaf_nearest.cpp)
 target_link_libraries(sdfdem_mesh
   PUBLIC sdfdem_core Eigen3::Eigen
-  PRIVATE assimp::assimp CGAL::CGAL TBB::tbb nlohmann_json::nlohmann_json sdfdem_warnings)
+  PRIVATE assimp::assimp CGAL::CGAL TBB::tbb nlohmann_json::nlohmann_json PkgConfig::MINIZIP
+          sdfdem_warnings)
 
 # STEP and IGES through OpenCASCADE (Debian libocct-*-dev, 7.6): optional, on by default. Without
 # it mesh2sdf still recognises STEP/IGES files and says how to get a build that reads them.

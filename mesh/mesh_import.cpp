@@ -15,6 +15,7 @@
 #include "mesh/cad_format.h"
 #include "mesh/gltf_check.h"
 #include "mesh/ply_check.h"
+#include "mesh/threemf_check.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -260,8 +261,9 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
     const CadSniff sniff = sniffCadFormat(path);
     if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
     checkMeshFileIsNoCad(path, sniff, options);
-    checkPlyFile(path);   // assimp trusts a PLY header
-    checkGltfFile(path);  // and a glTF's references
+    checkPlyFile(path);      // assimp trusts a PLY header
+    checkGltfFile(path);     // and a glTF's references
+    checkThreeMfFile(path);  // and a 3MF package's root model
 
     ImportedMesh result;
     const std::string ext = lowerExtension(path);

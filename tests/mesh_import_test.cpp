@@ -306,5 +306,21 @@ TEST(MeshImport, AGltfWhoseReferencesDoNotFitIsRefused) {
               std::string::npos);
 }
 
+// assimp asserts (and so aborts) on a 3MF whose zip entries are damaged or whose
+// relationships name a model the package lacks; such packages are refused first. The inputs
+// are the fuzzer's, kept in its seed corpus.
+TEST(MeshImport, ADamagedThreeMfPackageIsRefused) {
+    const std::filesystem::path corpus =
+        std::filesystem::path(SDFDEM_SOURCE_DIR) / "fuzz" / "corpus" / "mesh_3mf";
+    EXPECT_EQ(importMesh(corpus / "cube.3mf", {}).mesh.triangles.size(), 12u);
+    const std::string missing = importError(corpus / "rels_name_a_missing_model.3mf", 1);
+    EXPECT_NE(missing.find("the 3D model '3D/missing.model' that _rels/.rels names is not in the "
+                           "package"),
+              std::string::npos)
+        << missing;
+    const std::string damaged = importError(corpus / "assimp_assert_2.3mf", 1);
+    EXPECT_NE(damaged.find("zip entry '_rels/.rels' is damaged"), std::string::npos) << damaged;
+}
+
 }  // namespace
 }  // namespace sdfdem
