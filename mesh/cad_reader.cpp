@@ -1,5 +1,9 @@
 #include "mesh/cad_reader.h"
 
+// OpenCASCADE's switch for OCC_CATCH_SIGNALS (Standard_ErrorHandler.hxx): a fault in its code
+// becomes a C++ exception at the nearest OCC_CATCH_SIGNALS (transferShapes below).
+#define OCC_CONVERT_SIGNALS
+
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRep_Builder.hxx>
@@ -14,9 +18,11 @@
 #include <Message_Messenger.hxx>
 #include <Message_Printer.hxx>
 #include <Message_PrinterOStream.hxx>
+#include <OSD.hxx>
 #include <STEPConstruct_UnitContext.hxx>
 #include <STEPControl_Controller.hxx>
 #include <STEPControl_Reader.hxx>
+#include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <StepBasic_Product.hxx>
 #include <StepBasic_ProductDefinition.hxx>
@@ -38,7 +44,10 @@
 #include <XSControl_TransferReader.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -52,6 +61,44 @@ namespace sdfdem {
 namespace fs = std::filesystem;
 
 namespace {
+
+// OpenCASCADE 7.6 dereferences null handles while it makes shapes of some damaged STEP and
+// IGES files (found by fuzzing; fuzz/upstream/). Its own remedy is OSD::SetSignal, which turns
+// such a fault into an exception (OSD_SIGSEGV, a Standard_Failure) thrown at the nearest
+// OCC_CATCH_SIGNALS. The handlers are set only for the transfer, and only for the fault
+// signals: the stop signals (SIGINT, SIGTERM, SIGHUP) stay sdfdem's.
+class FaultsAsExceptions {
+  public:
+    FaultsAsExceptions() {
+        for (std::size_t k = 0; k < kSignals.size(); ++k)
+            sigaction(kSignals[k], nullptr, &saved_[k]);
+        OSD::SetSignal(OSD_SignalMode_Set, /*theFloatingSignal=*/false);
+        for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) restoreOne(s);
+    }
+    ~FaultsAsExceptions() {
+        for (std::size_t k = 0; k < kSignals.size(); ++k)
+            sigaction(kSignals[k], &saved_[k], nullptr);
+    }
+    FaultsAsExceptions(const FaultsAsExceptions&) = delete;
+    FaultsAsExceptions& operator=(const FaultsAsExceptions&) = delete;
+
+  private:
+    static constexpr std::array<int, 9> kSignals = {SIGSEGV, SIGBUS,  SIGFPE, SIGILL, SIGABRT,
+                                                    SIGINT,  SIGTERM, SIGHUP, SIGQUIT};
+    void restoreOne(int signal) {
+        for (std::size_t k = 0; k < kSignals.size(); ++k)
+            if (kSignals[k] == signal) sigaction(signal, &saved_[k], nullptr);
+    }
+    std::array<struct sigaction, kSignals.size()> saved_{};
+};
+
+// reader.TransferRoots(), with a fault inside OpenCASCADE reported as a Standard_Failure.
+template <class Reader>
+void transferShapes(Reader& reader) {
+    const FaultsAsExceptions guard;
+    OCC_CATCH_SIGNALS
+    reader.TransferRoots();
+}
 
 // OpenCASCADE reports through a global messenger that prints to stdout. mesh2sdf's stdout is
 // its report, so the messages are collected instead, and the failures among them quoted when a
@@ -288,7 +335,7 @@ CadModel readStep(const fs::path& path) {
                                      path.string(), model->NbEntities()),
                          "export the part's solid (or surfaces) from its CAD tool");
     }
-    reader.TransferRoots();
+    transferShapes(reader);
     const TopoDS_Shape shape = reader.OneShape();
     if (shape.IsNull()) {
         throw InputError(
@@ -334,7 +381,7 @@ CadModel readIges(const fs::path& path) {
     // UnitValue() is the file unit in OpenCASCADE's unit (millimetres), despite its comment.
     const double unitMm = global.UnitValue();
     addUnit(out, unitMm);
-    reader.TransferRoots();
+    transferShapes(reader);
     const TopoDS_Shape shape = reader.OneShape();
     if (shape.IsNull()) {
         throw InputError(

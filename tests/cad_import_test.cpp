@@ -375,6 +375,22 @@ TEST(CadImport, TruncatedOrBrokenFilesAreFileErrorsSayingWhat) {
     EXPECT_TRUE(contains(cutIges.err, "is a truncated IGES file")) << cutIges.err;
 }
 
+// OpenCASCADE 7.6 dereferences null handles while it makes shapes of these damaged files (the
+// fuzzer's inputs, kept in its seed corpus); mesh2sdf crashed (exit 139). The fault is now an
+// exception inside the transfer, and the file is refused as one that gives no shape.
+TEST(CadImport, AFaultInsideOpenCascadesTransferIsBadDataNotACrash) {
+    const auto dir = test::freshDirectory("cad_fault");
+    const fs::path corpus = fs::path(SDFDEM_SOURCE_DIR) / "fuzz" / "corpus";
+    for (const fs::path& input : {corpus / "mesh_step" / "occt_null_handle_1.step",
+                                  corpus / "mesh_igs" / "occt_null_handle_1.igs"}) {
+        const auto r = mesh2sdf(
+            input.string() + " -o " + (dir / "x.vdb").string() + " --voxel 1mm --quiet", dir);
+        EXPECT_EQ(r.code, 1) << input << "\n" << r.err;
+        EXPECT_NE(r.err.find("mesh2sdf: error: "), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "x.vdb"));
+    }
+}
+
 TEST(CadImport, IgesWithOnlyCurvesIsInputErrorSayingSo) {
     const auto dir = test::freshDirectory("cad_curves");
     quietOpenCascade();
