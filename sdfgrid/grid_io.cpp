@@ -91,8 +91,12 @@ void writeGridFile(const fs::path& path, const openvdb::GridCPtrVec& grids) {
 
 namespace {
 
-// Opens a .vdb file with a message that says what went wrong in the user's terms.
-void openForReading(openvdb::io::File& file, const fs::path& path) {
+// Opens a .vdb file with a message that says what went wrong in the user's terms. The checksum
+// is checked once per read: readGridFile opens the file a second time after listGrids.
+enum class Checksum { Verify, AlreadyVerified };
+
+void openForReading(openvdb::io::File& file, const fs::path& path,
+                    Checksum checksum = Checksum::Verify) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         throw FileError(fmt::format("'{}': no such file", path.string()),
@@ -101,7 +105,7 @@ void openForReading(openvdb::io::File& file, const fs::path& path) {
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
     }
-    verifyTrailer(path);
+    if (checksum == Checksum::Verify) verifyTrailer(path);
     try {
         file.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {
@@ -162,7 +166,7 @@ openvdb::GridBase::Ptr readGridFile(const fs::path& path, const std::string& nam
         }
     }
     openvdb::io::File file(path.string());
-    openForReading(file, path);
+    openForReading(file, path, Checksum::AlreadyVerified);  // by listGrids
     try {
         openvdb::GridBase::Ptr grid = file.readGrid(chosen);
         file.close();

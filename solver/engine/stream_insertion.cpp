@@ -57,8 +57,7 @@ Vec3 drawCentre(const Vec3& lo, const Vec3& hi, double r, PortableRandom& rng) {
     return x;
 }
 
-/// Whether the stream has delivered what it owes in all: its total mass, or (with only a stop)
-/// what its rate asked for by the stop.
+/// Whether the stream has poured its total mass (a stream with only a stop ends by time).
 bool delivered(const InsertionSpec& spec, const StreamState& st) {
     return spec.totalMass > 0.0 && st.mass >= spec.totalMass;
 }
