@@ -14,8 +14,17 @@ Progress::Progress(Mode mode, std::string program) : mode_(mode), program_(std::
     if (mode_ == Mode::Auto) mode_ = ::isatty(STDERR_FILENO) ? Mode::Bar : Mode::Lines;
 }
 
+// A stage still open here was left by an error or an interruption: it did not finish, so the
+// line says so rather than "done" (and a bar gets its line ended before the error is printed).
 Progress::~Progress() {
-    if (active_) endStage();
+    if (!active_) return;
+    if (mode_ == Mode::Bar) {
+        std::lock_guard<std::mutex> lock(drawMutex_);
+        std::fprintf(stderr, "\n");
+    } else if (mode_ == Mode::Lines) {
+        std::fprintf(stderr, "%s: %s stopped after %.2f s\n", program_.c_str(), stage_.c_str(),
+                     stageSeconds());
+    }
 }
 
 bool Progress::wasInterrupted() const {

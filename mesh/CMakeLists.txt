@@ -2,9 +2,11 @@
 # OpenCASCADE), preparation (orientation repair, inversion), diagnosis, exact point–triangle
 # distances through CGAL's AABB tree, and the two signs (pseudonormals, winding number).
 # CGAL, assimp and OpenCASCADE stay inside this library.
-# minizip (Debian libminizip-dev, which assimp itself uses): the 3MF package check.
+# minizip and pugixml (Debian libminizip-dev, libpugixml-dev: the zip and XML libraries assimp
+# itself uses): the 3MF package check.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
+find_package(pugixml REQUIRED)
 
 add_library(sdfdem_mesh STATIC
   mesh_import.cpp
@@ -24,6 +26,7 @@ add_library(sdfdem_mesh STATIC
 target_link_libraries(sdfdem_mesh
   PUBLIC sdfdem_core Eigen3::Eigen
   PRIVATE assimp::assimp CGAL::CGAL TBB::tbb nlohmann_json::nlohmann_json PkgConfig::MINIZIP
+          pugixml::pugixml
           sdfdem_warnings)
 
 # STEP and IGES through OpenCASCADE (Debian libocct-*-dev, 7.6): optional, on by default. Without

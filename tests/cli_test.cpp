@@ -114,6 +114,29 @@ TEST(StopSignals, ASecondEndsTheProcessAtOnce) {
         ::testing::KilledBySignal(SIGINT), "");
 }
 
+// An error thrown inside a stage unwinds past its endStage(): the line must not say "done".
+TEST(ProgressLines, AStageLeftOpenByAnErrorSaysItStopped) {
+    testing::internal::CaptureStderr();
+    try {
+        Progress progress(Progress::Mode::Lines, "tool");
+        progress.beginStage("import", 1);
+        throw InputError("bad", "fix");
+    } catch (const InputError&) {
+    }
+    const std::string stopped = testing::internal::GetCapturedStderr();
+    EXPECT_NE(stopped.find("tool: import stopped after"), std::string::npos) << stopped;
+    EXPECT_EQ(stopped.find("done"), std::string::npos) << stopped;
+
+    testing::internal::CaptureStderr();
+    {
+        Progress progress(Progress::Mode::Lines, "tool");
+        progress.beginStage("import", 1);
+        progress.endStage();
+    }
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("tool: import done in"),
+              std::string::npos);
+}
+
 TEST(ThreadCount, NegativeIsRefusedAndTooManyAreLowered) {
     EXPECT_EQ(checkedThreadCount(0, "prog"), 0);
     EXPECT_EQ(checkedThreadCount(1, "prog"), 1);

@@ -320,6 +320,32 @@ TEST(MeshImport, ADamagedThreeMfPackageIsRefused) {
         << missing;
     const std::string damaged = importError(corpus / "assimp_assert_2.3mf", 1);
     EXPECT_NE(damaged.find("zip entry '_rels/.rels' is damaged"), std::string::npos) << damaged;
+    // A deflate stream that ends a byte early: minizip then skips its CRC check.
+    const std::string early = importError(corpus / "model_stream_ends_early.3mf", 1);
+    EXPECT_NE(early.find("zip entry '3D/3dmodel.model' is damaged: it decompresses to 950 bytes, "
+                         "its header says 951"),
+              std::string::npos)
+        << early;
+}
+
+// The root model is found as assimp finds it; each way of not finding it is refused (assimp
+// would abort on an empty name, an empty model or a name it rewrites).
+TEST(MeshImport, AThreeMfPackageWhoseRootModelCannotBeFoundIsRefused) {
+    const std::filesystem::path corpus =
+        std::filesystem::path(SDFDEM_SOURCE_DIR) / "fuzz" / "corpus" / "mesh_3mf";
+    const std::pair<const char*, const char*> cases[] = {
+        {"rels_not_well_formed.3mf", "_rels/.rels is not well-formed XML (Start-end tags mismatch"},
+        {"rels_names_no_start_part.3mf",
+         "_rels/.rels names no 3D model (no Relationship of type "
+         "http://schemas.microsoft.com/3dmanufacturing/2013/01/"
+         "3dmodel)"},
+        {"root_model_empty.3mf", "the 3D model '3D/3dmodel.model' is empty"},
+        {"root_model_dot_segment.3mf",
+         "_rels/.rels names the 3D model '3D/./3dmodel.model', which is not a valid part name"}};
+    for (const auto& [file, message] : cases) {
+        const std::string error = importError(corpus / file, 1);
+        EXPECT_NE(error.find(message), std::string::npos) << file << ": " << error;
+    }
 }
 
 }  // namespace
