@@ -1,7 +1,7 @@
 #include "mesh/cad_reader.h"
 
 // OpenCASCADE's switch for OCC_CATCH_SIGNALS (Standard_ErrorHandler.hxx): a fault in its code
-// becomes a C++ exception at the nearest OCC_CATCH_SIGNALS (transferShapes below).
+// becomes a C++ exception at the nearest OCC_CATCH_SIGNALS (readFile, transferShapes below).
 #define OCC_CONVERT_SIGNALS
 
 #include <BRepAdaptor_Curve.hxx>
@@ -52,6 +52,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -63,34 +64,58 @@ namespace fs = std::filesystem;
 namespace {
 
 // OpenCASCADE 7.6 dereferences null handles while it makes shapes of some damaged STEP and
-// IGES files (found by fuzzing; fuzz/upstream/). Its own remedy is OSD::SetSignal, which turns
-// such a fault into an exception (OSD_SIGSEGV, a Standard_Failure) thrown at the nearest
-// OCC_CATCH_SIGNALS. The handlers are set only for the transfer, and only for the fault
-// signals: the stop signals (SIGINT, SIGTERM, SIGHUP) stay sdfdem's.
+// IGES files, and recurses without end on a STEP edge that refers to itself (found by fuzzing;
+// fuzz/upstream/). Its own remedy is OSD::SetSignal, which turns such a fault into an exception
+// (OSD_SIGSEGV, a Standard_Failure) thrown at the nearest OCC_CATCH_SIGNALS. A runaway
+// recursion faults with no stack left for the handler, so the handler runs on a stack of its
+// own (sigaltstack, SA_ONSTACK). The handlers are set only while OpenCASCADE reads, and only
+// for the fault signals: the stop signals (SIGINT, SIGTERM, SIGHUP) stay sdfdem's.
 class FaultsAsExceptions {
   public:
-    FaultsAsExceptions() {
+    FaultsAsExceptions() : handlerStack_(kHandlerStackBytes) {
         for (std::size_t k = 0; k < kSignals.size(); ++k)
             sigaction(kSignals[k], nullptr, &saved_[k]);
+        stack_t own{};
+        own.ss_sp = handlerStack_.data();
+        own.ss_size = handlerStack_.size();
+        sigaltstack(&own, &savedStack_);
         OSD::SetSignal(OSD_SignalMode_Set, /*theFloatingSignal=*/false);
+        for (int s : {SIGSEGV, SIGBUS}) {
+            struct sigaction a {};
+            sigaction(s, nullptr, &a);
+            a.sa_flags |= SA_ONSTACK;
+            sigaction(s, &a, nullptr);
+        }
         for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) restoreOne(s);
     }
     ~FaultsAsExceptions() {
         for (std::size_t k = 0; k < kSignals.size(); ++k)
             sigaction(kSignals[k], &saved_[k], nullptr);
+        sigaltstack(&savedStack_, nullptr);
     }
     FaultsAsExceptions(const FaultsAsExceptions&) = delete;
     FaultsAsExceptions& operator=(const FaultsAsExceptions&) = delete;
 
   private:
+    static constexpr std::size_t kHandlerStackBytes = 1 << 18;
     static constexpr std::array<int, 9> kSignals = {SIGSEGV, SIGBUS,  SIGFPE, SIGILL, SIGABRT,
                                                     SIGINT,  SIGTERM, SIGHUP, SIGQUIT};
     void restoreOne(int signal) {
         for (std::size_t k = 0; k < kSignals.size(); ++k)
             if (kSignals[k] == signal) sigaction(signal, &saved_[k], nullptr);
     }
+    std::vector<char> handlerStack_;
+    stack_t savedStack_{};
     std::array<struct sigaction, kSignals.size()> saved_{};
 };
+
+// reader.ReadFile(path), with a fault inside OpenCASCADE reported as a Standard_Failure.
+template <class Reader>
+IFSelect_ReturnStatus readFile(Reader& reader, const fs::path& path) {
+    const FaultsAsExceptions guard;
+    OCC_CATCH_SIGNALS
+    return reader.ReadFile(path.c_str());
+}
 
 // reader.TransferRoots(), with a fault inside OpenCASCADE reported as a Standard_Failure.
 template <class Reader>
@@ -303,7 +328,7 @@ CadModel readStep(const fs::path& path) {
     checkStepComplete(path);
     CadModel out;
     STEPControl_Reader reader;
-    const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
+    const IFSelect_ReturnStatus status = readFile(reader, path);
     if (status != IFSelect_RetDone) {
         throw FileError(fmt::format("'{}' could not be parsed as STEP{}", path.string(),
                                     quoted(occtMessages().messages())),
@@ -353,7 +378,7 @@ CadModel readIges(const fs::path& path) {
     checkIgesComplete(path);
     CadModel out;
     IGESControl_Reader reader;
-    const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
+    const IFSelect_ReturnStatus status = readFile(reader, path);
     if (status != IFSelect_RetDone) {
         throw FileError(fmt::format("'{}' could not be parsed as IGES{}", path.string(),
                                     quoted(occtMessages().messages())),

@@ -4,8 +4,11 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
 
+#include <cstdint>
 #include <map>
 
 namespace sdfdem {
@@ -43,16 +46,47 @@ std::size_t repairOrientation(TriangleMesh& mesh, bool closed) {
     };
 
     std::vector<std::array<std::size_t, 3>> oriented;
-    if (closed) {
-        Surface surface;
-        PMP::polygon_soup_to_polygon_mesh(points, polygons, surface);
-        PMP::orient_to_bound_a_volume(surface);
-        // Surface_mesh vertices are created in point order and faces in polygon order.
+    // orient_to_bound_a_volume requires a closed triangle mesh without isolated vertices (CGAL
+    // does not check in a release build: a damaged CAD part with points no triangle uses, or
+    // a soup left open, made it read past its halfedges; found by fuzzing). The surface is
+    // built of the used points only; a soup that does not become a closed one keeps the soup
+    // orienter's result.
+    std::vector<std::size_t> pointOf;  // surface vertex → index into `points`
+    Surface surface;
+    if (closed && PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
+        std::vector<std::size_t> vertexOf(points.size(), SIZE_MAX);
+        std::vector<Kernel::Point_3> used;
+        std::vector<std::vector<std::size_t>> faces = polygons;
+        for (auto& face : faces)
+            for (std::size_t& p : face) {
+                if (vertexOf[p] == SIZE_MAX) {
+                    vertexOf[p] = used.size();
+                    used.push_back(points[p]);
+                    pointOf.push_back(p);
+                }
+                p = vertexOf[p];
+            }
+        PMP::polygon_soup_to_polygon_mesh(used, faces, surface);
+        // Its ray casts (Side_of_triangle_mesh) also never end on a surface with faces of no
+        // area (found by fuzzing STL files), so such a surface keeps the soup's orientation.
+        bool volume = surface.number_of_faces() == faces.size() &&
+                      surface.number_of_vertices() == used.size() && CGAL::is_closed(surface) &&
+                      CGAL::is_triangle_mesh(surface);
+        for (Surface::Face_index f : surface.faces())
+            volume = volume && !PMP::is_degenerate_triangle_face(f, surface);
+        if (volume) {
+            PMP::orient_to_bound_a_volume(surface);
+        } else {
+            surface.clear();
+        }
+    }
+    if (surface.number_of_faces() > 0) {
+        // Surface_mesh vertices are created in `used` order and faces in polygon order.
         for (Surface::Face_index f : surface.faces()) {
             std::array<std::size_t, 3> tri{};
             int k = 0;
             for (Surface::Vertex_index v : CGAL::vertices_around_face(surface.halfedge(f), surface))
-                if (k < 3) tri[k++] = backToOriginal(static_cast<std::size_t>(v));
+                if (k < 3) tri[k++] = backToOriginal(pointOf[static_cast<std::size_t>(v)]);
             oriented.push_back(tri);
         }
     } else {

@@ -391,6 +391,27 @@ TEST(CadImport, AFaultInsideOpenCascadesTransferIsBadDataNotACrash) {
     }
 }
 
+// A STEP edge that refers to itself made OpenCASCADE recurse until the stack ran out, while it
+// read the file (mesh2sdf: exit 139). The fault handler now runs on a stack of its own, and the
+// file is refused. Another damaged part gives points no triangle uses, on which CGAL's volume
+// orientation read past its halfedges; that part now converts.
+TEST(CadImport, AStepEdgeThatRefersToItselfIsBadDataNotACrash) {
+    const auto dir = test::freshDirectory("cad_recursion");
+    const fs::path corpus = fs::path(SDFDEM_SOURCE_DIR) / "fuzz" / "corpus" / "mesh_step";
+    const auto refused = mesh2sdf((corpus / "occt_oriented_edge_recursion.step").string() + " -o " +
+                                      (dir / "x.vdb").string() + " --voxel 0.5mm --quiet",
+                                  dir);
+    EXPECT_EQ(refused.code, 1) << refused.err;
+    EXPECT_NE(refused.err.find("OpenCASCADE failed while reading it"), std::string::npos)
+        << refused.err;
+    EXPECT_FALSE(fs::exists(dir / "x.vdb"));
+    const auto converted = mesh2sdf((corpus / "cgal_unused_points.step").string() + " -o " +
+                                        (dir / "y.vdb").string() + " --voxel 0.5mm --quiet",
+                                    dir);
+    EXPECT_EQ(converted.code, 0) << converted.err;
+    EXPECT_TRUE(fs::exists(dir / "y.vdb"));
+}
+
 TEST(CadImport, IgesWithOnlyCurvesIsInputErrorSayingSo) {
     const auto dir = test::freshDirectory("cad_curves");
     quietOpenCascade();

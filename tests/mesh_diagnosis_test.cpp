@@ -66,6 +66,23 @@ TEST(OrientationRepair, MakesFacesAgreeAndKeepsCavitiesInward) {
     EXPECT_NEAR(d.signedVolume, volume, 1e-12);
 }
 
+// Points that no triangle uses (unreferenced vertices, or the corners of triangles left out)
+// are not part of the surface CGAL orients: CGAL read past its halfedges on one before they
+// were left out (found by fuzzing STEP files; fuzz_replay_mesh_step replays them). The whole
+// box, one face flipped and turned inside out, still comes out bounding a volume.
+TEST(OrientationRepair, PointsNoTriangleUsesAreLeftOutOfTheVolume) {
+    TriangleMesh box = test::makeBox(Vector3d(0, 0, 0), Vector3d(1, 2, 3));
+    flipOrientation(box);
+    std::swap(box.triangles[5][1], box.triangles[5][2]);
+    box.vertices.insert(box.vertices.begin(), Vector3d(9, 9, 9));  // used by no triangle
+    for (auto& t : box.triangles)
+        for (auto& v : t) ++v;
+    EXPECT_EQ(repairOrientation(box, true), 11u);
+    const MeshDiagnosis d = diagnoseMesh(box);
+    EXPECT_EQ(d.inconsistentEdges, 0u);
+    EXPECT_NEAR(d.signedVolume, 6.0, 1e-12);
+}
+
 // A triangle that names a vertex twice has no orientation: it is left as it is and the rest
 // is oriented (CGAL's soup orienter looped forever on a soup holding one; fuzz_replay_mesh_stl
 // replays the inputs that found it).
