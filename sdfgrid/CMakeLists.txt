@@ -1,6 +1,7 @@
 # sdfdem_sdfgrid: the .vdb file contract (docs/grid-contract.md): read/write named level-set
 # FloatGrids with the sdf_ metadata, validation on load. OpenVDB only.
 add_library(sdfdem_sdfgrid STATIC
+  foreign_grid_probe.cpp
   grid_contract.cpp
   grid_io.cpp
   grid_validation.cpp)

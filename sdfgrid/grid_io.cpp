@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/sha256.h"
+#include "sdfgrid/foreign_grid_probe.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -45,17 +46,18 @@ std::string trailerOf(const std::string& bytes) {
     return std::string(kTrailerTag) + sha256Hex(bytes) + "\n";
 }
 
-// FileError when the file ends with a trailer whose digest its bytes no longer have. A file
-// without one (another tool's grid) is left to OpenVDB.
-void verifyTrailer(const fs::path& path) {
+// FileError when the file ends with a trailer whose digest its bytes no longer have. False for
+// a file without one (another tool's grid).
+bool verifyTrailer(const fs::path& path) {
     std::error_code ec;
     const std::uint64_t size = fs::file_size(path, ec);
-    if (ec || size < kTrailerSize) return;
+    if (ec || size < kTrailerSize) return false;
     std::ifstream in(path, std::ios::binary);
     in.seekg(static_cast<std::streamoff>(size - kTrailerSize));
     std::string trailer(kTrailerSize, '\0');
     in.read(trailer.data(), static_cast<std::streamsize>(kTrailerSize));
-    if (trailer.compare(0, kTrailerTag.size(), kTrailerTag) != 0 || trailer.back() != '\n') return;
+    if (trailer.compare(0, kTrailerTag.size(), kTrailerTag) != 0 || trailer.back() != '\n')
+        return false;
     const std::string stored = trailer.substr(kTrailerTag.size(), 64);
     if (sha256OfFile(path, 0, size - kTrailerSize) != stored)
         throw FileError(fmt::format("'{}' is damaged: its bytes no longer match the checksum "
@@ -63,6 +65,7 @@ void verifyTrailer(const fs::path& path) {
                                     path.string()),
                         "the file was truncated or changed after it was written; make it "
                         "again with mesh2sdf");
+    return true;
 }
 
 }  // namespace
@@ -105,7 +108,8 @@ void openForReading(openvdb::io::File& file, const fs::path& path,
     if (fs::is_directory(path, ec)) {
         throw FileError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
     }
-    if (checksum == Checksum::Verify) verifyTrailer(path);
+    // A grid without sdfdem's checksum is tried in a child process first (foreign_grid_probe.h).
+    if (checksum == Checksum::Verify && !verifyTrailer(path)) probeForeignGrid(path, {});
     try {
         file.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {

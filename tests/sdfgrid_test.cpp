@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/sha256.h"
+#include "sdfgrid/foreign_grid_probe.h"
 #include "sdfgrid/grid_contract.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
@@ -140,6 +141,31 @@ TEST(GridIo, AGridDamagedAfterItWasWrittenIsRefusedByItsChecksum) {
 
     std::ofstream(dir / "foreign.vdb", std::ios::binary) << bytes.substr(0, bytes.size() - 80);
     EXPECT_TRUE(readGridFile(dir / "foreign.vdb", "g"));
+}
+
+// A grid without the checksum is read by OpenVDB in a child process first: a damaged one that
+// would have OpenVDB allocate gigabytes for minutes (fuzz/upstream/openvdb/) is refused at once,
+// and the limits that decide it are the child's, not the caller's.
+TEST(GridIo, AForeignGridIsTriedInAChildProcessFirst) {
+    const fs::path upstream = fs::path(SDFDEM_SOURCE_DIR) / "fuzz" / "upstream" / "openvdb";
+    const std::string hang = errorOf([&] { listGrids(upstream / "metadata_length_hang.vdb"); });
+    EXPECT_NE(hang.find("OpenVDB cannot read it safely: the reader asked for more than"),
+              std::string::npos)
+        << hang;
+
+    const auto dir = test::freshDirectory("gridio_foreign");
+    writeGridFile(dir / "good.vdb", {smallLevelSet("g")});
+    std::ifstream in(dir / "good.vdb", std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    std::ofstream(dir / "foreign.vdb", std::ios::binary) << bytes.substr(0, bytes.size() - 80);
+    EXPECT_NO_THROW(probeForeignGrid(dir / "foreign.vdb", {}));
+    const std::string slow = errorOf([&] { probeForeignGrid(dir / "foreign.vdb", {1e-9, 0}); });
+    EXPECT_NE(slow.find("reading it took more than"), std::string::npos) << slow;
+    std::ofstream(dir / "text.vdb") << "not a vdb file at all";
+    const std::string text = errorOf([&] { probeForeignGrid(dir / "text.vdb", {}); });
+    EXPECT_NE(text.find("'" + (dir / "text.vdb").string() + "' is not a readable OpenVDB file: "),
+              std::string::npos)
+        << text;
 }
 
 // A disk that fills while the grid is written (/dev/full under the temporary's name): a
