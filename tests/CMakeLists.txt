@@ -67,6 +67,7 @@ add_executable(solver_tests
   solver_test_support.cpp
   test_meshes.cpp
   simulation_test.cpp
+  coarse_grain_test.cpp
   wall_shape_test.cpp
   crease_planes_test.cpp
   pair_force_batch_test.cpp

@@ -49,7 +49,10 @@ TEST(RunMemory, ParticleCountOfEachInsertionPattern) {
 
 TEST(RunMemory, ScenarioSumsItsInsertionsAtTheBytesOfAParticle) {
     Scenario s;
-    s.materials.push_back(MaterialSpec{"glass", 2500.0, 0.5, 0.5, 0.0, ""});
+    MaterialSpec glass;
+    glass.name = "glass";
+    glass.density = 2500.0;
+    s.materials.push_back(glass);
     InsertionSpec a = box(InsertionSpec::Pattern::Random);
     a.count = 1000;
     InsertionSpec b = box(InsertionSpec::Pattern::Random);

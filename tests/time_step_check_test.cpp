@@ -33,8 +33,8 @@ Scenario scenario(double d, double restitution) {
     Scenario s;
     s.simulation.whereTimeStep = "check.toml:3 [simulation] time_step";
     s.contact.normalStiffness = kStiffness;
-    s.materials = {{"glass", kGlassDensity, restitution, 0.5, 0.0, "check.toml:8"},
-                   {"steel", 7800.0, restitution, 0.5, 0.0, "check.toml:12"}};
+    s.materials = {{"glass", kGlassDensity, restitution, 0.5, 0.0, "check.toml:8", 1.0, ""},
+                   {"steel", 7800.0, restitution, 0.5, 0.0, "check.toml:12", 1.0, ""}};
     InsertionSpec in;
     in.material = "glass";
     in.pattern = InsertionSpec::Pattern::List;

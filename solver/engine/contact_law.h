@@ -41,6 +41,7 @@ struct PairLaw {
     double mu = 0.0;           ///< sliding friction
     double muRoll = 0.0;       ///< rolling friction (dimensionless)
     double restitution = 1.0;  ///< for reports
+    double coarseGrain = 1.0;  ///< λ of the pair; k_n, k_t (and absolute η) are scaled by it
 };
 
 /// β of the restitution coefficient e ∈ (0, 1]: β = −2 ln e / √(π² + ln² e).

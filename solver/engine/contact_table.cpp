@@ -1,5 +1,6 @@
 #include "solver/engine/contact_table.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -19,12 +20,19 @@ ContactTable::ContactTable(const Scenario& s) {
         for (std::uint32_t b = 0; b < count_; ++b) {
             const MaterialSpec& ma = s.materials[a];
             const MaterialSpec& mb = s.materials[b];
+            // Coarse grain (docs/coarse_grain.md): parcels of ratio λ keep the overlap per
+            // diameter, the restitution and the friction of the powder when k' = λ k (so that
+            // δ'/d' = δ/d both under a bed's weight and in an impact) and, for absolute
+            // damping, η' = λ² η (η ∝ √(m k), m' = λ³ m). A wall material has λ = 1, so a
+            // pair's λ is its powder's. λ = 1 multiplies by 1: today's laws, bit for bit.
+            const double lambda = std::max(ma.coarseGrain, mb.coarseGrain);
             PairLaw law;
-            law.kn = kn;
-            law.kt = kt;
+            law.kn = lambda * kn;
+            law.kt = lambda * kt;
             law.absoluteDamping = s.contact.absoluteDamping;
-            law.etaN = s.contact.normalDamping;
-            law.etaT = s.contact.tangentialDamping;
+            law.etaN = lambda * lambda * s.contact.normalDamping;
+            law.etaT = lambda * lambda * s.contact.tangentialDamping;
+            law.coarseGrain = lambda;
             // Without an override, a pair takes the lower restitution and the mean friction
             // of its two materials (the common choice of LIGGGHTS users' per-pair tables).
             law.restitution = std::min(ma.restitution, mb.restitution);

@@ -27,12 +27,14 @@ TimeStepReport checkTimeStep(const Scenario& s, const ContactTable& table,
         const std::uint32_t a = table.materialIndex(ins.material, ins.where);
         const double d = smallestDiameter(ins.diameter);
         const double m = sphereMass(0.5 * d, s.materials[a].density);
+        const char* kind = s.materials[a].coarseGrain != 1.0 ? "parcel" : "sphere";
         auto consider = [&](std::uint32_t b, double mEff, const std::string& what) {
             const double tc = contactDuration(table.law(a, b), mEff);
             if (tc < report.contactTime) {
                 report.contactTime = tc;
                 report.pair = what;
                 report.smallestDiameter = d;
+                report.normalStiffness = table.law(a, b).kn;
             }
         };
         for (const InsertionSpec& other : s.insertions) {
@@ -40,13 +42,13 @@ TimeStepReport checkTimeStep(const Scenario& s, const ContactTable& table,
             const double mb = sphereMass(0.5 * std::min(d, smallestDiameter(other.diameter)),
                                          s.materials[b].density);
             consider(b, m * mb / (m + mb),
-                     fmt::format("{} sphere of {:.4g} mm against {}", ins.material, d * 1e3,
+                     fmt::format("{} {} of {:.4g} mm against {}", ins.material, kind, d * 1e3,
                                  other.material));
         }
         for (const WallSpec& w : s.walls)
             consider(table.materialIndex(w.material, w.where), m,
-                     fmt::format("{} sphere of {:.4g} mm against wall '{}'", ins.material, d * 1e3,
-                                 w.name));
+                     fmt::format("{} {} of {:.4g} mm against wall '{}'", ins.material, kind,
+                                 d * 1e3, w.name));
     }
     const double dt = s.simulation.timeStep;
     const double tc = report.contactTime;
@@ -56,7 +58,7 @@ TimeStepReport checkTimeStep(const Scenario& s, const ContactTable& table,
                         "t_c = {:.4g} s of a {}, k_n = {:.4g} N/m); contacts would not be "
                         "resolved",
                         s.simulation.whereTimeStep, dt, tc / 5.0, tc, report.pair,
-                        s.contact.normalStiffness),
+                        report.normalStiffness),
             fmt::format("set time_step ≤ {:.3g} (t_c/20 is recommended: {:.3g}), or lower "
                         "normal_stiffness",
                         tc / 5.0, tc / 20.0));

@@ -6,6 +6,7 @@
 
 #include "solver/diefill/die_fill_observer.h"
 #include "solver/run/overlap_record.h"
+#include "solver/scenario/coarse_grain.h"
 
 namespace sdfdem {
 
@@ -68,10 +69,19 @@ std::string StepLoopProgress::detail(const Simulation& sim, const DieFillObserve
 }
 
 void reportRunStart(Progress& progress, const Scenario& scenario, const Simulation& sim) {
+    // Coarse-grained: say so, and what the parcels stand for.
+    double lambda = 1.0;
+    for (const InsertionSpec& ins : scenario.insertions)
+        lambda = coarseGrainOf(scenario, ins.material);
+    const std::string what = lambda == 1.0
+                                 ? "particles"
+                                 : fmt::format(
+                                       "parcels (coarse grain {:.4g}: each stands for {:.4g} "
+                                       "particles of the powder)",
+                                       lambda, lambda * lambda * lambda);
     progress.message(fmt::format(
-        "{}: {} particles, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} "
-        "s",
-        scenario.simulation.name, sim.particles().size(), sim.walls().size(), sim.timeStep(),
+        "{}: {} {}, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} s",
+        scenario.simulation.name, sim.particles().size(), what, sim.walls().size(), sim.timeStep(),
         sim.contactTime() / sim.timeStep(), sim.skin() * 1e3, scenario.simulation.endTime));
 }
 

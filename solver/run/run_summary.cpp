@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "solver/diefill/die_fill_observer.h"
 #include "solver/run/overlap_record.h"
+#include "solver/scenario/coarse_grain.h"
 
 namespace sdfdem {
 
@@ -25,6 +26,55 @@ nlohmann::json inputs(const Scenario& scenario, const Simulation& sim,
             {"seed", scenario.simulation.seed},
             {"walls", sim.walls().size()},
             {"restarted_from", restartedFrom.string()}};
+}
+
+nlohmann::json diameterJson(const DiameterSpec& d) {
+    switch (d.distribution) {
+        case DiameterSpec::Distribution::Fixed:
+            return {{"distribution", "fixed"}, {"value", d.value}};
+        case DiameterSpec::Distribution::Uniform:
+            return {{"distribution", "uniform"}, {"min", d.min}, {"max", d.max}};
+        case DiameterSpec::Distribution::Normal:
+        case DiameterSpec::Distribution::LogNormal:
+            break;
+    }
+    return {{"distribution",
+             d.distribution == DiameterSpec::Distribution::Normal ? "normal" : "lognormal"},
+            {"mean", d.mean},
+            {"std", d.std},
+            {"min", d.min},
+            {"max", d.max}};
+}
+
+// The coarse-grain ratio of the run's powder, each insertion's two sizes, and the counts of
+// the powder's particles the parcels stand for (λ³ each; λ = 1: the same numbers).
+nlohmann::json coarseGrainSummary(const Scenario& scenario, const Simulation& sim,
+                                  const DieFillObserver* dieFill) {
+    double lambda = 1.0;
+    nlohmann::json insertions = nlohmann::json::array();
+    for (const InsertionSpec& ins : scenario.insertions) {
+        lambda = coarseGrainOf(scenario, ins.material);
+        insertions.push_back(
+            {{"name", ins.name},
+             {"material", ins.material},
+             {"original_diameter", diameterJson(ins.originalDiameter.value_or(ins.diameter))},
+             {"parcel_diameter", diameterJson(ins.diameter)}});
+    }
+    const double perParcel = lambda * lambda * lambda;
+    nlohmann::json out = {
+        {"ratio", lambda},
+        {"particles_per_parcel", perParcel},
+        {"insertions", insertions},
+        {"parcels", sim.particles().size()},
+        {"original_particles", perParcel * static_cast<double>(sim.particles().size())},
+        {"inserted_parcels", sim.insertedCount()},
+        {"inserted_original_particles", perParcel * static_cast<double>(sim.insertedCount())}};
+    if (dieFill) {
+        const MassBalance b = dieFill->job().massBalance(sim);
+        out["die_parcels"] = b.inDie;
+        out["die_original_particles"] = perParcel * static_cast<double>(b.inDie);
+    }
+    return out;
 }
 
 nlohmann::json finalState(const Simulation& sim, const OverlapRecord& overlaps) {
@@ -113,6 +163,7 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     summary["final"] = finalState(sim, overlaps);
     summary["overlap"] = overlaps.toJson();
     if (dieFill) summary["die_fill"] = dieFillSummary(scenario, sim, *dieFill);
+    summary["coarse_grain"] = coarseGrainSummary(scenario, sim, dieFill);
     return summary;
 }
 

@@ -2,6 +2,7 @@
 # toml_section and toml_text are the generic checks of one TOML table; the *_section(s) files
 # read the sections; scenario_file.cpp is the outline (parseScenario, loadScenarioFile).
 add_library(sdfdem_scenario STATIC
+  coarse_grain.cpp
   die_fill_section.cpp
   insertion_sections.cpp
   material_sections.cpp

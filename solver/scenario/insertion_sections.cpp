@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "solver/scenario/coarse_grain.h"
+
 namespace sdfdem::scenario_toml {
 namespace {
 
@@ -118,14 +120,16 @@ void readStream(const Section& s, InsertionSpec& in) {
     in.batchInterval = s.number("batch_interval", 0.0, Range::Positive);
 }
 
-/// pattern = "lattice": a spacing no smaller than the largest diameter.
+/// pattern = "lattice": a spacing no smaller than the largest (parcel) diameter.
 void readLatticeSpacing(const Section& s, const std::string& why, InsertionSpec& in) {
     in.latticeSpacing = s.requiredNumber("spacing", Range::Positive, why);
     if (const auto dmax = largestDiameter(in.diameter); dmax && in.latticeSpacing < *dmax) {
+        const bool parcels = in.originalDiameter && largestDiameter(*in.originalDiameter) != dmax;
         s.fail("spacing",
-               fmt::format("must be >= the largest diameter ({} m), got {}: neighbouring "
+               fmt::format("must be >= the largest {}diameter ({} m), got {}: neighbouring "
                            "particles would overlap",
-                           formatNumber(*dmax), formatNumber(in.latticeSpacing)));
+                           parcels ? "parcel " : "", formatNumber(*dmax),
+                           formatNumber(in.latticeSpacing)));
     }
 }
 
@@ -160,7 +164,7 @@ void readPlacement(const Section& s, const std::string& patternName, InsertionSp
 }
 
 InsertionSpec readInsertion(const Section& s, std::size_t index, Names& names,
-                            const Names& materials) {
+                            const Names& materials, const std::vector<MaterialSpec>& specs) {
     using Pattern = InsertionSpec::Pattern;
     InsertionSpec in;
     in.name = s.string("name").value_or(fmt::format("insertion {}", index + 1));
@@ -168,7 +172,11 @@ InsertionSpec readInsertion(const Section& s, std::size_t index, Names& names,
     in.where = s.where();
     in.material = materialRef(s, "material", materials);
     in.time = s.number("time", 0.0, Range::NonNegative);
-    in.diameter = readDiameter(s);
+    in.originalDiameter = readDiameter(s);
+    double lambda = 1.0;
+    for (const MaterialSpec& m : specs)
+        if (m.name == in.material) lambda = m.coarseGrain;
+    in.diameter = parcelDiameters(*in.originalDiameter, lambda);
 
     const auto pattern = s.choice<Pattern>("pattern", {{"random", Pattern::Random},
                                                        {"lattice", Pattern::Lattice},
@@ -198,7 +206,8 @@ InsertionSpec readInsertion(const Section& s, std::size_t index, Names& names,
 }  // namespace
 
 std::vector<InsertionSpec> readInsertions(const SourceFile& f, const toml::table& root,
-                                          const Names& materials) {
+                                          const Names& materials,
+                                          const std::vector<MaterialSpec>& specs) {
     std::vector<InsertionSpec> insertions;
     Names names("insertion");
     forEachElement(root, "insertion", [&](const toml::table& t, std::size_t i) {
@@ -208,7 +217,7 @@ std::vector<InsertionSpec> readInsertions(const SourceFile& f, const toml::table
                 {"name", "material", "time", "diameter", "pattern", "region", "avoid_walls",
                  "count", "mass", "volume_fraction", "spacing", "positions", "velocity",
                  "angular_velocity", "mass_rate", "rate", "stop", "total_mass", "batch_interval"}),
-            i, names, materials));
+            i, names, materials, specs));
     });
     return insertions;
 }

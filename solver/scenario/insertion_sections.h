@@ -14,7 +14,10 @@
 namespace sdfdem::scenario_toml {
 
 /// Every [[insertion]] of `root`, named "insertion N" when unnamed, with defined materials.
+/// The diameters the file gives are the powder's; each insertion's `diameter` is the parcels'
+/// (λ of its material, from `specs`).
 std::vector<InsertionSpec> readInsertions(const SourceFile& f, const toml::table& root,
-                                          const Names& materials);
+                                          const Names& materials,
+                                          const std::vector<MaterialSpec>& specs);
 
 }  // namespace sdfdem::scenario_toml

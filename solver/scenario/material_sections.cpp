@@ -21,7 +21,15 @@ MaterialSpec readMaterial(const Section& s, Names& names) {
     m.restitution = s.number("restitution", m.restitution, Range::Restitution);
     m.friction = s.number("friction", m.friction, Range::NonNegative);
     m.rollingFriction = s.number("rolling_friction", m.rollingFriction, Range::NonNegative);
+    m.coarseGrain = s.number("coarse_grain", m.coarseGrain, Range::Positive);
+    if (m.coarseGrain < 1.0)
+        s.fail("coarse_grain",
+               fmt::format("must be >= 1 (each parcel stands for λ³ particles of the powder), "
+                           "got {}",
+                           formatNumber(m.coarseGrain)),
+               "give 1 for the powder itself, or a larger ratio for parcels");
     m.where = s.where();
+    if (s.has("coarse_grain")) m.whereCoarseGrain = s.whereKey("coarse_grain");
     return m;
 }
 
@@ -88,10 +96,10 @@ std::vector<MaterialSpec> readMaterials(const SourceFile& f, const toml::table& 
                                         Names& names) {
     std::vector<MaterialSpec> materials;
     forEachElement(root, "material", [&](const toml::table& t, std::size_t i) {
-        materials.push_back(readMaterial(
-            Section(f, t, elementLabel("material", t, i), "",
-                    {"name", "density", "restitution", "friction", "rolling_friction"}),
-            names));
+        materials.push_back(readMaterial(Section(f, t, elementLabel("material", t, i), "",
+                                                 {"name", "density", "restitution", "friction",
+                                                  "rolling_friction", "coarse_grain"}),
+                                         names));
     });
     if (materials.empty()) {
         throw UsageError(fmt::format("{}: no [[material]] section: define at least one", f.name),

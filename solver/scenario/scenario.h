@@ -58,6 +58,10 @@ struct MaterialSpec {
     double friction = 0.5;         ///< μ ≥ 0
     double rollingFriction = 0.0;  ///< μ_r ≥ 0 (dimensionless, torque = μ_r R* |F_n|)
     std::string where;
+    /// λ ≥ 1: each particle of this material is a parcel standing for λ³ particles of the
+    /// powder (diameter λ d, mass λ³ m; docs/coarse_grain.md). 1: the powder itself.
+    double coarseGrain = 1.0;
+    std::string whereCoarseGrain;  ///< "file:line [[material]] 'iron' key coarse_grain"
 };
 
 /// Contact overrides for one pair of materials (particle–particle or particle–wall).
@@ -123,7 +127,11 @@ struct InsertionSpec {
     std::string name;  ///< default "insertion N"
     std::string material;
     double time = 0.0;  ///< s, when the particles appear
+    /// The diameters of the particles the solver simulates: for a coarse-grained material the
+    /// parcels', λ × `originalDiameter` (parseScenario fills both; a scenario built in code
+    /// sets `diameter` and may leave `originalDiameter` empty).
     DiameterSpec diameter;
+    std::optional<DiameterSpec> originalDiameter;  ///< the powder's, as the file gives them
     Pattern pattern = Pattern::Random;
     Vec3Spec regionMin{}, regionMax{};  ///< Random, Lattice: the box
     bool avoidWalls = true;             ///< only where φ > r for every wall

@@ -21,6 +21,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "solver/scenario/coarse_grain.h"
 #include "solver/scenario/die_fill_section.h"
 #include "solver/scenario/insertion_sections.h"
 #include "solver/scenario/material_sections.h"
@@ -133,7 +134,8 @@ Scenario parseScenario(const std::string& text, const std::filesystem::path& fil
     s.materials = readMaterials(f, root, materials);
     s.pairs = readPairs(f, root, materials);
     s.walls = readWalls(f, root, materials);
-    s.insertions = readInsertions(f, root, materials);
+    s.insertions = readInsertions(f, root, materials, s.materials);
+    checkCoarseGrain(s);
     if (const auto* output = root.get_as<toml::table>("output")) {
         s.output = readOutput(f, *output);
     }
