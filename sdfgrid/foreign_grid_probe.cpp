@@ -55,7 +55,8 @@ std::uint64_t addressSpace() {
     } catch (const std::exception& e) {
         code = kThrew;
         const std::string what = std::string(e.what()).substr(0, 4000);
-        if (write(report, what.data(), what.size()) < 0) code = kThrew;
+        // A message that cannot be sent leaves the parent an empty one: nothing else to do.
+        [[maybe_unused]] const ssize_t sent = write(report, what.data(), what.size());
     } catch (...) {
         code = kThrew;
     }

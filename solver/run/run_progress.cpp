@@ -70,9 +70,7 @@ std::string StepLoopProgress::detail(const Simulation& sim, const DieFillObserve
 
 void reportRunStart(Progress& progress, const Scenario& scenario, const Simulation& sim) {
     // Coarse-grained: say so, and what the parcels stand for.
-    double lambda = 1.0;
-    for (const InsertionSpec& ins : scenario.insertions)
-        lambda = coarseGrainOf(scenario, ins.material);
+    const double lambda = runCoarseGrain(scenario);
     const std::string what = lambda == 1.0
                                  ? "particles"
                                  : fmt::format(

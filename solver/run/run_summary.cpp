@@ -50,10 +50,9 @@ nlohmann::json diameterJson(const DiameterSpec& d) {
 // the powder's particles the parcels stand for (λ³ each; λ = 1: the same numbers).
 nlohmann::json coarseGrainSummary(const Scenario& scenario, const Simulation& sim,
                                   const DieFillObserver* dieFill) {
-    double lambda = 1.0;
+    const double lambda = runCoarseGrain(scenario);
     nlohmann::json insertions = nlohmann::json::array();
     for (const InsertionSpec& ins : scenario.insertions) {
-        lambda = coarseGrainOf(scenario, ins.material);
         insertions.push_back(
             {{"name", ins.name},
              {"material", ins.material},

@@ -18,12 +18,6 @@ DiameterSpec parcelDiameters(const DiameterSpec& original, double lambda) {
     return d;
 }
 
-double coarseGrainOf(const Scenario& s, const std::string& name) {
-    for (const MaterialSpec& m : s.materials)
-        if (m.name == name) return m.coarseGrain;
-    return 1.0;
-}
-
 namespace {
 
 const MaterialSpec* materialNamed(const Scenario& s, const std::string& name) {
@@ -37,6 +31,15 @@ std::string whereOfRatio(const MaterialSpec& m) {
 }
 
 }  // namespace
+
+double coarseGrainOf(const Scenario& s, const std::string& name) {
+    const MaterialSpec* m = materialNamed(s, name);
+    return m ? m->coarseGrain : 1.0;
+}
+
+double runCoarseGrain(const Scenario& s) {
+    return s.insertions.empty() ? 1.0 : coarseGrainOf(s, s.insertions.front().material);
+}
 
 void checkCoarseGrain(const Scenario& s) {
     const MaterialSpec* first = nullptr;

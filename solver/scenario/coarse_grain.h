@@ -24,6 +24,10 @@ DiameterSpec parcelDiameters(const DiameterSpec& original, double lambda);
 /// λ of the material named `name` (1 when there is none of that name).
 double coarseGrainOf(const Scenario& s, const std::string& name);
 
+/// λ of the run's powder: that of the materials particles are inserted with (checkCoarseGrain
+/// makes them agree); 1 without insertions.
+double runCoarseGrain(const Scenario& s);
+
 /// The rules λ must follow across sections: every material that particles are inserted with
 /// has the same λ (the contact of two parcels of different λ has no consistent scaling), and a
 /// material only walls use has λ = 1 (walls are not coarse-grained). Throws UsageError naming
