@@ -11,6 +11,7 @@ find_package(pugixml REQUIRED)
 add_library(sdfdem_mesh STATIC
   mesh_import.cpp
   ply_check.cpp
+  off_check.cpp
   gltf_check.cpp
   threemf_check.cpp
   cad_format.cpp

@@ -14,6 +14,7 @@
 #include "core/length_spec.h"
 #include "mesh/cad_format.h"
 #include "mesh/gltf_check.h"
+#include "mesh/off_check.h"
 #include "mesh/ply_check.h"
 #include "mesh/threemf_check.h"
 
@@ -262,6 +263,7 @@ ImportedMesh importMesh(const fs::path& path, const MeshImportOptions& options) 
     if (sniff.format != CadFormat::None) return importCadMesh(path, sniff, options);
     checkMeshFileIsNoCad(path, sniff, options);
     checkPlyFile(path);      // assimp trusts a PLY header
+    checkOffFile(path);      // and an OFF header
     checkGltfFile(path);     // and a glTF's references
     checkThreeMfFile(path);  // and a 3MF package's root model
 

@@ -209,6 +209,60 @@ TEST(MeshImport, AnAsciiPlyWhoseHeaderLiesIsRefusedAtTheLine) {
     EXPECT_NE(extra.find("extra.ply:19: data after the last element"), std::string::npos) << extra;
 }
 
+// The tetrahedron of ReadsOffAndAppliesTheUnit, with `header` for its counts line (line 2).
+std::string tetOff(const std::string& header = "4 4 0") {
+    return "OFF\n" + header + "\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+}
+
+// assimp's OFF reader trusts the counts: too many and it allocates and constructs that many
+// faces (minutes for a 48-byte file), one too many and a face line becomes a vertex; a face of
+// more than 9 corners or an index past the last vertex it drops or clamps with a log line.
+TEST(MeshImport, AnOffWhoseHeaderLiesIsRefusedAtTheLine) {
+    const auto dir = test::freshDirectory("import_off_header");
+    std::ofstream(dir / "tet.off") << tetOff();
+    EXPECT_TRUE(diagnoseMesh(importMesh(dir / "tet.off", {}).mesh).watertight());
+    std::ofstream(dir / "same_line.off") << "# a comment\nOFF 4 4 0\n" << tetOff().substr(10);
+    EXPECT_EQ(importMesh(dir / "same_line.off", {}).mesh.triangles.size(), 4u);
+
+    const auto refused = [&](const std::string& name, const std::string& text) {
+        std::ofstream(dir / name, std::ios::binary) << text;
+        return importError(dir / name, 1);
+    };
+    const std::string huge = refused("huge.off", tetOff("4444444444444400 4 0"));
+    EXPECT_NE(huge.find("huge.off:2: the header declares more vertices than a 32-bit count"),
+              std::string::npos)
+        << huge;
+    const std::string far = refused("far.off", tetOff("4 400000000 0"));
+    EXPECT_NE(far.find("far.off:2: the header declares 4 vertices and 400000000 faces, "
+                       "400000004 lines, but 8 follow it"),
+              std::string::npos)
+        << far;
+    const std::string more = refused("more.off", tetOff("5 3 0"));  // line 7 "3 0 2 1"
+    EXPECT_NE(more.find("more.off:7: vertex 5 of 5 has 4 numbers where 3 belong"),
+              std::string::npos)
+        << more;
+    const std::string fewer = refused("fewer.off", tetOff("3 4 0"));  // line 6 "0 0 1"
+    EXPECT_NE(fewer.find("fewer.off:6: face 1 of 4 does not begin"), std::string::npos) << fewer;
+    const std::string extra = refused("extra.off", tetOff() + "3 0 1 2\n");
+    EXPECT_NE(extra.find("extra.off:11: data after the last face"), std::string::npos) << extra;
+    const std::string noEdges = refused("no_edges.off", tetOff("4 4"));
+    EXPECT_NE(noEdges.find("no_edges.off:3: vertex 1 of 4 has 2 numbers where 3 belong"),
+              std::string::npos)
+        << noEdges;
+
+    std::string big = tetOff();
+    big.replace(big.find("3 0 2 1"), 7, "10 0 2 1 0 2 1 0 2 1 0");
+    EXPECT_NE(refused("big_face.off", big).find("big_face.off:7: face 1 of 4 has 10 corners"),
+              std::string::npos);
+    std::string beyond = tetOff();
+    beyond.replace(beyond.find("3 1 2 3"), 7, "3 1 2 4");
+    EXPECT_NE(refused("beyond.off", beyond).find("beyond.off:10: face 4 of 4 refers to vertex 4"),
+              std::string::npos);
+    std::string nul = tetOff();
+    nul[nul.find("1 0 0")] = '\0';
+    EXPECT_NE(refused("nul.off", nul).find("nul.off:4: a NUL byte"), std::string::npos);
+}
+
 // The tetrahedron as a binary little-endian PLY whose header says `vertices`, with `extra`
 // bytes after its data.
 std::string binaryTetPly(int vertices, int extra = 0) {
