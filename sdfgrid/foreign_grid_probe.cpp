@@ -25,9 +25,28 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// How the child ends: read, OpenVDB threw (the caller reads it and reports that error), or
-// an allocation failed under the limit.
-constexpr int kRead = 0, kThrew = 1, kOutOfMemory = 3;
+// How the child ends: read, OpenVDB threw (the caller reads it and reports that error), an
+// allocation failed under the limit, or a sanitizer found a memory error in the reader.
+constexpr int kRead = 0, kThrew = 1, kOutOfMemory = 3, kMemoryError = 4;
+
+}  // namespace
+}  // namespace sdfdem
+
+// Present only in a build with a sanitizer (the fuzz targets): the function a sanitizer calls
+// after its report, instead of exiting.
+extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
+
+namespace sdfdem {
+namespace {
+
+// The child is only a reader: a fault in it ends it with the default action (the parent
+// reports the signal), not with the handlers the parent installed (a fuzzer's, which would
+// record the parent's input as a crash of its own). Under a sanitizer, the report of a
+// memory error in OpenVDB ends the child with its own status.
+void becomePlainReader() {
+    for (const int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) signal(s, SIG_DFL);
+    if (__sanitizer_set_death_callback) __sanitizer_set_death_callback([] { _exit(kMemoryError); });
+}
 
 // The child's address space now (bytes), from /proc/self/statm.
 std::uint64_t addressSpace() {
@@ -39,6 +58,7 @@ std::uint64_t addressSpace() {
 
 // `report` is the write end of a pipe: OpenVDB's message, when it throws.
 [[noreturn]] void readInChild(const fs::path& path, std::uint64_t extraBytes, int report) {
+    becomePlainReader();
     // The limit is on top of what the process already holds, which fork copied.
     const rlim_t limit = addressSpace() + extraBytes;
     const struct rlimit r = {limit, limit};
@@ -80,7 +100,7 @@ struct ClosedOnExit {
 void probeForeignGrid(const fs::path& path, const ForeignGridProbeOptions& options) {
     std::error_code ec;
     const std::uint64_t size = fs::file_size(path, ec);
-    const double seconds = options.seconds > 0.0 ? options.seconds : 30.0 + size / 10e6;
+    const double seconds = options.seconds > 0.0 ? options.seconds : 10.0 + size / 10e6;
     const std::uint64_t bytes = options.bytes > 0 ? options.bytes : (1ull << 28) + 32 * size;
 
     int report[2];
@@ -119,6 +139,8 @@ void probeForeignGrid(const fs::path& path, const ForeignGridProbeOptions& optio
         refuse(path, fmt::format("the reader asked for more than {:.3g} GB of memory for a file "
                                  "of {:.3g} MB",
                                  bytes / 1e9, size / 1e6));
+    if (WIFEXITED(status) && WEXITSTATUS(status) == kMemoryError)
+        refuse(path, "the reader failed a memory check (an out-of-bounds access or the like)");
     if (WIFEXITED(status) && WEXITSTATUS(status) == kThrew) {
         // OpenVDB's own error, as the caller would have had it: no need to read it again.
         std::string what;

@@ -22,7 +22,7 @@ namespace sdfdem {
 /// Limits on the child that reads the grid. Defaults scale with the file: a grid in memory is
 /// rarely more than a few times its (compressed) file.
 struct ForeignGridProbeOptions {
-    double seconds = 0.0;     ///< 0: 30 s + 1 s per 10 MB of file
+    double seconds = 0.0;     ///< 0: 10 s + 1 s per 10 MB of file
     std::uint64_t bytes = 0;  ///< extra address space for the child; 0: 256 MiB + 32 × file
 };
 
