@@ -32,7 +32,7 @@ constexpr std::size_t kMaxLineLength = 4095;
 // The text as assimp's OFF reader walks it: tokens across lines, comment lines skipped in the
 // header; then one non-blank line per vertex and per face.
 class OffText {
-public:
+  public:
     OffText(const std::filesystem::path& path, std::string text)
         : path_(path), text_(std::move(text)) {}
 
@@ -81,14 +81,15 @@ public:
         out = std::string_view(text_).substr(from, at_ - from);
         lineNumber = line_;
         if (out.size() > kMaxLineLength)
-            refuse(path_, line_, fmt::format("a line of {} characters; the OFF reader takes at "
-                                             "most {}",
-                                             out.size(), kMaxLineLength));
+            refuse(path_, line_,
+                   fmt::format("a line of {} characters; the OFF reader takes at "
+                               "most {}",
+                               out.size(), kMaxLineLength));
         return true;
     }
     std::size_t line() const { return line_; }
 
-private:
+  private:
     // "\r\n" counts once; a lone '\r' counts as a line end.
     void countLineEnd(char c) {
         if (c == '\n' || (c == '\r' && (at_ + 1 >= text_.size() || text_[at_ + 1] != '\n')))
@@ -177,13 +178,13 @@ void checkVertexLine(const std::filesystem::path& path, std::size_t line, std::s
         if (field.size() > 1 && field[0] == '+') field.remove_prefix(1);
         double x = 0;
         if (!parseWhole(field, x))
-            refuse(path, line, fmt::format("vertex {} of {} has '{}' where a number belongs",
-                                           k + 1, h.vertices, field.substr(0, 40)));
+            refuse(path, line,
+                   fmt::format("vertex {} of {} has '{}' where a number belongs", k + 1, h.vertices,
+                               field.substr(0, 40)));
     }
     if (n < h.numbersPerVertex || n > h.numbersPerVertex + h.colourNumbers)
         refuse(path, line,
-               fmt::format("vertex {} of {} has {} numbers where {} belong", k + 1, h.vertices,
-                           n,
+               fmt::format("vertex {} of {} has {} numbers where {} belong", k + 1, h.vertices, n,
                            h.colourNumbers ? fmt::format("{} to {}", h.numbersPerVertex,
                                                          h.numbersPerVertex + h.colourNumbers)
                                            : std::to_string(h.numbersPerVertex)));
@@ -194,8 +195,9 @@ void checkFaceLine(const std::filesystem::path& path, std::size_t line, std::str
     std::string_view field;
     std::uint64_t corners = 0;
     if (!nextField(text, field) || !parseWhole(field, corners) || corners == 0)
-        refuse(path, line, fmt::format("face {} of {} does not begin with its number of corners",
-                                       k + 1, h.faces));
+        refuse(
+            path, line,
+            fmt::format("face {} of {} does not begin with its number of corners", k + 1, h.faces));
     if (corners > kMaxFaceCorners)
         refuse(path, line,
                fmt::format("face {} of {} has {} corners; the OFF reader keeps faces of at most "
