@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace sdfdem {
 
 const std::vector<std::string>& gridContractKeys() {
@@ -25,6 +27,12 @@ void writeGridContract(openvdb::GridBase& grid, const GridContract& c) {
     grid.insertMeta("sdf_triangles", openvdb::Int64Metadata(c.triangles));
     grid.insertMeta("sdf_mesh_closed", openvdb::BoolMetadata(c.meshClosed));
     grid.insertMeta("sdf_inverted", openvdb::BoolMetadata(c.inverted));
+}
+
+void writeGridOpening(openvdb::GridBase& grid, const GridOpening& o) {
+    grid.insertMeta("sdf_opening_search_m", openvdb::DoubleMetadata(o.searchM));
+    grid.insertMeta("sdf_narrowest_opening_m", openvdb::DoubleMetadata(o.narrowestM));
+    grid.insertMeta("sdf_narrowest_opening_at_m", openvdb::Vec3DMetadata(o.atM));
 }
 
 namespace {
@@ -70,6 +78,30 @@ void readString(const openvdb::GridBase& grid, const std::string& key, std::stri
 }
 
 }  // namespace
+
+std::optional<GridOpening> readGridOpening(const openvdb::GridBase& grid,
+                                           std::vector<std::string>& problems) {
+    if (!grid["sdf_opening_search_m"] && !grid["sdf_narrowest_opening_m"]) return std::nullopt;
+    const std::size_t problemsBefore = problems.size();
+    GridOpening o;
+    std::vector<std::string> missing;
+    readNumber(grid, "sdf_opening_search_m", o.searchM, missing, problems);
+    readNumber(grid, "sdf_narrowest_opening_m", o.narrowestM, missing, problems);
+    const openvdb::Metadata::ConstPtr at = grid["sdf_narrowest_opening_at_m"];
+    if (at && at->typeName() == openvdb::Vec3DMetadata::staticTypeName())
+        o.atM = grid.metaValue<openvdb::Vec3d>("sdf_narrowest_opening_at_m");
+    else
+        problems.push_back("sdf_narrowest_opening_at_m is missing or not a vec3d");
+    for (const auto& key : missing) problems.push_back(key + " is missing");
+    if (!(o.searchM > 0) || !(o.narrowestM > 0) || !(o.narrowestM <= o.searchM) ||
+        !std::isfinite(o.searchM))
+        problems.push_back(
+            fmt::format("sdf_narrowest_opening_m {} and sdf_opening_search_m {} "
+                        "are not an opening (0 < narrowest <= search)",
+                        o.narrowestM, o.searchM));
+    if (problems.size() > problemsBefore) return std::nullopt;
+    return o;
+}
 
 GridContract readGridContract(const openvdb::GridBase& grid, std::vector<std::string>& missing,
                               std::vector<std::string>& problems) {

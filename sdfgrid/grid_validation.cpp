@@ -35,6 +35,7 @@ WallGrid validateWallGrid(openvdb::GridBase::Ptr base, const std::string& where,
     std::vector<std::string> problems;
     wall.contract = readGridContract(*grid, wall.missingKeys, problems);
     wall.hasContract = wall.missingKeys.size() < gridContractKeys().size();
+    wall.opening = readGridOpening(*grid, problems);
     for (const auto& p : problems) wall.warnings.push_back(fmt::format("{}: {}", where, p));
     if (!wall.missingKeys.empty()) {
         std::string keys;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,8 +35,9 @@ struct WallGrid {
     std::vector<std::string> missingKeys;
     std::vector<std::string> warnings;
     double voxelM = 0.0;
-    double exteriorBandM = 0.0;  ///< from the contract, else the background value
-    double interiorBandM = 0.0;  ///< from the contract, else the background value
+    double exteriorBandM = 0.0;          ///< from the contract, else the background value
+    double interiorBandM = 0.0;          ///< from the contract, else the background value
+    std::optional<GridOpening> opening;  ///< the narrowest opening mesh2sdf recorded, if any
 };
 
 /// Throws (what, where, how to fix) when the grid is not a usable wall: FileError when it is

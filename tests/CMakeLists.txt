@@ -74,6 +74,7 @@ add_executable(solver_tests
   neighbor_list_test.cpp
   spatial_order_test.cpp
   die_fill_test.cpp
+  die_opening_test.cpp
   output_cadence_test.cpp
   run_memory_test.cpp
   checkpoint_test.cpp

@@ -5,6 +5,7 @@
 add_library(sdfdem_diefill STATIC
   critical_velocity_fit.cpp
   die_fill.cpp
+  die_opening_check.cpp
   die_fill_observer.cpp
   die_fill_fields.cpp
   die_fill_pictures.cpp

@@ -72,6 +72,10 @@ WallShape WallShape::fromGrid(const WallGrid& wall) {
     s.voxel_ = h;
     s.invVoxel_ = 1.0 / h;
     s.exteriorBand_ = wall.exteriorBandM;
+    if (wall.opening)
+        s.opening_ =
+            WallOpening{wall.opening->searchM, wall.opening->narrowestM,
+                        Vec3(wall.opening->atM.x(), wall.opening->atM.y(), wall.opening->atM.z())};
     s.origin_ = Vec3(o[0], o[1], o[2]);
     const openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
     // One voxel of margin: trilinear stencils at the box's edge still see active values.

@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -49,6 +50,14 @@ struct WallCell {
     CellPlanes planes;                ///< count 0: trilinear alone
 };
 
+/// A grid's narrowest opening (sdfgrid/grid_contract.h, GridOpening), in the wall's frame.
+struct WallOpening {
+    double searchM = 0.0;  ///< free space was measured up to this width
+    double widthM = 0.0;   ///< the narrowest; equal to searchM when none is narrower
+    Vec3 at = Vec3::Zero();
+    bool found() const { return widthM < searchM; }
+};
+
 class WallShape {
   public:
     static WallShape plane(const Vec3& point, const Vec3& normal);
@@ -72,6 +81,9 @@ class WallShape {
     /// Wall-frame bounding box of the active voxels (a plane has none: ±infinity).
     const Vec3& boundsMin() const { return boundsMin_; }
     const Vec3& boundsMax() const { return boundsMax_; }
+    /// The narrowest opening mesh2sdf recorded in the grid; none for a plane, a grid of
+    /// another tool or of an older mesh2sdf.
+    const std::optional<WallOpening>& opening() const { return opening_; }
 
   private:
     struct Grid;
@@ -90,6 +102,7 @@ class WallShape {
     Vec3 origin_ = Vec3::Zero();  ///< world position of index (0,0,0)
     Vec3 boundsMin_, boundsMax_;
     std::shared_ptr<const Grid> grid_;
+    std::optional<WallOpening> opening_;
 };
 
 }  // namespace sdfdem

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/memory_size.h"
 #include "solver/diefill/die_fill_observer.h"
+#include "solver/diefill/die_opening_check.h"
 #include "solver/engine/simulation.h"
 #include "solver/run/checkpoint.h"
 #include "solver/run/overlap_record.h"
@@ -46,6 +47,9 @@ std::optional<DieFillObserver> startDieFill(const RunConfig& config, Simulation&
                                             Progress& progress) {
     std::optional<DieFillObserver> dieFill;
     if (!config.scenario.dieFill.enabled) return dieFill;
+    checkParcelsPassDieOpening(config.scenario, sim, [&](const std::string& w) {
+        progress.warning("sdfdem: warning: " + w);
+    });
     progress.beginStage("cavity volume", 1);
     dieFill.emplace(config.scenario, sim, config.outputDir,
                     config.checkpoint ? &config.checkpoint->dieFill : nullptr,

@@ -6,6 +6,7 @@ add_library(sdfdem_mesh2sdf STATIC
   mesh2sdf_settings.cpp
   sign_choice.cpp
   grid_metadata.cpp
+  opening_measurement.cpp
   mesh2sdf_summary.cpp
   mesh2sdf_report.cpp
   mesh2sdf_job.cpp

@@ -25,6 +25,10 @@ void declareMesh2SdfCommandLine(CLI::App& app, cli::ProgramFront& front,
         ->capture_default_str();
     app.add_option("--interior-band", line.parsed.interiorBand, "interior band, as --band")
         ->capture_default_str();
+    app.add_option("--opening-search", line.parsed.openingSearch,
+                   "measure the free space's narrowest opening up to this width, length or "
+                   "voxels; recorded in the grid for the solver (0: not measured)")
+        ->capture_default_str();
     app.add_option("--unit", line.parsed.unit,
                    "unit of the mesh coordinates: mm, cm, m, in (default mm; STEP/IGES: the "
                    "file's unit, which --unit overrides)");

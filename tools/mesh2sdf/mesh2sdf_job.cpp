@@ -23,6 +23,7 @@
 #include "tools/mesh2sdf/mesh2sdf_report.h"
 #include "tools/mesh2sdf/mesh2sdf_settings.h"
 #include "tools/mesh2sdf/mesh2sdf_summary.h"
+#include "tools/mesh2sdf/opening_measurement.h"
 #include "tools/mesh2sdf/sign_choice.h"
 
 namespace sdfdem {
@@ -143,6 +144,28 @@ void writeOutputs(const Mesh2SdfOptions& o, const openvdb::FloatGrid::Ptr& grid,
     AtomicFile::commitAll(files);
 }
 
+// The narrowest opening, measured and written into the grid (opening_measurement.h).
+void recordOpening(const Mesh2SdfOptions& o, const GridLengths& lengths,
+                   const openvdb::FloatGrid::Ptr& grid, Progress& progress, std::ostream& out,
+                   const Warn& warn, Mesh2SdfResult& result) {
+    if (o.openingSearch == "0") return;
+    const double searchM = parseLength(o.openingSearch, "--opening-search").resolve(lengths.voxel);
+    if (!(searchM > 0)) return;
+    std::vector<std::string> warnings;
+    const GridOpening opening = measureOpening(grid, searchM, progress, warnings);
+    for (const std::string& w : warnings) warn(w);
+    writeGridOpening(*grid, opening);
+    result.opening = opening;
+    if (o.quiet) return;
+    if (opening.found())
+        out << fmt::format("narrowest opening {:.4g} mm, at ({:.4g}, {:.4g}, {:.4g}) mm\n",
+                           opening.narrowestM * 1e3, opening.atM.x() * 1e3, opening.atM.y() * 1e3,
+                           opening.atM.z() * 1e3);
+    else
+        out << fmt::format("no opening narrower than {:.4g} mm (--opening-search)\n",
+                           searchM * 1e3);
+}
+
 }  // namespace
 
 Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::ostream& out) {
@@ -214,11 +237,13 @@ Mesh2SdfResult runMesh2Sdf(const Mesh2SdfOptions& o, Progress& progress, std::os
     writeGridContract(*grid, contract);
     // How the CAD surfaces were tessellated, so that sdfcheck --mesh can do it alike.
     if (imported.cad) writeCadMetadata(*grid, *imported.cad, o.solid);
+    recordOpening(o, lengths, grid, progress, out, warn, result);
 
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.report = mesh2sdfReport(o, imported, contract, prep.flippedInverted, selfIntersections,
                                    sign, band.gridName, maxChordErrorM, result);
+    if (result.opening) result.report["narrowest_opening"] = openingJson(*result.opening);
     progress.beginStage("write", 1);
     writeOutputs(o, grid, result.report);
     progress.endStage();

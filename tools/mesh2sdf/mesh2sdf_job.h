@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 
 #include "core/progress.h"
 #include "mesh/mesh_diagnosis.h"
+#include "sdfgrid/grid_contract.h"
 #include "tools/mesh2sdf/memory_limit.h"  // parseByteSize, defaultMemoryLimit: --max-memory
 #include "tools/mesh2sdf/narrow_band.h"
 
@@ -47,6 +49,7 @@ struct Mesh2SdfOptions {
     std::string angularDeflection = "0.5rad";  ///< STEP/IGES: BRepMesh's angular deflection
     std::string maxChordError = "0.1vox";      ///< STEP/IGES: warn when the tessellation exceeds it
     std::string gridName;                      ///< empty: the input's stem
+    std::string openingSearch = "32vox";       ///< openings measured up to this width; 0: none
     std::string sign = "auto";                 ///< auto, pseudonormal, winding
     std::string search = "leaf";  ///< leaf (candidates per leaf) or tree (seeded queries)
     bool invert = false;          ///< the mesh describes the cavity, not the solid
@@ -61,6 +64,7 @@ struct Mesh2SdfResult {
     std::string signMethod;
     double voxelM = 0, exteriorBandM = 0, interiorBandM = 0;
     NarrowBandStats stats;
+    std::optional<GridOpening> opening;  ///< the narrowest opening recorded in the grid
     std::size_t estimatedBytes = 0;
     double seconds = 0;
     std::vector<std::string> warnings;

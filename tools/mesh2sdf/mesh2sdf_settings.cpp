@@ -31,6 +31,9 @@ Mesh2SdfSettings checkMesh2SdfOptions(const Mesh2SdfOptions& o) {
     if (o.voxel != "auto") parseLength(o.voxel, "--voxel");
     parseLength(o.band, "--band");
     parseLength(o.interiorBand, "--interior-band");
+    if (o.openingSearch != "0" && parseLength(o.openingSearch, "--opening-search").value < 0)
+        throw UsageError(fmt::format("--opening-search '{}' is negative", o.openingSearch),
+                         "give a width to measure openings up to (3mm, 32vox), or 0 for none");
     Mesh2SdfSettings s;
     s.deflection = parseLength(deflectionText(o), "--deflection");
     s.maxChordError = parseLength(o.maxChordError, "--max-chord-error");

@@ -2,7 +2,6 @@
 # sdfdem_mesh (mesh/), the library mesh2sdf uses too; pictures from sdfdem_imaging (canvas, text, colour bar, axes, PNG).
 add_library(sdfdem_sdfcheck STATIC
   level_set_checks.cpp
-  thin_features.cpp
   mesh_comparison.cpp
   slice_image.cpp
   mesh_reference.cpp

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "sdfgrid/voxel_geometry.h"  // voxelWorld, for the findings
+
 namespace sdfdem {
 
 enum class Verdict { Pass, Warn, Fail, Info };
@@ -55,29 +57,6 @@ inline const char* verdictName(Verdict v) {
             return "info";
     }
     return "";
-}
-
-/// World position of a voxel centre of a grid.
-inline Eigen::Vector3d voxelWorld(const openvdb::GridBase& grid, const openvdb::Coord& ijk) {
-    const openvdb::Vec3d w = grid.indexToWorld(ijk);
-    return Eigen::Vector3d(w.x(), w.y(), w.z());
-}
-
-/// Central-difference gradient of φ at a voxel, in world units (per metre). False when a
-/// neighbour is inactive (its value is a clamp, not a distance) or not finite.
-template <typename Accessor>
-bool centralGradient(const Accessor& acc, const openvdb::Coord& ijk, double voxel,
-                     Eigen::Vector3d& gradient) {
-    for (int a = 0; a < 3; ++a) {
-        openvdb::Coord up = ijk, down = ijk;
-        up[a] += 1;
-        down[a] -= 1;
-        float fu, fd;
-        if (!acc.probeValue(up, fu) || !acc.probeValue(down, fd)) return false;
-        if (!std::isfinite(fu) || !std::isfinite(fd)) return false;
-        gradient[a] = (static_cast<double>(fu) - fd) / (2.0 * voxel);
-    }
-    return true;
 }
 
 }  // namespace sdfdem

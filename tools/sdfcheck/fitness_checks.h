@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "sdfgrid/grid_validation.h"
+#include "sdfgrid/thin_features.h"
 #include "tools/sdfcheck/check_item.h"
-#include "tools/sdfcheck/thin_features.h"
 
 namespace sdfdem {
 

@@ -10,6 +10,7 @@
 #include <openvdb/tree/LeafManager.h>
 
 #include "core/error.h"
+#include "sdfgrid/voxel_geometry.h"
 
 namespace sdfdem {
 

@@ -17,6 +17,7 @@
 #include "mesh/mesh_distance.h"
 #include "mesh/pseudonormal_sign.h"
 #include "mesh/winding_number.h"
+#include "sdfgrid/voxel_geometry.h"
 #include "tools/sdfcheck/level_set_checks.h"
 
 namespace sdfdem {

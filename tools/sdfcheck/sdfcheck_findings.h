@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "sdfgrid/thin_features.h"
 #include "tools/sdfcheck/check_item.h"
 #include "tools/sdfcheck/level_set_checks.h"
 #include "tools/sdfcheck/mesh_comparison.h"
-#include "tools/sdfcheck/thin_features.h"
 
 namespace sdfdem {
 

@@ -12,6 +12,7 @@
 #include "core/output_paths.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
+#include "sdfgrid/thin_features.h"
 #include "tools/sdfcheck/fitness_checks.h"
 #include "tools/sdfcheck/level_set_checks.h"
 #include "tools/sdfcheck/mesh_checks.h"
@@ -21,7 +22,6 @@
 #include "tools/sdfcheck/sdfcheck_report.h"
 #include "tools/sdfcheck/sdfcheck_table.h"
 #include "tools/sdfcheck/slice_image.h"
-#include "tools/sdfcheck/thin_features.h"
 
 namespace sdfdem {
 namespace fs = std::filesystem;
@@ -148,7 +148,9 @@ SdfCheckResult runSdfCheck(const SdfCheckOptions& o, Progress& progress, std::os
     lt.eikonalP99 = o.toleranceEikonal;
     f.levelSet = checkLevelSet(wall, lt, progress);
     f.items = f.levelSet.items;
-    f.thin = findThinFeatures(wall, f.particleDiameterM, progress);
+    ThinFeatureOptions thin;
+    thin.particleDiameterM = f.particleDiameterM;
+    f.thin = findThinFeatures(wall, thin, progress);
     append(f.items, fitnessCheckItems(wall, f.thin, f.particleDiameterM, marginSpec.resolve(h)));
     if (!o.mesh.empty()) compareWithReference(o, wall, !slices.empty(), progress, f);
     // Nothing is written once a stop signal has come: the checks are not all done.

@@ -1,4 +1,4 @@
-#include "tools/sdfcheck/thin_features.h"
+#include "sdfgrid/thin_features.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -12,7 +12,7 @@
 #include <openvdb/tree/LeafManager.h>
 
 #include "core/error.h"
-#include "tools/sdfcheck/check_item.h"
+#include "sdfgrid/voxel_geometry.h"
 
 namespace sdfdem {
 
@@ -27,6 +27,12 @@ struct Flag {
     double width;
 };
 
+// The narrowest free-space width one leaf's rays measured (index space).
+struct Opening {
+    double width = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+};
+
 struct CoordHash {
     std::size_t operator()(const openvdb::Coord& c) const {
         return (std::size_t(std::uint32_t(c.x())) * 73856093u) ^
@@ -38,9 +44,10 @@ struct CoordHash {
 // The kind of a feature of this width on this side of the wall (material < 0: solid), or −1
 // when it is wide enough.
 struct FeatureLimits {
-    double h;          // the voxel
-    double wallLimit;  // solid thinner than this is a thin wall
-    double gapLimit;   // free space thinner than this is a narrow gap
+    double h;              // the voxel
+    double wallLimit;      // solid thinner than this is a thin wall
+    double gapLimit;       // free space thinner than this is a narrow gap
+    double openingSearch;  // free space is measured up to this width
 
     int classify(double material, double width) const {
         if (material < 0) return width < wallLimit ? kWall : -1;
@@ -78,13 +85,14 @@ void flagSheets(const Accessor& acc, const openvdb::Coord& ijk, double v, double
 
 // A ray from surface-layer voxel ijk across its own material (index space: voxels), marched by
 // sphere tracing until it crosses a surface that faces it; the feature is flagged at the ray's
-// midpoint when it is thin enough.
+// midpoint when it is thin enough; a free-space width is kept when it is the leaf's narrowest.
 template <typename Accessor>
 void flagAlongRay(const Accessor& acc, const openvdb::Coord& ijk, double v, double s,
-                  const Eigen::Vector3d& n0, const FeatureLimits& limits,
-                  std::vector<Flag>& flags) {
+                  const Eigen::Vector3d& n0, const FeatureLimits& limits, std::vector<Flag>& flags,
+                  Opening& narrowest) {
     const double h = limits.h;
-    const double limit = (s < 0 ? limits.wallLimit : limits.gapLimit) / h;
+    const double limit =
+        (s < 0 ? limits.wallLimit : std::max(limits.gapLimit, limits.openingSearch)) / h;
     const Eigen::Vector3d start(ijk.x(), ijk.y(), ijk.z());
     const Eigen::Vector3d direction = s * n0;
     const double behind = s * v / h;  // distance back to the wall x sits on
@@ -107,6 +115,7 @@ void flagAlongRay(const Accessor& acc, const openvdb::Coord& ijk, double v, doub
             if (width < limit && ge.norm() > 0 && s * ge.normalized().dot(direction) < -0.7) {
                 const int kind = limits.classify(s, width * h);
                 const Eigen::Vector3d mid = start + (0.5 * width - behind) * direction;
+                if (s > 0 && width < narrowest.width) narrowest = {width, mid};
                 if (kind >= 0)
                     flags.push_back({openvdb::Coord(static_cast<int>(std::lround(mid.x())),
                                                     static_cast<int>(std::lround(mid.y())),
@@ -123,18 +132,21 @@ void flagAlongRay(const Accessor& acc, const openvdb::Coord& ijk, double v, doub
 // Flags the thin features seen from every active voxel of one leaf.
 template <typename Leaf, typename Accessor>
 void flagLeaf(const Leaf& leaf, const Accessor& acc, const FeatureLimits& limits,
-              std::vector<Flag>& flags) {
+              std::vector<Flag>& flags, Opening& narrowest) {
     const double h = limits.h;
     for (auto it = leaf.cbeginValueOn(); it; ++it) {
         const double v = *it;
         if (!std::isfinite(v) || v == 0) continue;
         const double s = v < 0 ? -1.0 : 1.0;
+        // Only the surface layer, the voxels at most one voxel from the wall: a sheet's pair
+        // lies nearer, and a wall through voxel centres has its layer at exactly one voxel.
+        if (s * v > h * (1 + 1e-6)) continue;
         const openvdb::Coord ijk = it.getCoord();
         Eigen::Vector3d g0;
         if (!centralGradient(acc, ijk, h, g0) || g0.norm() == 0) continue;
         const Eigen::Vector3d n0 = g0.normalized();
         flagSheets(acc, ijk, v, s, n0, limits, flags);
-        if (s * v < h) flagAlongRay(acc, ijk, v, s, n0, limits, flags);
+        flagAlongRay(acc, ijk, v, s, n0, limits, flags, narrowest);
     }
 }
 
@@ -208,25 +220,39 @@ ThinFeatureReport groupFlags(const std::vector<std::vector<Flag>>& perLeaf,
 
 }  // namespace
 
-ThinFeatureReport findThinFeatures(const WallGrid& wall, double diameter, Progress& progress) {
+ThinFeatureReport findThinFeatures(const WallGrid& wall, const ThinFeatureOptions& options,
+                                   Progress& progress) {
     const openvdb::FloatGrid& grid = *wall.grid;
     const double h = wall.voxelM;
-    const FeatureLimits limits{h, 2.0 * h, std::max(2.0 * h, diameter)};
+    const FeatureLimits limits{h, 2.0 * h, std::max(2.0 * h, options.particleDiameterM),
+                               options.openingSearchM};
     openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(grid.tree());
     std::vector<std::vector<Flag>> perLeaf(leaves.leafCount());
+    std::vector<Opening> narrowest(leaves.leafCount());
     progress.beginStage("thin features", leaves.leafCount());
     const tbb::blocked_range<std::size_t> all(0, leaves.leafCount(), 16);
     tbb::parallel_for(all, [&](const auto& r) {
         if (progress.wasInterrupted()) return;  // a stop signal: leave the rest undone
         auto acc = grid.getConstUnsafeAccessor();
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            flagLeaf(leaves.leaf(i), acc, limits, perLeaf[i]);
+            flagLeaf(leaves.leaf(i), acc, limits, perLeaf[i], narrowest[i]);
             progress.advance();
         }
     });
     progress.endStage();
     if (progress.wasInterrupted()) throw Interrupted();
-    return groupFlags(perLeaf, grid);
+    ThinFeatureReport report = groupFlags(perLeaf, grid);
+    // In leaf order, the first of equal widths: the same answer for any thread count.
+    Opening least;
+    for (const Opening& o : narrowest)
+        if (o.width < least.width) least = o;
+    if (std::isfinite(least.width)) {
+        report.narrowestOpeningM = least.width * h;
+        const openvdb::Vec3d at =
+            grid.indexToWorld(openvdb::Vec3d(least.mid.x(), least.mid.y(), least.mid.z()));
+        report.narrowestOpeningAt = Eigen::Vector3d(at.x(), at.y(), at.z());
+    }
+    return report;
 }
 
 }  // namespace sdfdem

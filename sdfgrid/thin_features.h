@@ -12,8 +12,18 @@
 // Solid (φ < 0) thinner than 2 voxels is a thin wall: the grid cannot resolve it. Free space
 // (φ > 0) thinner than 2 voxels is an unresolved gap; thinner than the particle diameter a
 // narrow gap (particles cannot pass). Flagged voxels are grouped into 26-connected regions.
+// The narrowest opening is the least free-space width any ray measured, up to a search width
+// (mesh2sdf records it in the grid, so that the solver knows the largest particle that passes).
+//
+// Example:
+//   ThinFeatureOptions o;
+//   o.particleDiameterM = 1e-3;
+//   o.openingSearchM = 3.2e-3;
+//   ThinFeatureReport r = findThinFeatures(wall, o, progress);
+//   if (r.narrowestOpeningM < o.openingSearchM) ...   // an opening narrower than the search
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,13 +42,22 @@ struct ThinRegion {
     Eigen::Vector3d lo, hi;    ///< world bounding box of the flagged voxels
 };
 
+struct ThinFeatureOptions {
+    double particleDiameterM = 0;  ///< 0: only features thinner than 2 voxels are flagged
+    double openingSearchM = 0;     ///< free space is measured up to this width; 0: not beyond
+                                   ///< what the flags need
+};
+
 struct ThinFeatureReport {
     std::vector<ThinRegion> regions;  ///< largest first
     std::size_t thinWallVoxels = 0, unresolvedGapVoxels = 0, narrowGapVoxels = 0;
+    /// The narrowest free-space width measured, and where (world, metres: the midpoint of the
+    /// ray across it); infinite when no opening is narrower than the search.
+    double narrowestOpeningM = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d narrowestOpeningAt = Eigen::Vector3d::Zero();
 };
 
-/// @param particleDiameterM  0: only features thinner than 2 voxels are sought
-ThinFeatureReport findThinFeatures(const WallGrid& wall, double particleDiameterM,
+ThinFeatureReport findThinFeatures(const WallGrid& wall, const ThinFeatureOptions& options,
                                    Progress& progress);
 
 }  // namespace sdfdem
