@@ -16,7 +16,9 @@
 
 #include "solver/diefill/die_fill.h"
 #include "solver/diefill/die_fill_pictures.h"
+#include "solver/diefill/die_fill_record.h"
 #include "solver/engine/simulation.h"
+#include "solver/output/hdf5_file.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
 #include "tests/tool_run.h"
@@ -182,6 +184,24 @@ TEST_P(LatticeDensity, BulkDensityIsTheLatticesPackingFractionTimesDensity) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Spacings, LatticeDensity, ::testing::Values(1.0e-3, 1.1e-3, 1.37e-3));
+
+// diefill.h5 says what its parcels stand for; its series survive a read back.
+TEST(DieFillRecord, RecordsTheCoarseGrainRatioWithTheSeries) {
+    const auto dir = test::freshDirectory("die_fill_record");
+    DieFillRecord record;
+    record.setCoarseGrain(2.5);
+    DieFillSample sample;
+    sample.time = 0.125;
+    sample.dieMass = 3e-4;
+    record.add(sample);
+    record.write(dir / "diefill.h5");
+    const Hdf5File f = Hdf5File::openReadOnly(dir / "diefill.h5");
+    EXPECT_EQ(f.readAttributeDouble("/", "coarse_grain"), 2.5);
+    EXPECT_EQ(f.readDoubles("/series/die_mass"), std::vector<double>{3e-4});
+    const DieFillRecord back = DieFillRecord::read(dir / "diefill.h5", 1.0);
+    ASSERT_EQ(back.samples().size(), 1u);
+    EXPECT_EQ(back.samples()[0].time, 0.125);
+}
 
 TEST(SphereFractionInBox, MatchesCapVolumesAndIsOneInside) {
     const Vec3 lo(0, 0, 0), hi(1, 1, 1);

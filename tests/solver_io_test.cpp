@@ -649,7 +649,9 @@ TEST(SnapshotWriter, WritesOneFilePerFrameAndNoTemporaries) {
 class ThreeSnapshots : public ::testing::Test {
   protected:
     void SetUp() override {
-        out_.emplace(dir_.path(), testWalls(), std::vector<std::string>{"steel", "glass"});
+        // glass as a coarse-grained powder: each parcel stands for 2.5³ particles.
+        out_.emplace(dir_.path(), testWalls(), std::vector<std::string>{"steel", "glass"},
+                     std::vector<double>{1.0, 2.5});
         writeThreeFrames(*out_);
     }
 
@@ -685,6 +687,7 @@ TEST_F(ThreeSnapshots, FirstSnapshotHoldsParticlesPosesAndMovedWalls) {
     EXPECT_EQ(s.readDoubles("/speed"), (std::vector<double>{13, 26, 39}));
     EXPECT_EQ(s.readUInt32s("/connectivity"), (std::vector<std::uint32_t>{0, 1, 2}));
     EXPECT_EQ(s.readStrings("/material_names"), (std::vector<std::string>{"steel", "glass"}));
+    EXPECT_EQ(s.readDoubles("/material_coarse_grain"), (std::vector<double>{1.0, 2.5}));
     const std::array<double, 16> shoe = translation(1, 0, 0);
     EXPECT_EQ(s.readDoubles("/walls/shoe/pose", &shape),
               std::vector<double>(shoe.begin(), shoe.end()));

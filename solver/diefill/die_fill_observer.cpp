@@ -7,6 +7,7 @@
 #include "core/output_paths.h"
 #include "solver/diefill/die_fill_fields.h"
 #include "solver/diefill/die_fill_pictures.h"
+#include "solver/scenario/coarse_grain.h"
 
 namespace sdfdem {
 
@@ -20,9 +21,11 @@ DieFillObserver::DieFillObserver(const Scenario& scenario, Simulation& sim,
       strokeViews_(scenario.dieFill.frontViews),
       strokeDuration_(scenario.dieFill.stroke / scenario.dieFill.shoeSpeed),
       measureInterval_(scenario.dieFill.measureInterval) {
+    record_.setCoarseGrain(runCoarseGrain(scenario));
     if (!restored) return;
     job_.restore(*restored, sim);
     record_ = DieFillRecord::read(dir_ / "diefill.h5", restoredTime);
+    record_.setCoarseGrain(runCoarseGrain(scenario));
     // The stroke's front views already drawn before the checkpoint.
     const double strokeStart = job_.state().strokeStart;
     if (strokeStart >= 0.0)

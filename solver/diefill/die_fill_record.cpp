@@ -41,6 +41,7 @@ void DieFillRecord::write(const std::filesystem::path& path) const {
     AtomicFile out(path);
     {
         Hdf5File f = Hdf5File::create(out.tempPath());
+        f.writeAttribute("/", "coarse_grain", coarseGrain_);
         std::vector<double> t, fill, mass, area, x;
         for (const DieFillSample& s : samples_) {
             t.push_back(s.time);

@@ -4,6 +4,8 @@
 //   /piv/NNNNNN/{u, w, count}  the velocity field at the shoe's front wall (attrs: time, grid)
 //   /profile/NNNNNN/height     the powder surface h(x) in the shoe seen from the front
 //   /fill_map/{top, cut}       packing fraction in the die at the end (attrs: grid)
+//   attribute coarse_grain     the powder's coarse-grain ratio λ (masses are the powder's;
+//                              each parcel stands for λ³ of its particles)
 // The whole file is rewritten atomically at every checkpoint and at the end, so it is never
 // half-written; a restart reads back what was recorded up to its checkpoint.
 #pragma once
@@ -30,6 +32,7 @@ class DieFillRecord {
   public:
     void add(DieFillSample sample) { samples_.push_back(std::move(sample)); }
     void setFillMaps(FillMaps maps) { maps_ = std::move(maps); }
+    void setCoarseGrain(double lambda) { coarseGrain_ = lambda; }
     const std::vector<DieFillSample>& samples() const { return samples_; }
     const std::optional<FillMaps>& fillMaps() const { return maps_; }
 
@@ -41,6 +44,7 @@ class DieFillRecord {
   private:
     std::vector<DieFillSample> samples_;
     std::optional<FillMaps> maps_;
+    double coarseGrain_ = 1.0;
 };
 
 }  // namespace sdfdem

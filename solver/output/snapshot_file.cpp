@@ -152,22 +152,30 @@ fs::path SnapshotWriter::snapshotPath(const fs::path& dir, std::size_t number) {
 }
 
 SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
-                               std::vector<std::string> materialNames)
+                               std::vector<std::string> materialNames,
+                               std::vector<double> materialCoarseGrain)
     : SnapshotWriter(std::move(dir), std::move(wallSurfaces), std::move(materialNames),
-                     std::nullopt) {}
+                     std::move(materialCoarseGrain), std::nullopt) {}
 
 SnapshotWriter SnapshotWriter::resume(fs::path dir, double time, std::uint64_t step,
                                       NamedWallSurfaces wallSurfaces,
-                                      std::vector<std::string> materialNames) {
+                                      std::vector<std::string> materialNames,
+                                      std::vector<double> materialCoarseGrain) {
     return SnapshotWriter(std::move(dir), std::move(wallSurfaces), std::move(materialNames),
-                          Resume{time, step});
+                          std::move(materialCoarseGrain), Resume{time, step});
 }
 
 SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
-                               std::vector<std::string> materialNames, std::optional<Resume> resume)
+                               std::vector<std::string> materialNames,
+                               std::vector<double> materialCoarseGrain,
+                               std::optional<Resume> resume)
     : dir_(std::move(dir)),
       surfaces_(std::move(wallSurfaces)),
-      materialNames_(std::move(materialNames)) {
+      materialNames_(std::move(materialNames)),
+      materialCoarseGrain_(std::move(materialCoarseGrain)) {
+    if (materialCoarseGrain_.empty()) materialCoarseGrain_.assign(materialNames_.size(), 1.0);
+    SDFDEM_ASSERT(materialCoarseGrain_.size() == materialNames_.size(),
+                  "snapshot: one coarse-grain ratio per material name");
     checkWallNames(surfaces_);
     std::error_code ec;
     if (!fs::is_directory(dir_, ec)) {
@@ -310,6 +318,8 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
     std::iota(connectivity.begin(), connectivity.end(), 0u);
     f.writeUInt32s("/connectivity", connectivity.data(), {n});
     f.writeStrings("/material_names", materialNames_);
+    f.writeDoubles("/material_coarse_grain", materialCoarseGrain_.data(),
+                   {materialCoarseGrain_.size()});
 
     for (const WallFrame& w : frame.walls) {
         f.writeDoubles("/walls/" + w.name + "/pose", w.pose.data(), {4, 4});
@@ -439,6 +449,8 @@ void SnapshotWriter::writeIndex() const {
         f.writeUInt64s("/step", step.data(), {step.size()});
         f.writeUInt64s("/particle_count", particles.data(), {particles.size()});
         f.writeStrings("/material_names", materialNames_);
+        f.writeDoubles("/material_coarse_grain", materialCoarseGrain_.data(),
+                       {materialCoarseGrain_.size()});
         f.close();
         out.commit();
     }

@@ -65,21 +65,26 @@ class SnapshotWriter {
     /// @param wallSurfaces   name → surface in its wall frame; may be empty. Names are HDF5
     ///                       group names: not empty, no '/', not "." or "..", unique
     /// @param materialNames  names of the material indices, stored with every snapshot
+    /// @param materialCoarseGrain  each material's coarse-grain ratio λ, stored with every
+    ///                       snapshot (a parcel's powder diameter is its diameter / λ); empty:
+    ///                       all 1
     /// Throws UsageError for a bad wall name, InputError if a file cannot be written.
     SnapshotWriter(std::filesystem::path dir, NamedWallSurfaces wallSurfaces,
-                   std::vector<std::string> materialNames);
+                   std::vector<std::string> materialNames,
+                   std::vector<double> materialCoarseGrain = {});
 
     /// Continues a series after a restart from a checkpoint at (time, step): keeps the
     /// snapshots with time <= `time` and step <= `step`, deletes the later ones, rewrites the
     /// index files and continues the numbering. A directory without snapshots starts a new
     /// series. Throws InputError if a snapshot to keep is unreadable, or if a wall surface
     /// no longer matches the vertices the kept snapshots hold.
-    /// @param dir, wallSurfaces, materialNames  as for the constructor
+    /// @param dir, wallSurfaces, materialNames, materialCoarseGrain  as for the constructor
     /// @param time  s, the checkpoint's time
     /// @param step  the checkpoint's step
     static SnapshotWriter resume(std::filesystem::path dir, double time, std::uint64_t step,
                                  NamedWallSurfaces wallSurfaces,
-                                 std::vector<std::string> materialNames);
+                                 std::vector<std::string> materialNames,
+                                 std::vector<double> materialCoarseGrain = {});
 
     /// Writes DIR/snapshots/NNNNNN.h5, then rewrites both index files. The vectors of `frame`
     /// must agree in length (3 per particle or 1 per particle); that is asserted.
@@ -112,7 +117,8 @@ class SnapshotWriter {
     };
 
     SnapshotWriter(std::filesystem::path dir, NamedWallSurfaces wallSurfaces,
-                   std::vector<std::string> materialNames, std::optional<Resume> resume);
+                   std::vector<std::string> materialNames, std::vector<double> materialCoarseGrain,
+                   std::optional<Resume> resume);
     void keepSnapshots(const Resume& resume);
     Record readKeptSnapshot(const Hdf5File& f, std::size_t number, double time, std::uint64_t step);
     std::string xdmfGrid(const Record& record) const;
@@ -122,7 +128,8 @@ class SnapshotWriter {
     std::filesystem::path dir_;
     NamedWallSurfaces surfaces_;
     std::vector<std::string> materialNames_;
-    std::vector<WallVertices> wallState_;  ///< per surface: the last snapshot's vertices
+    std::vector<double> materialCoarseGrain_;  ///< one per name
+    std::vector<WallVertices> wallState_;      ///< per surface: the last snapshot's vertices
     std::vector<Record> records_;
 };
 

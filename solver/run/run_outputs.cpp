@@ -12,10 +12,19 @@
 #include "core/output_paths.h"
 #include "sdfgrid/grid_validation.h"
 #include "solver/diefill/die_fill_observer.h"
+#include "solver/scenario/coarse_grain.h"
 
 namespace sdfdem {
 
 namespace {
+
+// λ of each material of the contact table, in its order (the snapshots' material indices).
+std::vector<double> materialCoarseGrain(const Scenario& scenario, const Simulation& sim) {
+    std::vector<double> lambda;
+    for (const std::string& name : sim.contactTable().names())
+        lambda.push_back(coarseGrainOf(scenario, name));
+    return lambda;
+}
 
 std::array<double, 16> poseMatrix(const RigidPose& p) {
     std::array<double, 16> m{};
@@ -147,12 +156,14 @@ RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint
     const std::string extraHeader = dieFill_ ? DieFillObserver::seriesHeader() : "";
     if (config.checkpoint) {
         snapshots_.emplace(SnapshotWriter::resume(dir_, sim.time(), sim.stepCount(), surfaces,
-                                                  sim.contactTable().names()));
+                                                  sim.contactTable().names(),
+                                                  materialCoarseGrain(scenario_, sim)));
         series_.emplace(SeriesFile::resume(dir_ / "series.csv", sim.stepCount(), extraHeader));
         return;
     }
     clearPreviousRun(dir_);
-    snapshots_.emplace(dir_, surfaces, sim.contactTable().names());
+    snapshots_.emplace(dir_, surfaces, sim.contactTable().names(),
+                       materialCoarseGrain(scenario_, sim));
     series_.emplace(SeriesFile::create(dir_ / "series.csv", extraHeader));
     appendSeries(sim);
     writeSnapshot(sim);
