@@ -737,8 +737,10 @@ TEST_F(ThreeSnapshots, IndexLinksEverySnapshot) {
     fs::current_path("/");
     const Hdf5File index = Hdf5File::openReadOnly(dir_ / "snapshots.h5");
     EXPECT_EQ(index.children("/"),
-              (std::vector<std::string>{"material_names", "particle_count", "snapshot_000000",
-                                        "snapshot_000001", "snapshot_000002", "step", "time"}));
+              (std::vector<std::string>{"material_coarse_grain", "material_names", "particle_count",
+                                        "snapshot_000000", "snapshot_000001", "snapshot_000002",
+                                        "step", "time"}));
+    EXPECT_EQ(index.readDoubles("/material_coarse_grain"), (std::vector<double>{1.0, 2.5}));
     EXPECT_EQ(index.readDoubles("/time"), (std::vector<double>{0.0, 0.5, 1.0}));
     EXPECT_EQ(index.readUInt64s("/step"), (std::vector<std::uint64_t>{0, 100, 200}));
     EXPECT_EQ(index.readUInt64s("/particle_count"), (std::vector<std::uint64_t>{3, 0, 5}));
