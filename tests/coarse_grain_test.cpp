@@ -291,5 +291,57 @@ TEST(CoarseGrainScenario, ALatticeSpacingMustHoldTheParcels) {
         << errorOf(lattice);
 }
 
+// ---- a coarse-grained run keeps the solver's promises -----------------------------------------
+
+// tests/data/determinism.toml with its powder coarse-grained by λ = 1.15: the same 300 draws
+// of the distribution, as parcels 1.15 times as large, and the contact table scaled.
+Scenario coarseGrainedDeterminismScenario() {
+    Scenario s = loadScenarioFile(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
+    constexpr double kLambda = 1.15;
+    for (MaterialSpec& m : s.materials)
+        if (m.name == "glass") m.coarseGrain = kLambda;
+    for (InsertionSpec& ins : s.insertions) {
+        ins.originalDiameter = ins.diameter;
+        ins.diameter = parcelDiameters(ins.diameter, kLambda);
+    }
+    return s;
+}
+
+std::uint64_t stepsToEnd(const Scenario& s) {
+    return static_cast<std::uint64_t>(std::llround(s.simulation.endTime / s.simulation.timeStep));
+}
+
+// Bit-identical for 1, 2 and 3 threads, and a run restored from its state at mid-run (in the
+// pour's settling, with contacts and their tangential histories) ends where the straight one
+// does. The parcels differ from the particles: the hash is not λ = 1's.
+TEST(CoarseGrainRun, ParcelsAreBitIdenticalAcrossThreadsAndARestart) {
+    Scenario s = coarseGrainedDeterminismScenario();
+    const std::uint64_t steps = stepsToEnd(s);
+    std::string straight;
+    SimulationState half;
+    for (int threads : {2, 1, 3}) {
+        s.simulation.threads = threads;
+        Simulation sim(s);
+        sim.initialize();
+        while (sim.stepCount() < steps) {
+            sim.step();
+            if (threads == 2 && sim.stepCount() == steps / 2) half = sim.state();
+        }
+        EXPECT_EQ(sim.insertedCount(), 300u);
+        if (threads == 2) straight = sim.stateHash();
+        EXPECT_EQ(sim.stateHash(), straight) << threads << " threads";
+    }
+    Simulation plain(loadScenarioFile(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml"));
+    plain.initialize();
+    while (plain.stepCount() < steps) plain.step();
+    EXPECT_NE(plain.stateHash(), straight) << "the parcels ended where λ = 1's particles do";
+
+    s.simulation.threads = 2;
+    Simulation restarted(s);
+    restarted.restore(half);
+    while (restarted.stepCount() < steps) restarted.step();
+    EXPECT_EQ(restarted.stateHash(), straight);
+}
+
 }  // namespace
 }  // namespace sdfdem
