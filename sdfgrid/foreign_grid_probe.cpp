@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -90,12 +91,18 @@ std::uint64_t addressSpace() {
                     "mesh2sdf");
 }
 
+std::atomic<std::size_t> gProbesStarted{0};
+
 struct ClosedOnExit {
     int fd;
     ~ClosedOnExit() { close(fd); }
 };
 
 }  // namespace
+
+std::size_t foreignGridProbesStarted() {
+    return gProbesStarted.load();
+}
 
 void probeForeignGrid(const fs::path& path, const ForeignGridProbeOptions& options) {
     std::error_code ec;
@@ -106,6 +113,7 @@ void probeForeignGrid(const fs::path& path, const ForeignGridProbeOptions& optio
     int report[2];
     if (pipe(report) != 0)
         refuse(path, fmt::format("no pipe to the reader ({})", std::strerror(errno)));
+    ++gProbesStarted;
     const pid_t child = fork();
     if (child < 0) refuse(path, fmt::format("no process to try it in ({})", std::strerror(errno)));
     if (child == 0) {

@@ -14,6 +14,7 @@
 //   probeForeignGrid("from_houdini.vdb", {});   // FileError when OpenVDB cannot survive it
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 
@@ -31,5 +32,9 @@ struct ForeignGridProbeOptions {
 /// a child process within the limits; Interrupted when a stop signal arrives meanwhile.
 /// Returns when the child read every grid.
 void probeForeignGrid(const std::filesystem::path& path, const ForeignGridProbeOptions& options);
+
+/// How many child processes probeForeignGrid has started in this process (for the report of a
+/// run, and for tests of who calls it).
+std::size_t foreignGridProbesStarted();
 
 }  // namespace sdfdem

@@ -2,9 +2,12 @@
 
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <string_view>
+#include <tuple>
 
 #include <openvdb/io/Archive.h>
 
@@ -98,6 +101,40 @@ namespace {
 // is checked once per read: readGridFile opens the file a second time after listGrids.
 enum class Checksum { Verify, AlreadyVerified };
 
+// A foreign grid the child has read, as it was then (its size and modification time): sdfdem
+// opens a wall's file to list its grids and again to load one, and one probe is enough while
+// the file is unchanged.
+struct ProbedFile {
+    fs::path path;
+    std::uintmax_t size;
+    fs::file_time_type modified;
+    bool operator<(const ProbedFile& o) const {
+        return std::tie(path, size, modified) < std::tie(o.path, o.size, o.modified);
+    }
+};
+
+std::optional<ProbedFile> probedFileOf(const fs::path& path) {
+    std::error_code canonical, size, modified;
+    ProbedFile f{fs::weakly_canonical(path, canonical), fs::file_size(path, size),
+                 fs::last_write_time(path, modified)};
+    if (canonical || size || modified) return std::nullopt;  // then it is probed every time
+    return f;
+}
+
+// probeForeignGrid, once per unchanged file and process.
+void probeForeignGridOnce(const fs::path& path) {
+    static std::mutex mutex;
+    static std::set<ProbedFile> passed;
+    const std::optional<ProbedFile> key = probedFileOf(path);
+    {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (key && passed.count(*key)) return;
+    }
+    probeForeignGrid(path, {});
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (key) passed.insert(*key);
+}
+
 void openForReading(openvdb::io::File& file, const fs::path& path,
                     Checksum checksum = Checksum::Verify) {
     std::error_code ec;
@@ -109,7 +146,7 @@ void openForReading(openvdb::io::File& file, const fs::path& path,
         throw FileError(fmt::format("'{}' is a directory, not a .vdb file", path.string()));
     }
     // A grid without sdfdem's checksum is tried in a child process first (foreign_grid_probe.h).
-    if (checksum == Checksum::Verify && !verifyTrailer(path)) probeForeignGrid(path, {});
+    if (checksum == Checksum::Verify && !verifyTrailer(path)) probeForeignGridOnce(path);
     try {
         file.open(/*delayLoad=*/false);
     } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 // The grid file contract: metadata round trip, validation on load, writing that fails loudly.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <iterator>
 
@@ -166,6 +167,28 @@ TEST(GridIo, AForeignGridIsTriedInAChildProcessFirst) {
     EXPECT_NE(text.find("'" + (dir / "text.vdb").string() + "' is not a readable OpenVDB file: "),
               std::string::npos)
         << text;
+}
+
+// sdfdem opens a wall's file twice (to list its grids, then to load one): a foreign grid is
+// tried in a child once while it is unchanged, and again once it has changed.
+TEST(GridIo, AForeignGridIsTriedOnceWhileItIsUnchanged) {
+    const auto dir = test::freshDirectory("gridio_foreign_once");
+    writeGridFile(dir / "good.vdb", {smallLevelSet("g")});
+    std::ifstream in(dir / "good.vdb", std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    std::ofstream(dir / "foreign.vdb", std::ios::binary) << bytes.substr(0, bytes.size() - 80);
+    const std::size_t before = foreignGridProbesStarted();
+    EXPECT_EQ(listGrids(dir / "foreign.vdb").size(), 1u);
+    EXPECT_EQ(readGridFile(dir / "foreign.vdb", "g")->getName(), "g");
+    EXPECT_EQ(foreignGridProbesStarted(), before + 1);
+    // Written again (a later modification time): tried again.
+    fs::last_write_time(dir / "foreign.vdb",
+                        fs::last_write_time(dir / "foreign.vdb") + std::chrono::seconds(2));
+    EXPECT_EQ(listGrids(dir / "foreign.vdb").size(), 1u);
+    EXPECT_EQ(foreignGridProbesStarted(), before + 2);
+    // sdfdem's own grids have a checksum and are never tried in a child.
+    EXPECT_EQ(listGrids(dir / "good.vdb").size(), 1u);
+    EXPECT_EQ(foreignGridProbesStarted(), before + 2);
 }
 
 // A disk that fills while the grid is written (/dev/full under the temporary's name): a
