@@ -1,6 +1,8 @@
 // The die's narrowest opening: mesh2sdf measures it into the grid (sdfgrid/thin_features.h,
 // opening_measurement.h), and a coarse-grained die fill refuses parcels that cannot pass it
 // (solver/diefill/die_opening_check.h). The die is a plate with a box cavity of known width.
+#include <unistd.h>
+
 #include <string>
 #include <vector>
 
@@ -23,7 +25,9 @@ constexpr double kSlotMm = 3.0;  // the cavity's width (y); it is 8 mm long (x),
 // The plate [−30, 30] × [−15, 15] × [−6, 0] mm with the 8 × 3 × 4 mm cavity, made by mesh2sdf
 // (voxel 0.25 mm; band 2.5 mm, for parcels up to 3.3 mm) with `search` as --opening-search.
 std::filesystem::path slotDie(const std::string& search) {
-    const auto dir = test::freshDirectory("die_opening_" + search);
+    // Per process: ctest runs the tests of this file side by side.
+    const auto dir =
+        test::freshDirectory("die_opening_" + search + "_" + std::to_string(::getpid()));
     test::writeObj(dir / "die.obj", test::makeBoxDie(30, 15, 6, 4, 0.5 * kSlotMm, 4));
     const auto r = test::runTool("mesh2sdf",
                                  (dir / "die.obj").string() + " -o " + (dir / "die.vdb").string() +
