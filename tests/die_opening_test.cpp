@@ -56,23 +56,24 @@ TEST(DieOpening, Mesh2sdfRecordsTheCavitysWidthAsTheNarrowestOpening) {
     EXPECT_FALSE(loadWallGrid(slotDie("0"), "die").opening.has_value());
 }
 
-// A die fill's walls and one parcel of the powder (1.1 mm at λ = 1) above the plate.
-Scenario slotScenario(const std::filesystem::path& die, double lambda) {
+// A die fill's walls and one parcel of the powder (`original` at λ = 1) above the plate.
+Scenario slotScenario(const std::filesystem::path& die, double lambda, double original) {
     Scenario s = test::baseScenario(1e-6, 0.01, 1e3);
     s.domain.min = {-0.032, -0.017, -0.01};
     s.domain.max = {0.032, 0.017, 0.02};
     s.walls = {test::gridWall("table", die)};
     s.materials[0].coarseGrain = lambda;
     s.materials[0].whereCoarseGrain = "fill.toml:12: [[material]] 'glass' key coarse_grain";
-    s.insertions = {test::listInsertion({{0.02, 0.0, 0.005}}, lambda * 1.1e-3)};
+    s.insertions = {test::listInsertion({{0.02, 0.0, 0.005}}, lambda * original)};
     s.dieFill.enabled = true;
     s.dieFill.dieWall = "table";
     return s;
 }
 
 // The warnings of the check for a die grid and λ; its refusal as an exception.
-std::vector<std::string> checkSlot(const std::filesystem::path& die, double lambda) {
-    const Scenario s = slotScenario(die, lambda);
+std::vector<std::string> checkSlot(const std::filesystem::path& die, double lambda,
+                                   double original = 1.1e-3) {
+    const Scenario s = slotScenario(die, lambda, original);
     const Simulation sim(s);
     std::vector<std::string> warnings;
     checkParcelsPassDieOpening(s, sim, [&](const std::string& w) { warnings.push_back(w); });
@@ -95,6 +96,16 @@ TEST(DieOpening, ParcelsWiderThanTheOpeningAreRefusedAtTheRatio) {
         EXPECT_NE(std::string(e.hint()).find("coarse_grain = 2.72 or less"), std::string::npos)
             << e.hint();
     }
+    // A powder whose own particles are wider than the opening: no λ helps.
+    try {
+        checkSlot(die, 1.05, 3.05e-3);
+        FAIL() << "parcels wider than the opening were taken";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.hint()).find("the powder's own largest particles, 3.05 mm, do "
+                                             "not pass it either"),
+                  std::string::npos)
+            << e.hint();
+    }
 }
 
 TEST(DieOpening, FewParcelsAcrossOrNoRecordIsAWarningAndLambdaOneIsNotChecked) {
@@ -102,6 +113,10 @@ TEST(DieOpening, FewParcelsAcrossOrNoRecordIsAWarningAndLambdaOneIsNotChecked) {
     const auto few = checkSlot(die, 1.5);  // 1.65 mm parcels: 1.8 across 3 mm
     ASSERT_EQ(few.size(), 1u);
     EXPECT_NE(few[0].find("holds 1.8 parcels of 1.65 mm across"), std::string::npos) << few[0];
+    // 3 mm holds fewer than 3 of the powder's own 1.1 mm: no λ ≥ 1 to advise.
+    EXPECT_NE(few[0].find("even the powder's own particles are fewer than 3 across"),
+              std::string::npos)
+        << few[0];
     EXPECT_TRUE(checkSlot(die, 1.0).empty());
 
     const auto unknown = checkSlot(slotDie("2mm"), 3.0);

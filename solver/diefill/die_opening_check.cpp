@@ -74,19 +74,28 @@ void checkParcelsPassDieOpening(const Scenario& s, const Simulation& sim,
         "the narrowest opening of die '{}', {:.4g} mm wide at ({:.4g}, {:.4g}, "
         "{:.4g}) mm of its grid",
         dieName, o.widthM * 1e3, o.at.x() * 1e3, o.at.y() * 1e3, o.at.z() * 1e3);
-    if (parcel >= o.widthM)
+    if (parcel >= o.widthM) {
+        const double pass = lambdaBelow(o.widthM, original);
         throw UsageError(
             fmt::format("{}: parcels up to {:.4g} mm (λ = {:.4g} × {:.4g} mm) cannot pass {}",
                         whereLambda(s), parcel * 1e3, lambda, original * 1e3, opening),
-            fmt::format("use coarse_grain = {:.4g} or less, so that the parcels pass it",
-                        lambdaBelow(o.widthM, original)));
-    if (kParcelsAcross * parcel > o.widthM && warn)
-        warn(
-            fmt::format("{} holds {:.2g} parcels of {:.4g} mm across: the coarse-grain model "
-                        "does not resolve the fill there (coarse_grain = {:.4g} or less puts 3 "
-                        "across)",
-                        opening, o.widthM / parcel, parcel * 1e3,
-                        lambdaBelow(o.widthM / kParcelsAcross, original)));
+            pass >= 1.0 ? fmt::format("use coarse_grain = {:.4g} or less, so that the parcels "
+                                      "pass it",
+                                      pass)
+                        : fmt::format("the powder's own largest particles, {:.4g} mm, do not "
+                                      "pass it either: use coarse_grain = 1 with this die",
+                                      original * 1e3));
+    }
+    if (kParcelsAcross * parcel > o.widthM && warn) {
+        const double three = lambdaBelow(o.widthM / kParcelsAcross, original);
+        warn(fmt::format(
+            "{} holds {:.2g} parcels of {:.4g} mm across: the coarse-grain model "
+            "does not resolve the fill there ({})",
+            opening, o.widthM / parcel, parcel * 1e3,
+            three >= 1.0 ? fmt::format("coarse_grain = {:.4g} or less puts 3 across", three)
+                         : std::string("even the powder's own particles are fewer than 3 "
+                                       "across")));
+    }
 }
 
 }  // namespace sdfdem
