@@ -12,6 +12,7 @@ add_library(sdfdem_mesh STATIC
   mesh_import.cpp
   ply_check.cpp
   off_check.cpp
+  file_extension.cpp
   gltf_check.cpp
   threemf_check.cpp
   cad_format.cpp

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "mesh/file_extension.h"
 
 namespace sdfdem {
 
@@ -131,8 +132,7 @@ void checkMeshes(const json& g, const std::filesystem::path& path) {
 enum class GltfKind { None, Json, Binary };
 
 GltfKind gltfKind(const std::filesystem::path& path, const std::string& bytes) {
-    std::string ext = path.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(path);
     if (ext == ".glb" || bytes.compare(0, 4, "glTF") == 0) return GltfKind::Binary;
     if (ext == ".gltf") return GltfKind::Json;
     const std::size_t first = bytes.find_first_not_of(" \t\r\n");

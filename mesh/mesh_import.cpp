@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/length_spec.h"
 #include "mesh/cad_format.h"
+#include "mesh/file_extension.h"
 #include "mesh/gltf_check.h"
 #include "mesh/off_check.h"
 #include "mesh/ply_check.h"
@@ -93,12 +94,6 @@ struct SceneWalker {
         }
     }
 };
-
-std::string lowerExtension(const fs::path& path) {
-    std::string ext = path.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 // STEP and IGES go to OpenCASCADE; the result looks like any other imported mesh.
 ImportedMesh importCadMesh(const fs::path& path, const CadSniff& sniff,

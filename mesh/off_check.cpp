@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "mesh/file_extension.h"
 
 namespace sdfdem {
 
@@ -218,8 +219,7 @@ void checkFaceLine(const std::filesystem::path& path, std::size_t line, std::str
 }
 
 bool namedOrBeginsLikeOff(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(path);
     if (ext == ".off") return true;
     std::ifstream in(path, std::ios::binary);
     char magic[4] = {};

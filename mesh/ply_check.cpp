@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "mesh/file_extension.h"
 
 namespace sdfdem {
 
@@ -320,8 +321,7 @@ void checkBinaryData(std::istream& in, const PlyHeader& header, const std::files
 }
 
 bool namedOrBeginsLikePly(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(path);
     if (ext == ".ply") return true;
     std::ifstream in(path, std::ios::binary);
     char magic[4] = {};

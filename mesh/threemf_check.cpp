@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "mesh/file_extension.h"
 
 namespace sdfdem {
 
@@ -119,8 +120,7 @@ std::string rootModelName(const std::string& rels, const std::filesystem::path& 
 }  // namespace
 
 void checkThreeMfFile(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(path);
     if (ext != ".3mf") return;
     std::unique_ptr<void, int (*)(unzFile)> zip(unzOpen64(path.c_str()), unzClose);
     if (!zip) refuse(path, "not a zip archive (a 3MF file is a zip package)");

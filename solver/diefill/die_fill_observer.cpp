@@ -21,11 +21,12 @@ DieFillObserver::DieFillObserver(const Scenario& scenario, Simulation& sim,
       strokeViews_(scenario.dieFill.frontViews),
       strokeDuration_(scenario.dieFill.stroke / scenario.dieFill.shoeSpeed),
       measureInterval_(scenario.dieFill.measureInterval) {
+    if (restored) {
+        job_.restore(*restored, sim);
+        record_ = DieFillRecord::read(dir_ / "diefill.h5", restoredTime);
+    }
     record_.setCoarseGrain(runCoarseGrain(scenario));
     if (!restored) return;
-    job_.restore(*restored, sim);
-    record_ = DieFillRecord::read(dir_ / "diefill.h5", restoredTime);
-    record_.setCoarseGrain(runCoarseGrain(scenario));
     // The stroke's front views already drawn before the checkpoint.
     const double strokeStart = job_.state().strokeStart;
     if (strokeStart >= 0.0)
