@@ -25,7 +25,7 @@ namespace {
 // insertion's draws) changes this hash: such a change updates the constant in the same commit
 // and says in the commit message why the state changed. A refactor must leave it alone.
 constexpr const char* kFinalStateHash =
-    "5c3853e9276e531a4957420ea5bd69557fab7ff6d1d846e124bc2c8d4b5d4ff1";
+    "e40ce4218c1827c555ce485b1b13fe96737179647db9a89b57c093ad345d5ab6";
 
 TEST(Determinism, FixedScenarioEndsInTheCommittedStateHash) {
     const Scenario scenario = loadScenarioFile(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");

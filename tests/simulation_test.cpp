@@ -542,5 +542,31 @@ TEST(MovingWall, ReboundFromAnApproachingWallHasTheWallFrameRestitution) {
     EXPECT_NEAR(sim.particles().velocity[0].z(), expected, 0.01 * expected);
 }
 
+TEST(MovingWall, AnApproachingPlaneMeetsTheSphereWithoutRebuildingTheLists) {
+    // A plane piston moving up at V towards a sphere at rest, 2 mm away (20 skins): every
+    // particle is in a moving plane's contact list, so the lists need no rebuild while it
+    // comes, and the sphere still leaves at V (1 + e).
+    const double e = 0.8, speed = 0.2, k = 1e4;
+    Scenario s = baseScenario(expectedContactTime(k, kMass, e) / 400.0, 0.02, k);
+    s.simulation.gravity = {0, 0, 0};
+    s.materials[0].restitution = e;
+    s.materials[1].restitution = e;
+    WallSpec piston = planeWall("piston", {0, 0, -kR - 2e-3}, {0, 0, 1});
+    piston.motion.type = MotionSpec::Type::Velocity;
+    piston.motion.velocity = {0, 0, speed};
+    s.walls = {piston};
+    s.insertions = {listInsertion({{0.0, 0.0, 0.0}}, kD)};
+    Simulation sim(s);
+    sim.initialize();
+    const std::uint64_t rebuildsAtStart = sim.rebuildCount();
+    while (sim.statistics().wallContacts == 0 && sim.time() < 0.02) sim.step();
+    ASSERT_GT(sim.statistics().wallContacts, 0u);
+    EXPECT_NEAR(sim.time(), 2e-3 / speed, 2.0 * sim.timeStep());  // it met the sphere in time
+    EXPECT_EQ(sim.rebuildCount(), rebuildsAtStart);
+    while (sim.statistics().wallContacts > 0 && sim.time() < 0.02) sim.step();
+    const double expected = speed * (1.0 + e);
+    EXPECT_NEAR(sim.particles().velocity[0].z(), expected, 0.01 * expected);
+}
+
 }  // namespace
 }  // namespace sdfdem

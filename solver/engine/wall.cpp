@@ -1,13 +1,14 @@
 #include "solver/engine/wall.h"
 
 #include <algorithm>
-#include <limits>
 
 namespace sdfdem {
 
 double Wall::displacementBetween(const WallKinematics& a, const WallKinematics& b) const {
     if (a.pose == b.pose) return 0.0;
-    if (shape.isPlane()) return std::numeric_limits<double>::infinity();
+    // A moving plane keeps every particle in its contact list (WallContactList::build), so no
+    // motion of it can bring a contact the lists lack: it never asks for a rebuild.
+    if (shape.isPlane()) return 0.0;
     // A rigid motion's displacement is affine in the point, so its largest norm over a box is
     // at one of the corners (the norm of an affine map is convex).
     double d = 0.0;

@@ -14,7 +14,8 @@ struct Wall {
     WallMotion motion;
     std::uint32_t material = 0;
     /// The largest distance any point of the wall's bounding box moves between two poses, for
-    /// the neighbour-list rebuild test (infinite for a moving plane).
+    /// the neighbour-list rebuild test (0 for a plane, whose contact list holds every particle
+    /// while it moves).
     double displacementBetween(const WallKinematics& a, const WallKinematics& b) const;
 };
 
