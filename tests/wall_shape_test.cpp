@@ -136,6 +136,32 @@ TEST_F(WallShapeOnBox, TheCachedCellIsReadWhileThePointStaysInIt) {
     }
 }
 
+TEST_F(WallShapeOnBox, SurelyBeyondNeverRejectsAPointSampleWouldFindWithin) {
+    // The wall-contact list skips the particles surelyBeyond() rejects: a rejected point whose
+    // sampled φ were below the distance would be a contact missed. Points from 0.2 mm inside
+    // the walls to 3 mm from them, at distances around their φ, faces, edges and corners.
+    const WallShape& shape = *shape_;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> offset(-0.3e-3, 0.3e-3);
+    int rejected = 0, kept = 0;
+    for (const Vec3& p : pointsNearTheWalls(4000, 5, 0.003)) {
+        WallSample s;
+        ASSERT_TRUE(shape.sample(p, s));
+        const double distance = s.phi + offset(rng);
+        if (shape.surelyBeyond(p, distance)) {
+            EXPECT_GE(s.phi, distance) << "at " << p.transpose();
+            ++rejected;
+        } else {
+            ++kept;
+        }
+    }
+    EXPECT_GT(rejected, 1000);  // it does reject, or it would save nothing
+    EXPECT_GT(kept, 1000);
+    // Outside the grid's box nothing can touch; a plane is always left to sample().
+    EXPECT_TRUE(shape.surelyBeyond(Vec3(0.1, 0.1, 0.1), 1.0));
+    EXPECT_FALSE(WallShape::plane(Vec3::Zero(), Vec3::UnitZ()).surelyBeyond(Vec3(0, 0, 1), 0.1));
+}
+
 TEST_F(WallShapeOnBox, OutsideTheGridNothingIsFoundAndAPlaneNeedsNoCell) {
     WallCell cell;
     WallSample s;

@@ -6,7 +6,9 @@
 // grid's bounding box (by more than r + skin) are skipped without a lookup, and so are those in
 // the grid's inactive exterior, where φ is the background value ≥ the band ≥ r + skin. The
 // rebuild test in Simulation adds the wall's own displacement to the particles'. Each candidate
-// keeps the interpolant of the voxel cell it was last looked up in (wall_shape.h's WallCell).
+// keeps the interpolant of the voxel cell it was last looked up in (wall_shape.h's WallCell),
+// and a rebuild hands it on to the same particle and wall: most are still in their cell, and
+// loading one anew (64 grid values, the crease test) cost more than the rest of the build.
 #pragma once
 
 #include <cstdint>
@@ -44,6 +46,20 @@ class WallContactList {
     /// Per contact, the cell its particle was last looked up in (wall_shape.h).
     std::vector<WallCell> cells;
     std::vector<std::uint32_t> blockStart;
+
+  private:
+    /// The index of the contact of particle `id` with `wall` in the list before this build,
+    /// or ~0u.
+    std::uint32_t previousContact(std::uint64_t id, std::uint32_t wall) const;
+
+    /// Per contact, its particle's id (slots change at a reordering; ids do not).
+    std::vector<std::uint64_t> contactIds_;
+    /// (id, wall, contact index) of the list before the build in progress, sorted.
+    struct Previous {
+        std::uint64_t id;
+        std::uint32_t wall, index;
+    };
+    std::vector<Previous> previous_;
 };
 
 }  // namespace sdfdem

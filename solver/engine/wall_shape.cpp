@@ -114,18 +114,44 @@ bool WallShape::sample(const Vec3& p, WallCell& cell, WallSample& out) const {
     return true;
 }
 
-void WallShape::loadCell(const std::int32_t (&ijk)[3], WallCell& cell) const {
-    // One accessor per thread and grid, kept between calls: its cached path to the last leaf
-    // makes the next particle's lookup (usually in the same leaf, particles being in Morton
-    // order) nearly free. It is a pure cache; the values read do not depend on it.
-    using Accessor = nanovdb::DefaultReadAccessor<float>;
+namespace {
+
+/// One accessor per thread and grid, kept between calls: its cached path to the last leaf makes
+/// the next particle's lookup (usually in the same leaf, particles being in Morton order)
+/// nearly free. It is a pure cache; the values read do not depend on it.
+nanovdb::DefaultReadAccessor<float>& threadAccessor(const nanovdb::NanoGrid<float>& grid,
+                                                    std::uint64_t serial) {
     thread_local std::uint64_t cachedSerial = 0;
-    thread_local std::optional<Accessor> cachedAccessor;
-    if (cachedSerial != grid_->serial) {
-        cachedAccessor.emplace(grid_->grid->getAccessor());
-        cachedSerial = grid_->serial;
+    thread_local std::optional<nanovdb::DefaultReadAccessor<float>> cachedAccessor;
+    if (cachedSerial != serial) {
+        cachedAccessor.emplace(grid.getAccessor());
+        cachedSerial = serial;
     }
-    Accessor& acc = *cachedAccessor;
+    return *cachedAccessor;
+}
+
+}  // namespace
+
+bool WallShape::surelyBeyond(const Vec3& p, double distance) const {
+    if (isPlane_) return false;
+    if (farOutside(p, 0.0)) return true;
+    // sample() returns the trilinear interpolant of the cell's corners, a convex combination of
+    // them, or the crease planes' minimum where that is larger: never less than the least
+    // corner.
+    const Vec3 u = (p - origin_) * invVoxel_;
+    const std::int32_t i = static_cast<std::int32_t>(std::floor(u.x()));
+    const std::int32_t j = static_cast<std::int32_t>(std::floor(u.y()));
+    const std::int32_t k = static_cast<std::int32_t>(std::floor(u.z()));
+    auto& acc = threadAccessor(*grid_->grid, grid_->serial);
+    for (int c = 0; c < 8; ++c) {
+        const nanovdb::Coord corner(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+        if (static_cast<double>(acc.getValue(corner)) < distance) return false;
+    }
+    return true;
+}
+
+void WallShape::loadCell(const std::int32_t (&ijk)[3], WallCell& cell) const {
+    auto& acc = threadAccessor(*grid_->grid, grid_->serial);
     auto read = [&](int a, int b, int c) {  // block index → grid value, a ∈ 0..5 ↔ ijk − 2 + a
         return static_cast<double>(
             acc.getValue(nanovdb::Coord(ijk[0] - 2 + a, ijk[1] - 2 + b, ijk[2] - 2 + c)));

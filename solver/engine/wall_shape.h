@@ -71,6 +71,11 @@ class WallShape {
     /// same result either way. A plane leaves it alone.
     bool sample(const Vec3& wallPoint, WallCell& cell, WallSample& out) const;
 
+    /// True when sample() would certainly give φ ≥ `distance` at `wallPoint` (or false, the
+    /// point being outside the box), judged from the 8 corners of its cell: for the many
+    /// particles far from a wall, a cheaper test than loading the cell. False for a plane.
+    bool surelyBeyond(const Vec3& wallPoint, double distance) const;
+
     /// True when `wallPoint` is farther than `margin` outside the grid's bounding box.
     bool farOutside(const Vec3& wallPoint, double margin) const;
 
