@@ -6,3 +6,8 @@ target_link_libraries(grid_error PRIVATE sdfdem_mesh sdfdem_sdfgrid CLI11::CLI11
 add_executable(coarse_grain_measure coarse_grain/coarse_grain_measure.cpp)
 target_link_libraries(coarse_grain_measure PRIVATE sdfdem_output sdfdem_imaging sdfdem_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt sdfdem_warnings)
+
+# bench/diefill and bench/wall_complexity: spheres in the die at the end, or a settled bed.
+add_executable(diefill_snapshot diefill/diefill_snapshot.cpp)
+target_link_libraries(diefill_snapshot PRIVATE sdfdem_output sdfdem_core CLI11::CLI11 fmt::fmt
+                      sdfdem_warnings)
