@@ -366,12 +366,6 @@ void Simulation::blockForces(std::uint32_t b) {
     PairBatch batches[2];
     std::uint32_t lanePairs[2][kPairLanes];
     PairBatchResult res;
-    // The touching test is taken kTestChunk pairs at a time without a branch: each pair's index
-    // is written to the next free place of `touchingInChunk`, which advances only when it
-    // touches (stream compaction). In a packed bed about one listed pair in three touches, in no
-    // order a branch predictor can learn; the mispredicted branch cost more than the test.
-    constexpr std::uint32_t kTestChunk = 128;
-    std::uint32_t touchingInChunk[kTestChunk];
     auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
                                 std::uint32_t begin, std::uint32_t end, auto&& apply) {
         int cur = 0, n = 0;
@@ -382,33 +376,20 @@ void Simulation::blockForces(std::uint32_t b) {
             for (int l = 0; l < count; ++l) {
                 const std::uint32_t p = lanePairs[which][l];
                 springs[p] = Vec3(res.sx[l], res.sy[l], res.sz[l]);
+                touching[p] = 1;
                 ++st.pairContacts;
                 st.pair.offer(res.overlapRatio[l], list[p].i, list[p].j);
                 apply(p, l);
             }
         };
-        for (std::uint32_t chunk = begin; chunk < end; chunk += kTestChunk) {
-            const std::uint32_t chunkEnd = std::min(end, chunk + kTestChunk);
-            std::uint32_t found = 0;
-            for (std::uint32_t p = chunk; p < chunkEnd; ++p) {
-                const std::uint32_t i = list[p].i, j = list[p].j;
-                const double reach = radius[i] + radius[j];
-                const bool touches = (x[i] - x[j]).squaredNorm() < reach * reach;
-                if (touching[p] && !touches) {
-                    // Apart: the contact and its history end. The flag keeps the springs of
-                    // the many distant pairs out of the cache.
-                    springs[p].setZero();
-                }
-                touching[p] = touches;
-                touchingInChunk[found] = p;
-                found += touches;
-            }
-            for (std::uint32_t t = 0; t < found; ++t) {
-                const std::uint32_t p = touchingInChunk[t];
-                const std::uint32_t i = list[p].i, j = list[p].j;
-                batches[cur].set(n, x[i] - x[j], radius[i], radius[j], v[i] - v[j], w[i], w[j],
-                                 springs[p], invMass[i], invMass[j],
-                                 &laws[material[i] * materials + material[j]]);
+        for (std::uint32_t p = begin; p < end; ++p) {
+            const std::uint32_t i = list[p].i, j = list[p].j;
+            const Vec3 d = x[i] - x[j];
+            const double ri = radius[i], rj = radius[j];
+            const double reach = ri + rj;
+            if (d.squaredNorm() < reach * reach) {
+                batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
+                                 invMass[j], &laws[material[i] * materials + material[j]]);
                 lanePairs[cur][n] = p;
                 if (++n == kPairLanes) {
                     if (previousFull) evaluate(cur ^ 1, kPairLanes);
@@ -416,6 +397,11 @@ void Simulation::blockForces(std::uint32_t b) {
                     cur ^= 1;
                     n = 0;
                 }
+            } else if (touching[p]) {
+                // Apart: the contact and its history end. The flag keeps the springs of the
+                // many distant pairs out of the cache.
+                springs[p].setZero();
+                touching[p] = 0;
             }
         }
         if (previousFull) evaluate(cur ^ 1, kPairLanes);
