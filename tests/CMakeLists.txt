@@ -68,6 +68,8 @@ add_executable(solver_tests
   test_meshes.cpp
   simulation_test.cpp
   coarse_grain_test.cpp
+  contact_models_test.cpp
+  liggghts_comparison_test.cpp
   wall_shape_test.cpp
   crease_planes_test.cpp
   pair_force_batch_test.cpp

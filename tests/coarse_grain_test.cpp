@@ -18,6 +18,8 @@ namespace sdfdem {
 namespace {
 
 using test::baseScenario;
+using test::collide;
+using test::Impact;
 using test::listInsertion;
 using test::planeWall;
 
@@ -51,14 +53,9 @@ double largestOverlap(double k, double m, double e, double v) {
 
 // ---- two parcels head-on, and a parcel on a plane ---------------------------------------------
 
-struct Impact {
-    double restitution = 0, contactTime = 0, largestOverlap = 0;
-};
-
 // Parcels of ratio λ of the powder above (no gravity, friction irrelevant head-on), meeting at
 // relative speed v; or one parcel thrown at a plane at v.
-Impact collide(double lambda, double e, double v, bool onPlane) {
-    const double d = lambda * kD;
+Impact collideParcels(double lambda, double e, double v, bool onPlane) {
     const double mEff =
         onPlane ? lambda * lambda * lambda * kMass : 0.5 * lambda * lambda * lambda * kMass;
     const double dt = contactTime(lambda * kK, mEff, e) / 2000.0;
@@ -66,40 +63,7 @@ Impact collide(double lambda, double e, double v, bool onPlane) {
     s.simulation.gravity = {0, 0, 0};
     for (MaterialSpec& m : s.materials) m.restitution = e;
     s.materials[0].coarseGrain = lambda;  // glass: the powder
-    const double gap = 0.02 * d;
-    if (onPlane) {
-        s.walls = {planeWall("plane", {0, 0, 0}, {0, 0, 1})};
-        s.insertions = {listInsertion({{0, 0, 0.5 * d + gap}}, d, {0, 0, -v})};
-    } else {
-        s.insertions = {listInsertion({{0, 0, -0.5 * d - gap}}, d, {0, 0, 0.5 * v}),
-                        listInsertion({{0, 0, 0.5 * d + gap}}, d, {0, 0, -0.5 * v})};
-        s.insertions[1].name = "second";
-    }
-    Simulation sim(s);
-    sim.initialize();
-    auto gapNow = [&] {
-        const auto& x = sim.particles().position;
-        return onPlane ? x[0].z() - 0.5 * d : std::abs(x[1].z() - x[0].z()) - d;
-    };
-    auto normalSpeed = [&] {
-        const auto& u = sim.particles().velocity;
-        return onPlane ? u[0].z() : std::abs(u[1].z() - u[0].z());
-    };
-    Impact out;
-    double start = -1.0;
-    for (int n = 0; n < 1000000; ++n) {
-        const bool before = gapNow() < 0.0;
-        sim.step();
-        const bool now = gapNow() < 0.0;
-        if (now) out.largestOverlap = std::max(out.largestOverlap, -gapNow());
-        if (!before && now) start = sim.time() - 0.5 * dt;
-        if (before && !now) {
-            out.contactTime = sim.time() - 0.5 * dt - start;
-            out.restitution = normalSpeed() / v;
-            break;
-        }
-    }
-    return out;
+    return collide(s, lambda * kD, v, onPlane);
 }
 
 struct Case {
@@ -115,7 +79,7 @@ TEST_P(ParcelImpact, HasThePowdersRestitutionAContactLambdaTimesAsLongAndTheSame
     const auto [lambda, e, onPlane] = GetParam();
     const double v = 0.3;
     const double m = onPlane ? kMass : 0.5 * kMass;  // the powder's particles
-    const Impact parcel = collide(lambda, e, v, onPlane);
+    const Impact parcel = collideParcels(lambda, e, v, onPlane);
     EXPECT_NEAR(parcel.restitution, e, 0.01 * e);
     const double tc = lambda * contactTime(kK, m, e);
     EXPECT_NEAR(parcel.contactTime, tc, 0.01 * tc);

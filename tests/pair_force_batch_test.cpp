@@ -1,9 +1,10 @@
 // The batched pair force (solver/engine/pair_force_batch.h) against the scalar law it batches:
-// springDashpot() of contact_law.h with the pair geometry (normal, overlap, lever arms, relative
-// velocity at the contact point) written out here one pair at a time. Every lane must give the
-// scalar contact's force, torques and spring to the last bit, for any mix of lanes: sticking
-// and sliding, fresh and carried springs, absolute and restitution damping, rolling
-// resistance, laws differing between lanes, and partial batches.
+// evaluateContact() of contact_law.h with the pair geometry (normal, overlap, lever arms,
+// relative velocity at the contact point, the overlap circle's area) written out here one pair
+// at a time. Every lane must give the scalar contact's force, torques and spring to the last
+// bit, for any mix of lanes: sticking and sliding, fresh and carried springs, absolute and
+// restitution damping, rolling resistance, Hertz–Mindlin, limitForce and cohesion, laws
+// differing between lanes, and partial batches.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,8 +38,12 @@ Expected scalarPair(const Body& a, const Body& b, const PairLaw& law, Vec3 sprin
     const double ai = a.r - 0.5 * overlap, aj = b.r - 0.5 * overlap;
     const Vec3 vRel = a.v - b.v - (ai * a.w + aj * b.w).cross(n);
     const double mEff = 1.0 / (a.invMass + b.invMass);
-    const double rEff = law.muRoll > 0.0 ? a.r * b.r / reach : 0.0;
-    const ContactForce cf = springDashpot(law, mEff, n, overlap, vRel, a.w - b.w, rEff, dt, spring);
+    const double rEff = a.r * b.r / reach;
+    const double dist2 = d.squaredNorm();
+    const double areaOverPi =
+        overlap * (dist + a.r - b.r) * (dist - a.r + b.r) * (dist + reach) / (4.0 * dist2);
+    const ContactForce cf =
+        evaluateContact(law, mEff, n, overlap, vRel, a.w - b.w, rEff, areaOverPi, dt, spring);
     const Vec3 nxft = n.cross(cf.tangential);
     return {cf.force, -ai * nxft + cf.rollTorque,  -aj * nxft - cf.rollTorque, spring,
             overlap,  overlap / std::min(a.r, b.r)};
@@ -56,6 +61,24 @@ PairLaw makeLaw(bool absolute, double muRoll, double kt, double e = 0.5) {
     law.betaSqrtKt = law.beta * std::sqrt(law.kt);
     law.mu = 0.3;
     law.muRoll = muRoll;
+    return law;
+}
+
+/// Hertz–Mindlin between soft glass-like beads (Y* 3·10⁷ Pa, G* 1.2·10⁷ Pa), with the
+/// `extra` features.
+PairLaw makeHertzLaw(double e, std::uint8_t extra, double muRoll = 0.0) {
+    PairLaw law;
+    law.features = kHertz | extra;
+    law.youngEff = 3e7;
+    law.shearEff = 1.2e7;
+    law.hertzKn = 4.0 / 3.0 * law.youngEff;
+    law.hertzKt = 8.0 * law.shearEff;
+    law.beta = dampingRatioFactor(e);
+    law.hertzEtaN = std::sqrt(5.0 / 6.0) * law.beta * std::sqrt(2.0 * law.youngEff);
+    law.hertzEtaT = std::sqrt(5.0 / 6.0) * law.beta * std::sqrt(8.0 * law.shearEff);
+    law.mu = 0.3;
+    law.muRoll = muRoll;
+    if (extra & kCohesion) law.cohesion = 3e5;
     return law;
 }
 
@@ -182,8 +205,63 @@ TEST_F(PairForceBatchTest, PartialBatchesMatchTheScalarLaw) {
         expectBatchEqualsScalar(lanes, [&](std::size_t) -> const PairLaw& { return law; });
 }
 
+TEST_F(PairForceBatchTest, HertzMindlinFullBatchesMatchTheScalarLaw) {
+    makePairs(400, 5);
+    const PairLaw law = makeHertzLaw(0.6, 0, 0.05);
+    expectBatchEqualsScalar(kPairLanes, [&](std::size_t) -> const PairLaw& { return law; });
+}
+
+TEST_F(PairForceBatchTest, LinearHertzLimitForceAndCohesionLanesMixedMatchTheScalarLawOfEach) {
+    makePairs(403, 6);
+    PairLaw linearLimited = makeLaw(false, 0.0, 8000.0, 0.4);
+    linearLimited.features = kLimitForce;
+    PairLaw linearCohesive = makeLaw(true, 0.02, 8000.0);
+    linearCohesive.features = kCohesion;
+    linearCohesive.cohesion = 3e5;
+    const PairLaw laws[] = {makeLaw(false, 0.0, 8000.0),
+                            makeHertzLaw(0.5, kLimitForce),
+                            makeHertzLaw(0.9, kCohesion, 0.1),
+                            makeHertzLaw(0.3, kLimitForce | kCohesion),
+                            linearLimited,
+                            linearCohesive};
+    expectBatchEqualsScalar(kPairLanes,
+                            [&](std::size_t k) -> const PairLaw& { return laws[(k * 5) % 6]; });
+    for (int lanes = 1; lanes < kPairLanes; ++lanes)
+        expectBatchEqualsScalar(lanes,
+                                [&](std::size_t k) -> const PairLaw& { return laws[(k * 7) % 6]; });
+}
+
+TEST_F(PairForceBatchTest, LimitForceLeavesNoPullAndCohesionPullsByTheOverlapArea) {
+    // Independent of evaluateContact: two beads parting head-on along x, faster than their
+    // spring pushes, so the dashpot pulls (F_n < 0) unless limitForce clips it.
+    const double r = 5e-4, overlap = 1e-6, vn = 0.5;
+    Body a{Vec3(2 * r - overlap, 0, 0), Vec3(0.5 * vn, 0, 0), Vec3::Zero(), r, 1.0 / 1.3e-6};
+    Body b{Vec3::Zero(), Vec3(-0.5 * vn, 0, 0), Vec3::Zero(), r, 1.0 / 1.3e-6};
+    auto normalForce = [&](const PairLaw& law) {
+        PairBatch batch;
+        batch.set(0, a.x - b.x, a.r, b.r, a.v - b.v, a.w, b.w, Vec3::Zero(), a.invMass, b.invMass,
+                  &law);
+        batch.padFrom(1);
+        PairBatchResult out;
+        pairForceBatch(batch, 1e-7, out);
+        return out.fx[0];
+    };
+    const PairLaw plain = makeHertzLaw(0.3, 0);
+    const double rEff = 0.5 * r, root = std::sqrt(rEff * overlap), mEff = 0.65e-6;
+    const double hertz =
+        plain.hertzKn * root * overlap - plain.hertzEtaN * std::sqrt(mEff * root) * vn;
+    ASSERT_LT(hertz, 0.0);
+    EXPECT_NEAR(normalForce(plain), hertz, 1e-9 * std::abs(hertz));
+    EXPECT_EQ(normalForce(makeHertzLaw(0.3, kLimitForce)), 0.0);
+    // Equal spheres at distance d = 2r − δ: the overlap circle has a² = δ (d + 2r) / 4 / d² · d²
+    // = r δ − δ²/4, so F_coh = −k_c π (r δ − δ²/4).
+    const PairLaw sticky = makeHertzLaw(0.3, kLimitForce | kCohesion);
+    const double area = M_PI * (r * overlap - 0.25 * overlap * overlap);
+    EXPECT_NEAR(normalForce(sticky), -sticky.cohesion * area, 1e-9 * sticky.cohesion * area);
+}
+
 TEST_F(PairForceBatchTest, AHeadOnContactGivesTheAnalyticNormalForce) {
-    // Independent of springDashpot: two beads approaching head-on along x, no spin, no spring.
+    // Independent of evaluateContact: two beads approaching head-on along x, no spin, no spring.
     // F = (k_n δ − η_n v_n) n on i, n = +x; no tangential force, no torque.
     Body a{Vec3(0.99e-3, 0, 0), Vec3(-0.1, 0, 0), Vec3::Zero(), 5e-4, 1.0 / 1.3e-6};
     Body b{Vec3::Zero(), Vec3(0.05, 0, 0), Vec3::Zero(), 5e-4, 1.0 / 1.3e-6};

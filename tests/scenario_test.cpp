@@ -888,6 +888,103 @@ TEST_F(ScenarioFile, DampingKeysNeedAbsoluteDamping) {
                     "missing (damping = \"absolute\")");
 }
 
+/// kMinimal with the Hertz law: glass and steel with their moduli.
+std::string hertzText() {
+    std::string text = replaced(kMinimal, "normal_stiffness = 1000.0", "model = \"hertz\"");
+    text = replaced(text, "density = 2500.0", "density = 2500.0\nyoungs_modulus = 5e7");
+    return replaced(text, "density = 7800.0",
+                    "density = 7800.0\nyoungs_modulus = 2e11\npoisson_ratio = 0.3");
+}
+
+TEST_F(ScenarioFile, HertzCohesionAndLimitForceKeysLandInTheirFields) {
+    std::string text = replaced(hertzText(), "model = \"hertz\"",
+                                "model = \"hertz\"\nimpact_speed = 1.5\ncohesion = \"sjkr\"\n"
+                                "cohesion_energy_density = 3e5\nlimit_force = true");
+    text = replaced(text, "material = \"steel\"", "material = \"steel\"\nlimit_force = true");
+    text +=
+        "\n[[pair]]\nmaterials = [\"glass\", \"steel\"]\nmodel = \"linear\"\n"
+        "cohesion = \"none\"\nlimit_force = false\n";
+    text = replaced(text, "model = \"hertz\"", "model = \"hertz\"\nnormal_stiffness = 800");
+    const Scenario s = parseScenario(text, dir_ / "drop.toml");
+    EXPECT_EQ(s.contact.model, ContactModel::Hertz);
+    EXPECT_EQ(s.contact.impactSpeed, 1.5);
+    EXPECT_EQ(s.contact.cohesion, CohesionModel::Sjkr);
+    EXPECT_EQ(s.contact.cohesionEnergyDensity, 3e5);
+    EXPECT_TRUE(s.contact.limitForce);
+    EXPECT_EQ(s.contact.normalStiffness, 800.0);
+    EXPECT_EQ(s.materials[0].youngsModulus, 5e7);
+    EXPECT_EQ(s.materials[0].poissonRatio, 0.25);  // the default
+    EXPECT_EQ(s.materials[1].poissonRatio, 0.3);
+    EXPECT_TRUE(s.walls[0].limitForce);
+    ASSERT_EQ(s.pairs.size(), 1u);
+    EXPECT_EQ(s.pairs[0].model, ContactModel::Linear);
+    EXPECT_EQ(s.pairs[0].cohesion, CohesionModel::None);
+    EXPECT_EQ(s.pairs[0].limitForce, false);
+    // The linear default needs no new key and keeps its defaults.
+    const Scenario linear = parseScenario(kMinimal, dir_ / "drop.toml");
+    EXPECT_EQ(linear.contact.model, ContactModel::Linear);
+    EXPECT_EQ(linear.contact.cohesion, CohesionModel::None);
+    EXPECT_FALSE(linear.contact.limitForce);
+    EXPECT_FALSE(linear.walls[0].limitForce);
+}
+
+TEST_F(ScenarioFile, HertzMaterialInputsAreChecked) {
+    for (const std::string bad : {"0", "-5e7"}) {
+        const std::string text =
+            replaced(hertzText(), "youngs_modulus = 5e7", "youngs_modulus = " + bad);
+        EXPECT_CONTAINS(errorOf(text),
+                        at(text, "youngs_modulus = " + bad) +
+                            " [[material]] 'glass' key 'youngs_modulus': must be > 0");
+    }
+    for (const std::string bad : {"0.6", "-1", "-1.5"}) {
+        const std::string text =
+            replaced(hertzText(), "poisson_ratio = 0.3", "poisson_ratio = " + bad);
+        EXPECT_CONTAINS(errorOf(text), at(text, "poisson_ratio") +
+                                           " [[material]] 'steel' key 'poisson_ratio': must be in "
+                                           "(-1, 0.5]");
+    }
+    const std::string absolute =
+        replaced(hertzText(), "model = \"hertz\"", "model = \"hertz\"\ndamping = \"absolute\"");
+    EXPECT_CONTAINS(errorOf(absolute), at(absolute, "damping") +
+                                           " [contact] key 'damping': the Hertz law takes its "
+                                           "damping from the restitution");
+    const std::string speed = replaced(kMinimal, "normal_stiffness = 1000.0",
+                                       "normal_stiffness = 1000.0\nimpact_speed = 2");
+    EXPECT_CONTAINS(errorOf(speed), at(speed, "impact_speed") +
+                                        " [contact] key 'impact_speed': this key is for model = "
+                                        "\"hertz\", but model = \"linear\" (the default)");
+    const std::string typo = replaced(kMinimal, "normal_stiffness = 1000.0",
+                                      "normal_stiffness = 1000.0\nmodel = \"herz\"");
+    EXPECT_CONTAINS(errorOf(typo), "did you mean \"hertz\"?");
+}
+
+TEST_F(ScenarioFile, CohesionKeysNeedACohesionModel) {
+    const std::string without =
+        replaced(kMinimal, "normal_stiffness = 1000.0",
+                 "normal_stiffness = 1000.0\ncohesion_energy_density = 1e5");
+    EXPECT_CONTAINS(errorOf(without), at(without, "cohesion_energy_density") +
+                                          " [contact] key 'cohesion_energy_density': this key is "
+                                          "for cohesion = \"sjkr\", but cohesion = \"none\" (the "
+                                          "default)");
+    const std::string missing = replaced(kMinimal, "normal_stiffness = 1000.0",
+                                         "normal_stiffness = 1000.0\ncohesion = \"sjkr\"");
+    EXPECT_CONTAINS(errorOf(missing),
+                    "[contact] key 'cohesion_energy_density': required key is "
+                    "missing (cohesion = \"sjkr\")");
+    const std::string pair = kMinimal +
+                             "\n[[pair]]\nmaterials = [\"glass\", \"steel\"]\ncohesion = "
+                             "\"none\"\ncohesion_energy_density = 1e5\n";
+    EXPECT_CONTAINS(errorOf(pair),
+                    at(pair, "cohesion_energy_density") +
+                        " [[pair]] ['glass', 'steel'] key 'cohesion_energy_density': "
+                        "this pair has cohesion = \"none\"");
+    const std::string undefined =
+        kMinimal + "\n[[pair]]\nmaterials = [\"glass\", \"iron\"]\nmodel = \"hertz\"\n";
+    EXPECT_CONTAINS(errorOf(undefined),
+                    "[[pair]] ['glass', 'iron'] key 'materials[1]': undefined "
+                    "material 'iron'; defined materials: 'glass' and 'steel'");
+}
+
 TEST_F(ScenarioFile, NamesMustBeUnique) {
     const std::string text = kMinimal + "[[material]]\nname = \"glass\"\ndensity = 1\n";
     EXPECT_CONTAINS(errorOf(text),

@@ -1,5 +1,6 @@
 #include "tests/solver_test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "solver/engine/simulation.h"
 #include "tests/test_meshes.h"
 #include "tests/tool_run.h"
 
@@ -35,6 +37,45 @@ Scenario baseScenario(double dt, double endTime, double kn) {
     s.materials = {glass, steel};
     return s;
 }
+
+Impact collide(Scenario s, double d, double v, bool onPlane) {
+    const double gap = 0.02 * d;
+    if (onPlane) {
+        s.walls = {planeWall("plane", {0, 0, 0}, {0, 0, 1})};
+        s.insertions = {listInsertion({{0, 0, 0.5 * d + gap}}, d, {0, 0, -v})};
+    } else {
+        s.insertions = {listInsertion({{0, 0, -0.5 * d - gap}}, d, {0, 0, 0.5 * v}),
+                        listInsertion({{0, 0, 0.5 * d + gap}}, d, {0, 0, -0.5 * v})};
+        s.insertions[1].name = "second";
+    }
+    Simulation sim(s);
+    sim.initialize();
+    const double dt = s.simulation.timeStep;
+    auto gapNow = [&] {
+        const auto& x = sim.particles().position;
+        return onPlane ? x[0].z() - 0.5 * d : std::abs(x[1].z() - x[0].z()) - d;
+    };
+    auto normalSpeed = [&] {
+        const auto& u = sim.particles().velocity;
+        return onPlane ? u[0].z() : std::abs(u[1].z() - u[0].z());
+    };
+    Impact out;
+    double start = -1.0;
+    for (int n = 0; n < 1000000; ++n) {
+        const bool before = gapNow() < 0.0;
+        sim.step();
+        const bool now = gapNow() < 0.0;
+        if (now) out.largestOverlap = std::max(out.largestOverlap, -gapNow());
+        if (!before && now) start = sim.time() - 0.5 * dt;
+        if (before && !now) {
+            out.contactTime = sim.time() - 0.5 * dt - start;
+            out.restitution = normalSpeed() / v;
+            break;
+        }
+    }
+    return out;
+}
+
 
 namespace {
 

@@ -29,4 +29,15 @@ WallSpec planeWall(const std::string& name, const Vec3Spec& point, const Vec3Spe
 InsertionSpec listInsertion(const std::vector<Vec3Spec>& positions, double d,
                             const Vec3Spec& velocity = {0, 0, 0});
 
+/// What one head-on impact did: the normal speed after over before, how long the contact
+/// lasted, its largest overlap.
+struct Impact {
+    double restitution = 0, contactTime = 0, largestOverlap = 0;
+};
+
+/// Runs `s` (no walls or insertions of its own; gravity as it says) with one sphere of diameter
+/// d thrown at the plane z = 0 at speed v, or two meeting head-on at relative speed v, from 2 %
+/// of d apart, until they part.
+Impact collide(Scenario s, double d, double v, bool onPlane);
+
 }  // namespace sdfdem::test

@@ -8,47 +8,128 @@
 #include "core/error.h"
 
 namespace sdfdem {
+namespace {
+
+const PairSpec* pairSpecOf(const Scenario& s, const MaterialSpec& a, const MaterialSpec& b) {
+    for (const PairSpec& p : s.pairs)
+        if ((p.materialA == a.name && p.materialB == b.name) ||
+            (p.materialA == b.name && p.materialB == a.name))
+            return &p;
+    return nullptr;
+}
+
+/// The linear law's stiffness and damping, for parcels of ratio λ. Coarse grain
+/// (docs/coarse_grain.md): parcels keep the overlap per diameter, the restitution and the
+/// friction of the powder when k' = λ k (so that δ'/d' = δ/d both under a bed's weight and in
+/// an impact) and, for absolute damping, η' = λ² η (η ∝ √(m k), m' = λ³ m). λ = 1 multiplies
+/// by 1: today's laws, bit for bit.
+void setLinear(const ContactSpec& c, double lambda, PairLaw& law) {
+    const double kn = c.normalStiffness;
+    const double kt = c.tangentialStiffness >= 0.0 ? c.tangentialStiffness : 2.0 / 7.0 * kn;
+    law.kn = lambda * kn;
+    law.kt = lambda * kt;
+    law.absoluteDamping = c.absoluteDamping;
+    law.etaN = lambda * lambda * c.normalDamping;
+    law.etaT = lambda * lambda * c.tangentialDamping;
+}
+
+/// Hertz–Mindlin's effective moduli (contact_law.h). Parcels need no scaling: with Y and ν
+/// unchanged, F_n(λδ; λR) = λ² F_n(δ; R), as the bed's contact forces p d² scale, and the
+/// impact energy ∫F dδ scales as λ³, as the mass does (docs/coarse_grain.md).
+void setHertz(const MaterialSpec& a, const MaterialSpec& b, PairLaw& law) {
+    law.features |= kHertz;
+    law.youngEff = 1.0 / ((1.0 - a.poissonRatio * a.poissonRatio) / a.youngsModulus +
+                          (1.0 - b.poissonRatio * b.poissonRatio) / b.youngsModulus);
+    law.shearEff = 1.0 / (2.0 * (2.0 - a.poissonRatio) * (1.0 + a.poissonRatio) / a.youngsModulus +
+                          2.0 * (2.0 - b.poissonRatio) * (1.0 + b.poissonRatio) / b.youngsModulus);
+    law.hertzKn = 4.0 / 3.0 * law.youngEff;
+    law.hertzKt = 8.0 * law.shearEff;
+    const double tsuji = std::sqrt(5.0 / 6.0) * law.beta;
+    law.hertzEtaN = tsuji * std::sqrt(2.0 * law.youngEff);
+    law.hertzEtaT = tsuji * std::sqrt(8.0 * law.shearEff);
+}
+
+/// Refuses a pair whose law lacks an input, naming the section to complete.
+void checkInputs(const Scenario& s, const MaterialSpec& a, const MaterialSpec& b,
+                 const PairSpec* pair, ContactModel model) {
+    const std::string what = fmt::format("the pair '{}'/'{}'", a.name, b.name);
+    if (model == ContactModel::Hertz) {
+        for (const MaterialSpec* m : {&a, &b})
+            if (!(m->youngsModulus > 0.0))
+                throw UsageError(
+                    fmt::format("{}: required key 'youngs_modulus' is missing: {} uses the "
+                                "Hertz law ({})",
+                                m->where, what,
+                                pair && pair->model ? pair->where : s.contact.whereModel),
+                    "give the material's Young's modulus in Pa (and poisson_ratio, default "
+                    "0.25); DEM studies often lower it to 1e7–1e8 Pa for a longer time step");
+    } else if (!(s.contact.normalStiffness > 0.0)) {
+        throw UsageError(
+            fmt::format("{}: required key 'normal_stiffness' is missing: {} uses the linear law{}",
+                        s.contact.where, what,
+                        pair && pair->model ? fmt::format(" ({})", pair->where) : ""),
+            "give [contact] normal_stiffness in N/m for the linear pairs");
+    }
+}
+
+}  // namespace
 
 ContactTable::ContactTable(const Scenario& s) {
     count_ = static_cast<std::uint32_t>(s.materials.size());
     for (const auto& m : s.materials) names_.push_back(m.name);
     laws_.resize(static_cast<std::size_t>(count_) * count_);
-    const double kn = s.contact.normalStiffness;
-    const double kt =
-        s.contact.tangentialStiffness >= 0.0 ? s.contact.tangentialStiffness : 2.0 / 7.0 * kn;
     for (std::uint32_t a = 0; a < count_; ++a) {
         for (std::uint32_t b = 0; b < count_; ++b) {
             const MaterialSpec& ma = s.materials[a];
             const MaterialSpec& mb = s.materials[b];
-            // Coarse grain (docs/coarse_grain.md): parcels of ratio λ keep the overlap per
-            // diameter, the restitution and the friction of the powder when k' = λ k (so that
-            // δ'/d' = δ/d both under a bed's weight and in an impact) and, for absolute
-            // damping, η' = λ² η (η ∝ √(m k), m' = λ³ m). A wall material has λ = 1, so a
-            // pair's λ is its powder's. λ = 1 multiplies by 1: today's laws, bit for bit.
+            const PairSpec* p = pairSpecOf(s, ma, mb);
+            // A wall material has λ = 1, so a pair's λ is its powder's.
             const double lambda = std::max(ma.coarseGrain, mb.coarseGrain);
             PairLaw law;
-            law.kn = lambda * kn;
-            law.kt = lambda * kt;
-            law.absoluteDamping = s.contact.absoluteDamping;
-            law.etaN = lambda * lambda * s.contact.normalDamping;
-            law.etaT = lambda * lambda * s.contact.tangentialDamping;
             law.coarseGrain = lambda;
             // Without an override, a pair takes the lower restitution and the mean friction
             // of its two materials (the common choice of LIGGGHTS users' per-pair tables).
             law.restitution = std::min(ma.restitution, mb.restitution);
             law.mu = 0.5 * (ma.friction + mb.friction);
             law.muRoll = 0.5 * (ma.rollingFriction + mb.rollingFriction);
-            for (const PairSpec& p : s.pairs) {
-                const bool match = (p.materialA == ma.name && p.materialB == mb.name) ||
-                                   (p.materialA == mb.name && p.materialB == ma.name);
-                if (!match) continue;
-                if (p.restitution) law.restitution = *p.restitution;
-                if (p.friction) law.mu = *p.friction;
-                if (p.rollingFriction) law.muRoll = *p.rollingFriction;
+            ContactModel model = s.contact.model;
+            CohesionModel cohesion = s.contact.cohesion;
+            double cohesionDensity = s.contact.cohesionEnergyDensity;
+            bool limitForce = s.contact.limitForce;
+            if (p) {
+                if (p->restitution) law.restitution = *p->restitution;
+                if (p->friction) law.mu = *p->friction;
+                if (p->rollingFriction) law.muRoll = *p->rollingFriction;
+                model = p->model.value_or(model);
+                cohesion = p->cohesion.value_or(cohesion);
+                cohesionDensity = p->cohesionEnergyDensity.value_or(cohesionDensity);
+                limitForce = p->limitForce.value_or(limitForce);
             }
+            checkInputs(s, ma, mb, p, model);
             law.beta = dampingRatioFactor(law.restitution);
-            law.betaSqrtKn = law.beta * std::sqrt(law.kn);
-            law.betaSqrtKt = law.beta * std::sqrt(law.kt);
+            if (model == ContactModel::Hertz) {
+                setHertz(ma, mb, law);
+            } else {
+                setLinear(s.contact, lambda, law);
+                law.betaSqrtKn = law.beta * std::sqrt(law.kn);
+                law.betaSqrtKt = law.beta * std::sqrt(law.kt);
+            }
+            if (cohesion == CohesionModel::Sjkr) {
+                if (!(cohesionDensity > 0.0))
+                    throw UsageError(
+                        fmt::format("{}: required key 'cohesion_energy_density' is missing "
+                                    "(cohesion = \"sjkr\")",
+                                    p ? p->where : s.contact.where),
+                        "give k_c in J/m³ (the cohesion force is k_c times the contact area)");
+                law.features |= kCohesion;
+                law.cohesion = cohesionDensity;
+            } else if (p && p->cohesionEnergyDensity) {
+                throw UsageError(fmt::format("{}: key 'cohesion_energy_density': the pair has no "
+                                             "cohesion ([contact] cohesion = \"none\")",
+                                             p->where),
+                                 "add cohesion = \"sjkr\" to the pair, or remove the key");
+            }
+            if (limitForce) law.features |= kLimitForce;
             laws_[a * count_ + b] = law;
         }
     }

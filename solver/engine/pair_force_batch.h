@@ -1,5 +1,5 @@
-// The spring–dashpot law of contact_law.h for several touching particle pairs at once, one pair
-// per SIMD lane (std::experimental::simd, shipped with GCC's standard library).
+// The contact law of contact_law.h (evaluateContact) for several touching particle pairs at
+// once, one pair per SIMD lane (std::experimental::simd, shipped with GCC's standard library).
 //
 // Why: one contact is a long chain of dependent operations — √|d|, 1/|d|, the spring's rotation
 // into the tangent plane (a ÷ and a √), the Coulomb cap (a √ and a ÷) — and the divide/root
@@ -7,12 +7,14 @@
 // instructions (4 with AVX2, two 2-wide halves with the SSE2 baseline), and each `if` of the
 // scalar law becomes a per-lane select; what no lane needs (the restitution damping's √m*
 // with absolute damping, the Coulomb cap when nothing slides, rolling resistance when μ_r = 0)
-// is skipped for the whole batch.
+// is skipped for the whole batch. So are Hertz–Mindlin, limitForce and cohesion when no lane's
+// law has them (PairLaw::features): a batch of linear contacts runs the linear law's
+// instructions only.
 //
-// Every lane performs exactly the IEEE operations of springDashpot() and of the pair geometry
+// Every lane performs exactly the IEEE operations of evaluateContact() and of the pair geometry
 // in the same order, and the solver is compiled with -ffp-contract=off (no fused multiply–add
 // contraction), so a batched contact is bit for bit the scalar one on any SIMD width
-// (tests/pair_force_batch_test.cpp checks this against springDashpot()).
+// (tests/pair_force_batch_test.cpp checks this against evaluateContact()).
 //
 // Example (simulation.cpp fills lanes as it finds touching pairs):
 //   PairBatch batch;
@@ -80,6 +82,102 @@ struct PairBatchResult {
     alignas(32) double overlap[kPairLanes], overlapRatio[kPairLanes];
 };
 
+using PairLanes = std::experimental::fixed_size_simd<double, kPairLanes>;
+using PairMask = PairLanes::mask_type;
+
+/// The batch's laws lane by lane: a parameter broadcast when every lane has the same law (one
+/// material: always), and the lanes whose law has a feature.
+struct LaneLaws {
+    const PairBatch& in;
+    bool one;
+    PairLanes operator()(double PairLaw::*field) const {
+        return one ? PairLanes(in.law[0]->*field)
+                   : PairLanes([&](auto k) { return in.law[static_cast<int>(k)]->*field; });
+    }
+    PairMask with(std::uint8_t feature) const {
+        return PairLanes([&](auto k) {
+                   return (in.law[static_cast<int>(k)]->features & feature) ? 1.0 : 0.0;
+               }) != 0.0;
+    }
+};
+
+/// Hertz–Mindlin in the lanes whose law has it (contact_law.h): k_n = 4/3 Y* √(R* δ),
+/// k_t = 8 G* √(R* δ), η_n and η_t = √(5/6) β √({2 Y*, 8 G*} m* √(R* δ)).
+[[gnu::always_inline]] inline void hertzLanes(const LaneLaws& laws, const PairLanes& invMassSum,
+                                              const PairLanes& ri, const PairLanes& rj,
+                                              const PairLanes& overlap, PairLanes& kn,
+                                              PairLanes& kt, PairLanes& etaN, PairLanes& etaT) {
+    using std::experimental::where;
+    const PairMask hertz = laws.with(kHertz);
+    const PairLanes rEff = ri * rj / (ri + rj);
+    const PairLanes root = std::experimental::sqrt(rEff * overlap);
+    where(hertz, kn) = laws(&PairLaw::hertzKn) * root;
+    where(hertz, kt) = laws(&PairLaw::hertzKt) * root;
+    const PairLanes sqrtMRoot = std::experimental::sqrt(1.0 / invMassSum * root);
+    where(hertz, etaN) = laws(&PairLaw::hertzEtaN) * sqrtMRoot;
+    where(hertz, etaT) = laws(&PairLaw::hertzEtaT) * sqrtMRoot;
+}
+
+/// limitForce on F_n, then F_n with cohesion −k_c π a² (returned; F_n itself, which the
+/// Coulomb cap and rolling see, is left without), in the lanes whose law has them. The overlap
+/// circle of spheres at distance d has a² = δ (d + r_i − r_j)(d − r_i + r_j)(d + r_i + r_j)/4d².
+[[gnu::always_inline]] inline PairLanes clipAndCohesionLanes(
+    const LaneLaws& laws, std::uint8_t features, const PairLanes& ri, const PairLanes& rj,
+    const PairLanes& dist2, const PairLanes& dist, const PairLanes& overlap, PairLanes& fn) {
+    using std::experimental::where;
+    if (features & kLimitForce) where(laws.with(kLimitForce) && fn < 0.0, fn) = 0.0;
+    PairLanes fnTotal = fn;
+    if (features & kCohesion) {
+        const PairLanes areaOverPi =
+            overlap * (dist + ri - rj) * (dist - ri + rj) * (dist + (ri + rj)) / (4.0 * dist2);
+        where(laws.with(kCohesion), fnTotal) = fn - laws(&PairLaw::cohesion) * (M_PI * areaOverPi);
+    }
+    return fnTotal;
+}
+
+/// A vector per lane.
+struct Lanes3 {
+    PairLanes x, y, z;
+};
+
+/// mindlinTangential() of contact_law.h (LIGGGHTS' `tangential history`) in the lanes `hertz`,
+/// from the spring ξ₀ the pairs brought: their new spring and F_t replace `spring` and `ft`.
+[[gnu::always_inline]] inline void mindlinLanes(const PairMask& hertz, const PairLanes& kt,
+                                                const PairLanes& etaT, const PairLanes& limit,
+                                                const Lanes3& n, const Lanes3& vt, double dt,
+                                                Lanes3 xi, Lanes3& spring, Lanes3& ft) {
+    using std::experimental::where;
+    xi.x = xi.x + vt.x * dt;
+    xi.y = xi.y + vt.y * dt;
+    xi.z = xi.z + vt.z * dt;
+    const PairLanes along = xi.x * n.x + xi.y * n.y + xi.z * n.z;
+    xi.x = xi.x - along * n.x;
+    xi.y = xi.y - along * n.y;
+    xi.z = xi.z - along * n.z;
+    const PairLanes minusKt = -kt;
+    const Lanes3 fs{minusKt * xi.x, minusKt * xi.y, minusKt * xi.z};
+    const PairLanes fsNorm2 = fs.x * fs.x + fs.y * fs.y + fs.z * fs.z;
+    const PairMask slide = fsNorm2 > limit * limit;
+    // Sticking: the spring force and the damping; sliding: the spring force capped at μ|F_n|,
+    // the spring holding it (no damping).
+    Lanes3 f{fs.x - etaT * vt.x, fs.y - etaT * vt.y, fs.z - etaT * vt.z};
+    if (std::experimental::any_of(hertz && slide)) {
+        const PairLanes cap = limit / std::experimental::sqrt(fsNorm2);
+        where(slide, f.x) = fs.x * cap;
+        where(slide, f.y) = fs.y * cap;
+        where(slide, f.z) = fs.z * cap;
+        where(slide, xi.x) = -f.x / kt;
+        where(slide, xi.y) = -f.y / kt;
+        where(slide, xi.z) = -f.z / kt;
+    }
+    where(hertz, spring.x) = xi.x;
+    where(hertz, spring.y) = xi.y;
+    where(hertz, spring.z) = xi.z;
+    where(hertz, ft.x) = f.x;
+    where(hertz, ft.y) = f.y;
+    where(hertz, ft.z) = f.z;
+}
+
 /// Evaluates the batch's kPairLanes contacts (all must touch: |d| < r_i + r_j).
 /// @param in   the pairs, every lane filled (padFrom for a partial batch)
 /// @param dt   time step, s
@@ -114,27 +212,31 @@ struct PairBatchResult {
     // The pair's law, broadcast when every lane has the same one (one material: always).
     bool oneLaw = true;
     for (int k = 1; k < kPairLanes; ++k) oneLaw = oneLaw && in.law[k] == in.law[0];
-    auto param = [&](double PairLaw::*field) {
-        return oneLaw ? Lanes(in.law[0]->*field)
-                      : Lanes([&](auto k) { return in.law[static_cast<int>(k)]->*field; });
-    };
-    const Lanes kn = param(&PairLaw::kn), kt = param(&PairLaw::kt), mu = param(&PairLaw::mu);
-    const Lanes muRoll = param(&PairLaw::muRoll);
+    const LaneLaws laws{in, oneLaw};
+    Lanes kn = laws(&PairLaw::kn), kt = laws(&PairLaw::kt);
+    const Lanes mu = laws(&PairLaw::mu), muRoll = laws(&PairLaw::muRoll);
+    std::uint8_t features = in.law[0]->features;
+    if (!oneLaw)
+        for (int k = 1; k < kPairLanes; ++k) features |= in.law[k]->features;
     const auto absolute = Lanes([&](auto k) {
                               return in.law[static_cast<int>(k)]->absoluteDamping ? 1.0 : 0.0;
                           }) != 0.0;
 
     // η = β √(m* k) with m* = 1 / (1/m_i + 1/m_j), or the scenario's absolute η.
-    Lanes etaN = param(&PairLaw::etaN), etaT = param(&PairLaw::etaT);
+    Lanes etaN = laws(&PairLaw::etaN), etaT = laws(&PairLaw::etaT);
     if (!stdx::all_of(absolute)) {
         const Lanes sqrtM = sqrt(1.0 / load(in.invMassSum));
-        where(!absolute, etaN) = param(&PairLaw::betaSqrtKn) * sqrtM;
-        where(!absolute, etaT) = param(&PairLaw::betaSqrtKt) * sqrtM;
+        where(!absolute, etaN) = laws(&PairLaw::betaSqrtKn) * sqrtM;
+        where(!absolute, etaT) = laws(&PairLaw::betaSqrtKt) * sqrtM;
     }
+
+    if (features & kHertz)
+        hertzLanes(laws, load(in.invMassSum), ri, rj, overlap, kn, kt, etaN, etaT);
 
     // F_n = k_n δ − η_n v_n,  v_t = v_rel − v_n n
     const Lanes vn = vx * nx + vy * ny + vz * nz;
-    const Lanes fn = kn * overlap - etaN * vn;
+    Lanes fn = kn * overlap - etaN * vn;
+    const Lanes fnTotal = clipAndCohesionLanes(laws, features, ri, rj, dist2, dist, overlap, fn);
     const Lanes vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
 
     // ξ rotated into the tangent plane with its length kept, then ξ ← ξ + v_t Δt
@@ -178,6 +280,14 @@ struct PairBatchResult {
         where(reset, xiz) = -(ftz + etaT * vtz) / kt;
     }
 
+    if (features & kHertz) {
+        Lanes3 spring{xix, xiy, xiz}, ft{ftx, fty, ftz};
+        mindlinLanes(laws.with(kHertz), kt, etaT, limit, {nx, ny, nz}, {vtx, vty, vtz}, dt,
+                     {load(in.sx), load(in.sy), load(in.sz)}, spring, ft);
+        xix = spring.x, xiy = spring.y, xiz = spring.z;
+        ftx = ft.x, fty = ft.y, ftz = ft.z;
+    }
+
     // Rolling resistance M_r = −μ_r R* |F_n| ω̂_rel, R* = r_i r_j / (r_i + r_j)
     Lanes mrx = 0.0, mry = 0.0, mrz = 0.0;
     if (stdx::any_of(muRoll > 0.0)) {
@@ -194,7 +304,7 @@ struct PairBatchResult {
     // F = F_n n + F_t on i, −F on j. The torques are taken about each centre at the contact
     // point c: T_i = (c − x_i) × F_t + M_r with c − x_i = −a_i n, and
     // T_j = (c − x_j) × (−F_t) − M_r with c − x_j = a_j n, i.e. −a_j n × F_t − M_r.
-    const Lanes fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+    const Lanes fx = fnTotal * nx + ftx, fy = fnTotal * ny + fty, fz = fnTotal * nz + ftz;
     const Lanes qx = ny * ftz - nz * fty, qy = nz * ftx - nx * ftz, qz = nx * fty - ny * ftx;
     const Lanes mai = -ai, maj = -aj;
     fx.copy_to(out.fx, aligned);

@@ -94,6 +94,10 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
         Wall wall;
         wall.name = spec.name;
         wall.material = table_.materialIndex(spec.material, spec.where);
+        for (std::uint32_t m = 0; m < table_.materialCount(); ++m) {
+            wall.laws.push_back(table_.law(m, wall.material));
+            if (spec.limitForce) wall.laws.back().features |= kLimitForce;
+        }
         wall.motion = WallMotion(spec.pose, spec.motion);
         if (spec.kind == WallSpec::Kind::Plane) {
             const Vec3 normal = toVec(spec.planeNormal);
@@ -289,8 +293,6 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
     const double* const radius = P.radius.data();
     const double* const mass = P.mass.data();
     const std::uint32_t* const material = P.material.data();
-    const PairLaw* const laws = table_.laws();
-    const std::uint32_t materials = table_.materialCount();
     const double dt = dt_;
     std::uint32_t lastInside = ~0u;
     for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1]; ++k) {
@@ -321,9 +323,10 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
         const double a = r - 0.5 * overlap;
         const Vec3 contactPoint = x[i] - a * n;
         const Vec3 vRel = v[i] - (a * w[i]).cross(n) - kin.velocityAt(contactPoint);
+        // The overlap's circle on the wall: a² = r² − (r − δ)² = δ (2r − δ).
         const ContactForce cf =
-            springDashpot(laws[material[i] * materials + walls_[c.wall].material], mass[i], n,
-                          overlap, vRel, w[i], r, dt, c.spring);
+            evaluateContact(walls_[c.wall].laws[material[i]], mass[i], n, overlap, vRel, w[i], r,
+                            overlap * (2.0 * r - overlap), dt, c.spring);
         force[i] += cf.force;
         torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
         ++st.wallContacts;

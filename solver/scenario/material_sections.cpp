@@ -21,6 +21,8 @@ MaterialSpec readMaterial(const Section& s, Names& names) {
     m.restitution = s.number("restitution", m.restitution, Range::Restitution);
     m.friction = s.number("friction", m.friction, Range::NonNegative);
     m.rollingFriction = s.number("rolling_friction", m.rollingFriction, Range::NonNegative);
+    m.youngsModulus = s.number("youngs_modulus", m.youngsModulus, Range::Positive);
+    m.poissonRatio = s.number("poisson_ratio", m.poissonRatio, Range::PoissonRatio);
     m.coarseGrain = s.number("coarse_grain", m.coarseGrain, Range::Positive);
     if (m.coarseGrain < 1.0)
         s.fail("coarse_grain",
@@ -32,6 +34,11 @@ MaterialSpec readMaterial(const Section& s, Names& names) {
     if (s.has("coarse_grain")) m.whereCoarseGrain = s.whereKey("coarse_grain");
     return m;
 }
+
+const std::vector<std::pair<std::string_view, ContactModel>> kModels = {
+    {"linear", ContactModel::Linear}, {"hertz", ContactModel::Hertz}};
+const std::vector<std::pair<std::string_view, CohesionModel>> kCohesions = {
+    {"none", CohesionModel::None}, {"sjkr", CohesionModel::Sjkr}};
 
 /// "[[pair]] ['steel', 'glass']" when the materials can be read, else "[[pair]] #2".
 std::string pairLabel(const toml::table& t, std::size_t index) {
@@ -65,6 +72,13 @@ PairSpec readPair(const Section& s, const Names& materials, PairsSeen& seen) {
     p.restitution = s.number("restitution", Range::Restitution);
     p.friction = s.number("friction", Range::NonNegative);
     p.rollingFriction = s.number("rolling_friction", Range::NonNegative);
+    p.model = s.choice<ContactModel>("model", kModels);
+    p.cohesion = s.choice<CohesionModel>("cohesion", kCohesions);
+    p.cohesionEnergyDensity = s.number("cohesion_energy_density", Range::Positive);
+    if (p.cohesion == CohesionModel::None && p.cohesionEnergyDensity)
+        s.fail("cohesion_energy_density", "this pair has cohesion = \"none\"",
+               "remove the key, or set cohesion = \"sjkr\"");
+    p.limitForce = s.boolean("limit_force");
     p.where = s.where();
     return p;
 }
@@ -73,13 +87,27 @@ PairSpec readPair(const Section& s, const Names& materials, PairsSeen& seen) {
 
 ContactSpec readContact(const SourceFile& f, const toml::table& t) {
     const Section s(f, t, "[contact]", "",
-                    {"normal_stiffness", "tangential_stiffness", "damping", "normal_damping",
-                     "tangential_damping"});
+                    {"model", "normal_stiffness", "tangential_stiffness", "damping",
+                     "normal_damping", "tangential_damping", "impact_speed", "cohesion",
+                     "cohesion_energy_density", "limit_force"});
     ContactSpec c;
-    c.normalStiffness = s.requiredNumber("normal_stiffness", Range::Positive);
+    const auto model = s.choice<ContactModel>("model", kModels);
+    c.model = model.value_or(ContactModel::Linear);
+    c.whereModel = model ? s.whereKey("model") : s.where();
+    const bool hertz = c.model == ContactModel::Hertz;
+    s.rejectKeysNotFor("model", hertz ? "hertz" : "linear", model.has_value(),
+                       {{"impact_speed", {"hertz"}}});
+    // A Hertz scenario needs k_n only for the [[pair]]s that choose the linear law
+    // (checkContactModels says so at the pair).
+    c.normalStiffness = hertz ? s.number("normal_stiffness", 0.0, Range::Positive)
+                              : s.requiredNumber("normal_stiffness", Range::Positive);
     c.tangentialStiffness = s.number("tangential_stiffness", -1.0, Range::Positive);
+    c.impactSpeed = s.number("impact_speed", -1.0, Range::Positive);
     const auto absolute = s.choice<bool>("damping", {{"restitution", false}, {"absolute", true}});
     c.absoluteDamping = absolute.value_or(false);
+    if (hertz && c.absoluteDamping)
+        s.fail("damping", "the Hertz law takes its damping from the restitution",
+               "remove damping = \"absolute\" (and normal_damping), or use model = \"linear\"");
     s.rejectKeysNotFor("damping", c.absoluteDamping ? "absolute" : "restitution",
                        absolute.has_value(),
                        {{"normal_damping", {"absolute"}}, {"tangential_damping", {"absolute"}}});
@@ -88,6 +116,15 @@ ContactSpec readContact(const SourceFile& f, const toml::table& t) {
             s.requiredNumber("normal_damping", Range::NonNegative, "damping = \"absolute\"");
         c.tangentialDamping = s.number("tangential_damping", c.normalDamping, Range::NonNegative);
     }
+    const auto cohesion = s.choice<CohesionModel>("cohesion", kCohesions);
+    c.cohesion = cohesion.value_or(CohesionModel::None);
+    const bool sjkr = c.cohesion == CohesionModel::Sjkr;
+    s.rejectKeysNotFor("cohesion", sjkr ? "sjkr" : "none", cohesion.has_value(),
+                       {{"cohesion_energy_density", {"sjkr"}}});
+    if (sjkr)
+        c.cohesionEnergyDensity =
+            s.requiredNumber("cohesion_energy_density", Range::Positive, "cohesion = \"sjkr\"");
+    c.limitForce = s.boolean("limit_force").value_or(false);
     c.where = s.where();
     return c;
 }
@@ -96,10 +133,11 @@ std::vector<MaterialSpec> readMaterials(const SourceFile& f, const toml::table& 
                                         Names& names) {
     std::vector<MaterialSpec> materials;
     forEachElement(root, "material", [&](const toml::table& t, std::size_t i) {
-        materials.push_back(readMaterial(Section(f, t, elementLabel("material", t, i), "",
-                                                 {"name", "density", "restitution", "friction",
-                                                  "rolling_friction", "coarse_grain"}),
-                                         names));
+        materials.push_back(
+            readMaterial(Section(f, t, elementLabel("material", t, i), "",
+                                 {"name", "density", "restitution", "friction", "rolling_friction",
+                                  "youngs_modulus", "poisson_ratio", "coarse_grain"}),
+                         names));
     });
     if (materials.empty()) {
         throw UsageError(fmt::format("{}: no [[material]] section: define at least one", f.name),
@@ -115,7 +153,8 @@ std::vector<PairSpec> readPairs(const SourceFile& f, const toml::table& root,
     forEachElement(root, "pair", [&](const toml::table& t, std::size_t i) {
         pairs.push_back(
             readPair(Section(f, t, pairLabel(t, i), "",
-                             {"materials", "restitution", "friction", "rolling_friction"}),
+                             {"materials", "restitution", "friction", "rolling_friction", "model",
+                              "cohesion", "cohesion_energy_density", "limit_force"}),
                      materials, seen));
     });
     return pairs;

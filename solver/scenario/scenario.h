@@ -41,14 +41,27 @@ struct DomainSpec {
     std::string where;
 };
 
+/// The normal law of a pair (contact_law.h).
+enum class ContactModel { Linear, Hertz };
+/// Cohesion of a pair: none, or simplified JKR (F = k_c × contact area).
+enum class CohesionModel { None, Sjkr };
+
 struct ContactSpec {
-    double normalStiffness = 0.0;       ///< k_n, N/m
-    double tangentialStiffness = -1.0;  ///< k_t, N/m; < 0: 2/7 k_n
+    ContactModel model = ContactModel::Linear;  ///< every pair's, unless its [[pair]] says
+    double normalStiffness = 0.0;               ///< k_n, N/m (linear pairs; 0: not given)
+    double tangentialStiffness = -1.0;          ///< k_t, N/m; < 0: 2/7 k_n
     /// false: η_n from each pair's restitution; true: the absolute values below (N s/m)
     bool absoluteDamping = false;
     double normalDamping = 0.0;      ///< η_n, N s/m, absolute damping only
     double tangentialDamping = 0.0;  ///< η_t, N s/m, absolute damping only
+    CohesionModel cohesion = CohesionModel::None;
+    double cohesionEnergyDensity = 0.0;  ///< k_c, J/m³ (simplified JKR)
+    bool limitForce = false;             ///< F_n clipped at zero for every pair
+    /// m/s: the impact speed of the Hertz time-step check; < 0: the solver derives one
+    /// (time_step_check.h)
+    double impactSpeed = -1.0;
     std::string where;
+    std::string whereModel;  ///< "file:line [contact] key model" (the section when absent)
 };
 
 struct MaterialSpec {
@@ -62,12 +75,18 @@ struct MaterialSpec {
     /// powder (diameter λ d, mass λ³ m; docs/coarse_grain.md). 1: the powder itself.
     double coarseGrain = 1.0;
     std::string whereCoarseGrain;  ///< "file:line [[material]] 'iron' key coarse_grain"
+    double youngsModulus = 0.0;    ///< Y, Pa (Hertz pairs; 0: not given)
+    double poissonRatio = 0.25;    ///< ν in (−1, 0.5] (Hertz pairs)
 };
 
 /// Contact overrides for one pair of materials (particle–particle or particle–wall).
 struct PairSpec {
     std::string materialA, materialB;
     std::optional<double> restitution, friction, rollingFriction;
+    std::optional<ContactModel> model;
+    std::optional<CohesionModel> cohesion;
+    std::optional<double> cohesionEnergyDensity;  ///< J/m³
+    std::optional<bool> limitForce;
     std::string where;
 };
 
@@ -106,6 +125,7 @@ struct WallSpec {
     Vec3Spec planePoint{};                   ///< Plane: a point on it, wall frame
     Vec3Spec planeNormal = {0.0, 0.0, 1.0};  ///< Plane: into free space, wall frame
     std::string material;
+    bool limitForce = false;  ///< its contacts' F_n clipped at zero (a receding gate or punch)
     PoseSpec pose;
     MotionSpec motion;
     std::string where;      ///< "file:line [[wall]] 'name'"

@@ -228,6 +228,12 @@ void Section::checkRange(std::string_view key, double v, Range range) const {
                 fail(key, fmt::format("must be in (0, 1] (0 < e <= 1), got {}", got));
             }
             return;
+        case Range::PoissonRatio:
+            if (!(v > -1.0 && v <= 0.5)) {
+                fail(key,
+                     fmt::format("must be in (-1, 0.5] (a stable isotropic solid), got {}", got));
+            }
+            return;
         case Range::Diameter:
             if (!(v >= 1e-7 && v <= 10.0)) {
                 fail(key,

@@ -47,7 +47,16 @@ int lineOf(const toml::node& n, int fallback = 1);
 /// Which values a number must take; the message states the rule in the user's terms.
 /// Diameter and Density bound the scales a DEM run can mean (0.1 µm – 10 m; 1 – 100,000 kg/m³):
 /// beyond them the contact time or the mass underflows and the run turns to NaN.
-enum class Range { Any, Positive, NonNegative, Restitution, PackingFraction, Diameter, Density };
+enum class Range {
+    Any,
+    Positive,
+    NonNegative,
+    Restitution,
+    PoissonRatio,
+    PackingFraction,
+    Diameter,
+    Density
+};
 
 /// One TOML table of the scenario: a section ([simulation], one [[wall]]) or a table inside one
 /// (a wall's motion, an insertion's diameter). Reads typed values and reports errors against

@@ -132,6 +132,7 @@ WallSpec readWall(const Section& s, Names& names, const Names& materials) {
     w.where = s.where();
     readWallShape(s, w);
     w.material = materialRef(s, "material", materials);
+    w.limitForce = s.boolean("limit_force").value_or(false);
     w.pose.position = s.vec3("position", w.pose.position);
     if (const auto rotation = s.table("rotation", {"axis", "angle"})) {
         if (!rotation->has("axis")) rotation->missing("axis");
@@ -157,7 +158,7 @@ std::vector<WallSpec> readWalls(const SourceFile& f, const toml::table& root,
     forEachElement(root, "wall", [&](const toml::table& t, std::size_t i) {
         walls.push_back(readWall(Section(f, t, elementLabel("wall", t, i), "",
                                          {"name", "grid", "grid_name", "plane", "material",
-                                          "position", "rotation", "motion"}),
+                                          "limit_force", "position", "rotation", "motion"}),
                                  names, materials));
     });
     return walls;
