@@ -160,6 +160,15 @@ TEST(SdfdemRun, SameStateForOneTwoAndTooManyThreadsAndAcrossARestart) {
     }
     EXPECT_EQ(hashes[0], hashes[1]);
     EXPECT_EQ(hashes[0], hashes[2]);
+    // Every row the same, the walls' loads included (summed in block order, not thread order).
+    const std::string rows = slurp(dir / "t1" / "series.csv");
+    EXPECT_NE(rows.find("box_fx_N,box_fy_N,box_fz_N,box_tx_Nm,box_ty_Nm,box_tz_Nm"),
+              std::string::npos)
+        << rows.substr(0, 300);
+    EXPECT_EQ(rows, slurp(dir / "t2" / "series.csv"));
+    const auto summary = nlohmann::json::parse(slurp(dir / "t1" / "summary.json"));
+    EXPECT_EQ(summary["final"]["wall_loads"][0]["name"], "box");
+    EXPECT_LT(summary["final"]["wall_loads"][0]["force_N"][2].get<double>(), 0.0);  // weight
 
     // 0 → T/2, stop; restart from its checkpoint → T: the same state as straight through.
     const auto half = dir / "half";

@@ -122,6 +122,35 @@ TEST(RestOnPlate, ColumnOfTenLoadsTheBottomContactWithTenWeights) {
     }
 }
 
+// The plate carries the weight of what rests on it: F = −N m g ẑ on the plate, and about its
+// origin the moment Σ (x_k × F_k) = (−m g Σ y_k, m g Σ x_k, 0) of the spheres' weights, a
+// column of two among them.
+TEST(RestOnPlate, ThePlatesLoadIsTheWeightAndTheMomentOfWhatRestsOnIt) {
+    const std::vector<Vec3Spec> spheres = {
+        {0.004, 0.0, kR}, {-0.002, 0.003, kR}, {0.001, -0.005, kR}, {0.001, -0.005, kR + kD}};
+    auto sim = settle(spheres, 0.1);
+    ASSERT_EQ(sim->statistics().wallLoads.size(), 1u);
+    const WallLoad& load = sim->statistics().wallLoads[0];
+    const double weight = kMass * 9.81;
+    EXPECT_NEAR(load.force.z(), -4.0 * weight, 1e-6 * weight);
+    EXPECT_NEAR(load.force.x(), 0.0, 1e-6 * weight);
+    EXPECT_NEAR(load.force.y(), 0.0, 1e-6 * weight);
+    double sumX = 0.0, sumY = 0.0;
+    for (const Vec3& x : sim->particles().position) sumX += x.x(), sumY += x.y();
+    const double lever = 1e-6 * weight * 0.01;
+    EXPECT_NEAR(load.torque.x(), -weight * sumY, lever);
+    EXPECT_NEAR(load.torque.y(), weight * sumX, lever);
+    EXPECT_NEAR(load.torque.z(), 0.0, lever);
+    // At rest each sphere's contacts carry its weight; the column's lower sphere has two
+    // contacts (the plate and the sphere on it), every other sphere one.
+    const Simulation::ContactState contacts = sim->contactState();
+    std::vector<std::uint32_t> coordination = contacts.coordination;
+    std::sort(coordination.begin(), coordination.end());
+    EXPECT_EQ(coordination, (std::vector<std::uint32_t>{1, 1, 1, 2}));
+    for (const Vec3& f : contacts.force)
+        EXPECT_NEAR((f - Vec3(0, 0, weight)).norm(), 0.0, 1e-6 * weight);
+}
+
 /// Acceleration along the slope of a sphere released on the plate tilted by θ about y.
 double slopeAcceleration(double thetaDeg, double mu) {
     const double k = 1e4;

@@ -761,7 +761,8 @@ TEST_F(ThreeSnapshots, XdmfReferencesOnlyExistingDatasets) {
     // No particle grid for the snapshot without particles.
     EXPECT_EQ(countOf(xml, "TopologyType=\"Polyvertex\""), 2u);
     EXPECT_EQ(countOf(xml, "TopologyType=\"Triangle\""), 6u);  // die and punch, each step
-    for (const char* name : {"radius", "velocity", "angular_velocity", "speed", "id", "material"}) {
+    for (const char* name : {"radius", "velocity", "angular_velocity", "speed", "contact_force",
+                             "coordination", "id", "material"}) {
         EXPECT_EQ(countOf(xml, fmt::format("<Attribute Name=\"{}\"", name)), 2u) << name;
     }
     const std::vector<std::string> refs = expectDataItemsExist(dir_.path(), xml);
@@ -771,8 +772,8 @@ TEST_F(ThreeSnapshots, XdmfReferencesOnlyExistingDatasets) {
     EXPECT_EQ(countOf(xml, ">snapshots/000001.h5:/position<"), 0u);
     EXPECT_EQ(countOf(xml, ">snapshots/000002.h5:/position<"), 1u);
     EXPECT_EQ(countOf(xml, ">snapshots/000002.h5:/connectivity<"), 1u);
-    // 2 particle grids × (connectivity, position, 6 attributes) + 3 × 2 walls × 2 items
-    EXPECT_EQ(refs.size(), 2u * 8 + 3 * 2 * 2);
+    // 2 particle grids × (connectivity, position, 8 attributes) + 3 × 2 walls × 2 items
+    EXPECT_EQ(refs.size(), 2u * 10 + 3 * 2 * 2);
 }
 
 TEST(SnapshotWriter, ResumeKeepsEarlierSnapshotsAndContinuesNumbering) {

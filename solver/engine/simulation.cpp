@@ -273,6 +273,7 @@ double Simulation::wallDisplacementSinceRebuild() const {
 void Simulation::computeForces() {
     const std::uint32_t blocks = blockCountOf(particles_.size());
     blockStats_.assign(blocks, BlockStats{});
+    blockWallLoads_.assign(static_cast<std::size_t>(blocks) * walls_.size(), WallLoad{});
     // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
     // contacts, and the cross pairs it owns (into the buffer).
     scheduler_.run(blocks, [&](std::uint32_t b) { blockForces(b); });
@@ -294,6 +295,7 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
     const double* const mass = P.mass.data();
     const std::uint32_t* const material = P.material.data();
     const double dt = dt_;
+    WallLoad* const loads = blockWallLoads_.data() + static_cast<std::size_t>(b) * walls_.size();
     std::uint32_t lastInside = ~0u;
     for (std::uint32_t k = wallContacts_.blockStart[b]; k < wallContacts_.blockStart[b + 1]; ++k) {
         WallContact& c = wallContacts_.contacts[k];
@@ -329,6 +331,10 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
                             overlap * (2.0 * r - overlap), dt, c.spring);
         force[i] += cf.force;
         torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
+        // Newton's third law: the wall gets −F at the contact point and −M_r.
+        WallLoad& load = loads[c.wall];
+        load.force -= cf.force;
+        load.torque -= (contactPoint - kin.pose.translation).cross(cf.force) + cf.rollTorque;
         ++st.wallContacts;
         st.wall.offer(overlap / r, i, c.wall);
     }
@@ -435,7 +441,9 @@ void Simulation::blockForces(std::uint32_t b) {
 // The step's statistics from the blocks', in block order: the same sums and maxima whatever
 // the thread count.
 void Simulation::sumBlockStatistics() {
+    std::vector<WallLoad> loads = std::move(stats_.wallLoads);  // keeps its memory
     stats_ = StepStatistics{};
+    stats_.wallLoads = std::move(loads);
     for (const BlockStats& st : blockStats_) {
         stats_.pairContacts += st.pairContacts;
         stats_.wallContacts += st.wallContacts;
@@ -444,6 +452,13 @@ void Simulation::sumBlockStatistics() {
         stats_.maxWallOverlap.offer(st.wall.ratio, st.wall.slot, st.wall.other);
     }
     stats_.maxOverlapRatio = std::max(stats_.maxPairOverlap.ratio, stats_.maxWallOverlap.ratio);
+    const std::size_t walls = walls_.size();
+    stats_.wallLoads.assign(walls, WallLoad{});
+    for (std::size_t b = 0; b < blockStats_.size(); ++b)
+        for (std::size_t w = 0; w < walls; ++w) {
+            stats_.wallLoads[w].force += blockWallLoads_[b * walls + w].force;
+            stats_.wallLoads[w].torque += blockWallLoads_[b * walls + w].torque;
+        }
 }
 
 template <typename Add>
@@ -558,6 +573,33 @@ void Simulation::finishKick() const {
     });
     kickPending_ = false;
     crossPending_ = false;
+}
+
+Simulation::ContactState Simulation::contactState() const {
+    const Particles& P = particles();  // completes the forces of the cross pairs
+    ContactState out;
+    out.force.resize(P.size());
+    out.coordination.assign(P.size(), 0u);
+    for (std::size_t k = 0; k < P.size(); ++k) out.force[k] = P.force[k] - P.mass[k] * gravity_;
+    auto countPairs = [&](const std::vector<PairContact>& list,
+                          const std::vector<std::uint8_t>& touching) {
+        for (std::size_t p = 0; p < list.size(); ++p)
+            if (touching[p]) ++out.coordination[list[p].i], ++out.coordination[list[p].j];
+    };
+    countPairs(pairs_.within, pairs_.withinTouching);
+    countPairs(pairs_.cross, pairs_.crossTouching);
+    // A wall contact touches when the force pass gave it a force: the same test at the same
+    // positions and poses.
+    for (std::size_t k = 0; k < wallContacts_.contacts.size(); ++k) {
+        const WallContact& c = wallContacts_.contacts[k];
+        const std::uint32_t i = c.particle;
+        WallSample s;
+        WallCell cell = wallContacts_.cells[k];
+        if (walls_[c.wall].shape.sample(wallNow_[c.wall].pose.toWall(P.position[i]), cell, s) &&
+            s.phi < P.radius[i] && s.gradient.norm() > 1e-6)
+            ++out.coordination[i];
+    }
+    return out;
 }
 
 Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {

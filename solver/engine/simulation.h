@@ -54,13 +54,22 @@ struct OverlapExtreme {
 };
 
 /// Figures of the last force evaluation.
+/// What the particles do to one wall at the last force evaluation: the sum of their contact
+/// forces on it and the torque of those forces (and of the rolling torques) about the wall
+/// frame's origin (its `position`, moving with it).
+struct WallLoad {
+    Vec3 force = Vec3::Zero();   ///< N
+    Vec3 torque = Vec3::Zero();  ///< N m
+};
+
 struct StepStatistics {
     std::uint64_t pairContacts = 0;
     std::uint64_t wallContacts = 0;
-    double maxOverlapRatio = 0.0;   ///< max δ / r over all contacts
-    std::uint64_t insideWalls = 0;  ///< particles whose centre is inside a wall (φ < 0)
-    OverlapExtreme maxPairOverlap;  ///< other = particle j's slot
-    OverlapExtreme maxWallOverlap;  ///< other = the wall's index
+    double maxOverlapRatio = 0.0;     ///< max δ / r over all contacts
+    std::uint64_t insideWalls = 0;    ///< particles whose centre is inside a wall (φ < 0)
+    OverlapExtreme maxPairOverlap;    ///< other = particle j's slot
+    OverlapExtreme maxWallOverlap;    ///< other = the wall's index
+    std::vector<WallLoad> wallLoads;  ///< per wall, in [[wall]] order
 };
 
 /// The state stopped being finite: after a step a particle's position is NaN or infinite. An
@@ -124,6 +133,13 @@ class Simulation {
     WallKinematics wallKinematics(std::size_t wall) const;
     const ContactTable& contactTable() const { return table_; }
     const StepStatistics& statistics() const { return stats_; }
+    /// Per slot, at the last force evaluation: the sum of the particle's contact forces (its
+    /// force without gravity) and its number of touching contacts (particles and walls).
+    struct ContactState {
+        std::vector<Vec3> force;
+        std::vector<std::uint32_t> coordination;
+    };
+    ContactState contactState() const;
     const std::vector<LostParticle>& lost() const { return lost_; }
     std::uint64_t insertedCount() const { return nextId_; }
     /// True while an insertion (a stream still pouring, or one due later) has not been made.
@@ -201,6 +217,8 @@ class Simulation {
         OverlapExtreme pair, wall;
     };
     std::vector<BlockStats> blockStats_;
+    /// blockWallLoads_[b · walls + w]: block b's share of wall w's load, summed in block order.
+    std::vector<WallLoad> blockWallLoads_;
     /// Pass 1 of a force evaluation for block b: gravity, the block's own pairs, its wall
     /// contacts and the cross pairs it owns (into crossForces_).
     void blockForces(std::uint32_t b);

@@ -1,5 +1,6 @@
 #include "solver/output/series_file.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -17,6 +18,30 @@ std::string SeriesFile::header(const std::string& extraHeader) {
         "particles,inserted,lost,inside_walls";
     if (!extraHeader.empty()) h += "," + extraHeader;
     return h;
+}
+
+std::string wallLoadHeader(const std::vector<Wall>& walls) {
+    std::string h;
+    for (const Wall& w : walls) {
+        std::string name = w.name;
+        for (char& c : name)
+            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+        for (const char* column : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm"})
+            h += fmt::format("{}{}_{}", h.empty() ? "" : ",", name, column);
+    }
+    return h;
+}
+
+std::string wallLoadValues(const Simulation& sim) {
+    const std::vector<WallLoad>& loads = sim.statistics().wallLoads;
+    std::string row;
+    for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+        const WallLoad load = w < loads.size() ? loads[w] : WallLoad{};
+        for (const double v : {load.force.x(), load.force.y(), load.force.z(), load.torque.x(),
+                               load.torque.y(), load.torque.z()})
+            row += fmt::format("{}{:.17g}", row.empty() ? "" : ",", v);
+    }
+    return row;
 }
 
 namespace {

@@ -6,10 +6,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "solver/engine/simulation.h"
 
 namespace sdfdem {
+
+/// The columns of the walls' loads (WallLoad), six per wall in [[wall]] order:
+/// "<wall>_fx_N,<wall>_fy_N,<wall>_fz_N,<wall>_tx_Nm,<wall>_ty_Nm,<wall>_tz_Nm", the wall's
+/// name with anything but letters, digits and '_' written as '_'. Empty without walls.
+std::string wallLoadHeader(const std::vector<Wall>& walls);
+/// Their values at the last force evaluation (zeros before the first).
+std::string wallLoadValues(const Simulation& sim);
 
 class SeriesFile {
   public:

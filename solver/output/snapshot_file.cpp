@@ -288,6 +288,9 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
                   "snapshot: position, velocity and angularVelocity need 3 values per radius");
     SDFDEM_ASSERT(frame.id.size() == n && frame.material.size() == n,
                   "snapshot: id and material need one value per radius");
+    SDFDEM_ASSERT((frame.contactForce.empty() || frame.contactForce.size() == 3 * n) &&
+                      (frame.coordination.empty() || frame.coordination.size() == n),
+                  "snapshot: contactForce and coordination need 3 and 1 values per radius");
 
     Record rec;
     rec.number = records_.empty() ? 0 : records_.back().number + 1;
@@ -312,6 +315,12 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
         speed[i] = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     }
     f.writeDoubles("/speed", speed.data(), {n});
+    const std::vector<double> noForce(frame.contactForce.empty() ? 3 * n : 0, 0.0);
+    f.writeDoubles("/contact_force",
+                   frame.contactForce.empty() ? noForce.data() : frame.contactForce.data(), {n, 3});
+    const std::vector<std::uint32_t> noContacts(frame.coordination.empty() ? n : 0, 0u);
+    f.writeUInt32s("/coordination",
+                   frame.coordination.empty() ? noContacts.data() : frame.coordination.data(), {n});
     SDFDEM_ASSERT(n <= std::numeric_limits<std::uint32_t>::max(),
                   "snapshot: more particles than 32-bit connectivity can index");
     std::vector<std::uint32_t> connectivity(n);
@@ -403,6 +412,8 @@ std::string SnapshotWriter::xdmfGrid(const Record& rec) const {
         x += attribute("velocity", true, "Float", 8);
         x += attribute("angular_velocity", true, "Float", 8);
         x += attribute("speed", false, "Float", 8);
+        x += attribute("contact_force", true, "Float", 8);
+        x += attribute("coordination", false, "UInt", 4);
         // Int, not UInt: both ParaView readers read an 8-byte UInt as 32 bits.
         x += attribute("id", false, "Int", 8);
         x += attribute("material", false, "UInt", 4);

@@ -50,6 +50,11 @@ struct SnapshotFrame {
     std::vector<double> radius;                               ///< m
     std::vector<std::uint64_t> id;
     std::vector<std::uint32_t> material;  ///< index into the writer's materialNames
+    /// 3 per particle, N: the sum of its contact forces (particles and walls) at the step's
+    /// force evaluation; empty: written as zeros.
+    std::vector<double> contactForce;
+    /// Per particle: its touching contacts, particles and walls; empty: written as zeros.
+    std::vector<std::uint32_t> coordination;
     /// Poses of the walls. A wall with a surface that is not listed here is drawn at the
     /// identity pose; a listed wall without a surface only has its pose recorded.
     std::vector<WallFrame> walls;

@@ -18,6 +18,11 @@ namespace sdfdem {
 
 namespace {
 
+/// "a,b" from two comma-separated lists, either of which may be empty.
+std::string joinColumns(const std::string& a, const std::string& b) {
+    return a.empty() ? b : b.empty() ? a : a + "," + b;
+}
+
 // λ of each material of the contact table, in its order (the snapshots' material indices).
 std::vector<double> materialCoarseGrain(const Scenario& scenario, const Simulation& sim) {
     std::vector<double> lambda;
@@ -51,6 +56,10 @@ SnapshotFrame makeFrame(const Simulation& sim) {
     f.radius = p.radius;
     f.id = p.id;
     f.material = p.material;
+    const Simulation::ContactState contacts = sim.contactState();
+    for (const Vec3& force : contacts.force)
+        for (int c = 0; c < 3; ++c) f.contactForce.push_back(force[c]);
+    f.coordination = contacts.coordination;
     for (std::size_t w = 0; w < sim.walls().size(); ++w)
         f.walls.push_back({sim.walls()[w].name, poseMatrix(sim.wallKinematics(w).pose)});
     return f;
@@ -153,7 +162,9 @@ RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint
                config.checkpoint ? config.checkpoint->counters : OutputCounters{}) {
     createOutputDirectory(dir_, "-o");
     const NamedWallSurfaces surfaces = wallSurfaces(scenario_);
-    const std::string extraHeader = dieFill_ ? DieFillObserver::seriesHeader() : "";
+    // The job's columns, then the walls' loads.
+    const std::string extraHeader =
+        joinColumns(dieFill_ ? DieFillObserver::seriesHeader() : "", wallLoadHeader(sim.walls()));
     if (config.checkpoint) {
         snapshots_.emplace(SnapshotWriter::resume(dir_, sim.time(), sim.stepCount(), surfaces,
                                                   sim.contactTable().names(),
@@ -198,7 +209,8 @@ void RunOutputs::saveCheckpoint(const Simulation& sim) {
 }
 
 void RunOutputs::appendSeries(const Simulation& sim) {
-    series_->append(sim, dieFill_ ? dieFill_->measure(sim) : std::string());
+    series_->append(
+        sim, joinColumns(dieFill_ ? dieFill_->measure(sim) : std::string(), wallLoadValues(sim)));
 }
 
 void RunOutputs::writeSnapshot(const Simulation& sim) {

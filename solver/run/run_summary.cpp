@@ -76,6 +76,20 @@ nlohmann::json coarseGrainSummary(const Scenario& scenario, const Simulation& si
     return out;
 }
 
+// What the particles do to each wall at the end (series.csv has it at every row): the force
+// and the torque about the wall frame's origin.
+nlohmann::json wallLoads(const Simulation& sim) {
+    nlohmann::json out = nlohmann::json::array();
+    const std::vector<WallLoad>& loads = sim.statistics().wallLoads;
+    for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+        const WallLoad load = w < loads.size() ? loads[w] : WallLoad{};
+        out.push_back({{"name", sim.walls()[w].name},
+                       {"force_N", {load.force.x(), load.force.y(), load.force.z()}},
+                       {"torque_Nm", {load.torque.x(), load.torque.y(), load.torque.z()}}});
+    }
+    return out;
+}
+
 nlohmann::json finalState(const Simulation& sim, const OverlapRecord& overlaps) {
     const StepStatistics& st = sim.statistics();
     nlohmann::json lostIds = nlohmann::json::array();
@@ -99,6 +113,7 @@ nlohmann::json finalState(const Simulation& sim, const OverlapRecord& overlaps) 
             {"wall_contacts", st.wallContacts},
             {"max_overlap_over_r", st.maxOverlapRatio},
             {"max_overlap_over_r_during_run", overlaps.maxOverR()},
+            {"wall_loads", wallLoads(sim)},
             {"state_sha256", sim.stateHash()}};
 }
 
