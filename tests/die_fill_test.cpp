@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/diefill/die_fill.h"
+#include "solver/diefill/die_fill_fields.h"
 #include "solver/diefill/die_fill_pictures.h"
 #include "solver/diefill/die_fill_record.h"
 #include "solver/engine/simulation.h"
@@ -116,6 +117,38 @@ TEST(DieFill, CountsEachHandPlacedParticleWhereItIs) {
     EXPECT_TRUE(b.exact());
     const double m = 2500.0 * M_PI / 6.0 * kD * kD * kD;
     EXPECT_NEAR(b.dieMass, 3 * m, 1e-12 * m);
+}
+
+// Spheres resting on the die's floor, one of them under another: the floor load map holds
+// their weight, each in the bin under it, and nothing where no sphere rests.
+TEST(DieFill, TheFloorLoadMapHoldsTheWeightOfWhatRestsOnTheFloorWhereItRests) {
+    const std::vector<Vec3Spec> positions = {{0.0005, 0.0005, -0.0035},
+                                             {0.0025, 0.0015, -0.0035},
+                                             {-0.0025, -0.0015, -0.0035},
+                                             {-0.0025, -0.0015, -0.0025}};
+    Scenario s = dieScenario(positions);
+    s.simulation.endTime = 0.02;
+    for (MaterialSpec& m : s.materials) m.restitution = 0.3;
+    Simulation sim(s);
+    sim.initialize();
+    while (sim.time() < s.simulation.endTime) sim.step();
+    DieFill fill(s, sim);
+    const double bin = 1e-3;
+    const Field2 load = computeFillMaps(fill, sim, 0.5 * bin).floorLoad;
+    ASSERT_NEAR(load.du, bin, 1e-12);
+    const double weight = 2500.0 * M_PI / 6.0 * kD * kD * kD * 9.81;
+    double total = 0.0;
+    for (double p : load.value) total += p * load.du * load.dv;
+    EXPECT_NEAR(total, 4.0 * weight, 1e-6 * weight);
+    auto at = [&](double x, double y) {
+        return load.at(static_cast<int>(std::floor((x - load.u0) / load.du)),
+                       static_cast<int>(std::floor((y - load.v0) / load.dv))) *
+               load.du * load.dv;
+    };
+    EXPECT_NEAR(at(0.0005, 0.0005), weight, 1e-6 * weight);
+    EXPECT_NEAR(at(0.0025, 0.0015), weight, 1e-6 * weight);
+    EXPECT_NEAR(at(-0.0025, -0.0015), 2.0 * weight, 1e-6 * weight);
+    EXPECT_EQ(at(-0.0015, 0.0015), 0.0);
 }
 
 TEST(DieFill, FrontProjectedAreaOfOneLayerIsNPiRSquaredAndItsProfileTheLayersTop) {
@@ -292,7 +325,7 @@ TEST(DieFillRun, PoursSettlesStrokesAndEndsWithAnExactMassBalance) {
     EXPECT_GT(fill["rest_time"].get<double>(), fill["stroke_end"].get<double>());
     EXPECT_LT(j["final"]["max_overlap_over_r"].get<double>(), 0.1);
     for (const char* png : {"fill_ratio.png", "projected_area.png", "fill_map_top.png",
-                            "fill_map_cut.png", "piv_midstroke.png"})
+                            "fill_map_cut.png", "floor_load.png", "piv_midstroke.png"})
         EXPECT_TRUE(std::filesystem::exists(dir / "out" / "images" / png)) << png;
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / "diefill.h5"));
     // Front views: the settled bed, at 25 % and 75 % of the stroke, its end, and at rest, each

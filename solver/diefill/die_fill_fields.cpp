@@ -69,6 +69,24 @@ VelocityField frontVelocityField(const DieFill& fill, const Simulation& sim, dou
     return field;
 }
 
+/// The downward force per area on the die's floor-like faces, in bins of `bin` over the
+/// cavity's box. Zero where no contact presses: the map shows where the powder loads the floor.
+Field2 floorLoadMap(const DieFill& fill, const Simulation& sim, double bin) {
+    const DieFillSpec& spec = fill.spec();
+    const double d = meanDiameter(sim.particles());
+    Field2 f =
+        makeField(spec.cavityMin[0], spec.cavityMax[0], spec.cavityMin[1], spec.cavityMax[1], bin);
+    const double cos25 = std::cos(25.0 * M_PI / 180.0);
+    for (const Simulation::WallContactLoad& c : sim.wallContactLoads(fill.dieWall())) {
+        if (c.normal.z() < cos25 || c.point.z() > fill.tableTop() - d) continue;
+        const int col = static_cast<int>(std::floor((c.point.x() - f.u0) / f.du));
+        const int row = static_cast<int>(std::floor((c.point.y() - f.v0) / f.dv));
+        if (col < 0 || col >= f.nu || row < 0 || row >= f.nv) continue;
+        f.value[static_cast<std::size_t>(row) * f.nu + col] -= c.force.z() / (f.du * f.dv);
+    }
+    return f;
+}
+
 FillMaps computeFillMaps(const DieFill& fill, const Simulation& sim, double bin) {
     const DieFillSpec& spec = fill.spec();
     const Particles& p = sim.particles();
@@ -132,6 +150,7 @@ FillMaps computeFillMaps(const DieFill& fill, const Simulation& sim, double bin)
             // Bins that are mostly wall material say nothing about the powder.
             f.value[b] = free[b] > 0.25 * binVolume ? solid[b] / free[b] : kNaN;
     }
+    maps.floorLoad = floorLoadMap(fill, sim, 2.0 * bin);
     return maps;
 }
 

@@ -7,7 +7,7 @@
 // - the fill maps at the end: the local packing fraction in the die, solid volume over free
 //   volume per bin, seen from the top (columns in x, y) and in a cut through y = 0 (x, z, a
 //   slab two diameters thick). Where the die stayed empty (gear tooth roots, the bushing's ring)
-//   shows as low values.
+//   shows as low values; and the load the powder puts on the die's floor, force per area.
 #pragma once
 
 #include <vector>
@@ -36,6 +36,10 @@ VelocityField frontVelocityField(const DieFill& fill, const Simulation& sim, dou
 struct FillMaps {
     Field2 top;  ///< u = x, v = y: packing fraction of each column of the cavity
     Field2 cut;  ///< u = x, v = z: packing fraction in the slab |y| < d̄ around y = 0
+    /// u = x, v = y: the load on the die's floor, Pa: the downward force of the contacts on
+    /// floor-like faces of the die (normal within 25° of +z, deeper than a diameter below the
+    /// table top) per bin area
+    Field2 floorLoad;
 };
 
 /// @param bin  bin size (m)

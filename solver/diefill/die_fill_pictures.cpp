@@ -171,6 +171,13 @@ void writeFillMapPictures(const FillMaps& maps, const std::string& name,
     cut.vLabel = "z (mm)";
     cut.valueLabel = "packing fraction (in a slab two diameters thick)";
     writeFieldMapPng(cut, toScalarField(maps.cut), {}, dir / "fill_map_cut.png");
+    FieldMapSpec load = top;
+    load.title = fmt::format("{}: load on the die's floor at the end", name);
+    load.valueLabel = "pressure on the floor (Pa)";
+    double highest = 0.0;
+    for (double p : maps.floorLoad.value) highest = std::max(highest, p);
+    load.valueMax = highest > 0.0 ? highest : 1.0;  // an empty floor: a map of zeros
+    writeFieldMapPng(load, toScalarField(maps.floorLoad), {}, dir / "floor_load.png");
 }
 
 void writeVelocityFieldPicture(const VelocityField& field, const std::string& title,

@@ -71,6 +71,7 @@ void DieFillRecord::write(const std::filesystem::path& path) const {
         if (maps_) {
             writeField(f, "/fill_map/top", maps_->top);
             writeField(f, "/fill_map/cut", maps_->cut);
+            writeField(f, "/floor_load", maps_->floorLoad);
         }
         f.close();
     }

@@ -602,6 +602,36 @@ Simulation::ContactState Simulation::contactState() const {
     return out;
 }
 
+std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_t w) const {
+    const Particles& P = particles();
+    std::vector<WallContactLoad> out;
+    const WallKinematics& kin = wallNow_[w];
+    for (std::size_t k = 0; k < wallContacts_.contacts.size(); ++k) {
+        const WallContact& c = wallContacts_.contacts[k];
+        if (c.wall != w) continue;
+        const std::uint32_t i = c.particle;
+        const double r = P.radius[i];
+        WallSample s;
+        WallCell cell = wallContacts_.cells[k];
+        if (!walls_[w].shape.sample(kin.pose.toWall(P.position[i]), cell, s) || s.phi >= r)
+            continue;
+        const double gradNorm = s.gradient.norm();
+        if (!(gradNorm > 1e-6)) continue;
+        // As wallForces(), on a copy of the spring.
+        const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
+        const double overlap = r - s.phi, a = r - 0.5 * overlap;
+        const Vec3 point = P.position[i] - a * n;
+        const Vec3 vRel =
+            P.velocity[i] - (a * P.angularVelocity[i]).cross(n) - kin.velocityAt(point);
+        Vec3 spring = c.spring;
+        const ContactForce cf =
+            evaluateContact(walls_[w].laws[P.material[i]], P.mass[i], n, overlap, vRel,
+                            P.angularVelocity[i], r, overlap * (2.0 * r - overlap), dt_, spring);
+        out.push_back({point, -cf.force, n});
+    }
+    return out;
+}
+
 Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     const Particles& P = particles_;
     Vec3 v = P.velocity[slot];

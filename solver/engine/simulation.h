@@ -140,6 +140,16 @@ class Simulation {
         std::vector<std::uint32_t> coordination;
     };
     ContactState contactState() const;
+    /// One touching contact of a wall: where it touches and the force on the wall there.
+    struct WallContactLoad {
+        Vec3 point;   ///< the contact point, world, m
+        Vec3 force;   ///< on the wall, N
+        Vec3 normal;  ///< out of the wall, world
+    };
+    /// The touching contacts of wall `w` at the last force evaluation, their forces evaluated
+    /// again from the same state (the normal force exactly; the tangential one with the
+    /// spring advanced once more, which changes it by k_t v_t Δt).
+    std::vector<WallContactLoad> wallContactLoads(std::size_t w) const;
     const std::vector<LostParticle>& lost() const { return lost_; }
     std::uint64_t insertedCount() const { return nextId_; }
     /// True while an insertion (a stream still pouring, or one due later) has not been made.
