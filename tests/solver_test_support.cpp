@@ -76,7 +76,6 @@ Impact collide(Scenario s, double d, double v, bool onPlane) {
     return out;
 }
 
-
 namespace {
 
 std::filesystem::path makeGrid(const std::string& name, const TriangleMesh& mesh,
