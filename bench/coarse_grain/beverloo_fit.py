@@ -45,7 +45,7 @@ def main():
     for lam in lambdas:
         w = {r["D"]: r["rate_kg_per_s"] for r in runs if r["lam"] == lam}
         f = fits[lam]
-        print(f"| {lam} | " + " | ".join(f"{w[d]:.4f}" for d in orifices)
+        print(f"| {lam} | " + " | ".join(f"{w[d]:.4f}" if d in w else "—" for d in orifices)
               + f" | {f['rho_b']:.0f} | {f['C']:.3f} | {f['C'] / ref['C']:.3f} | {f['k']:.2f} |"
               f" {f['k'] / ref['k']:.3f} |")
     if args.plot_data:

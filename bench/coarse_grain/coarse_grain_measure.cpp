@@ -211,7 +211,9 @@ nlohmann::json measureDischarge(const fs::path& run, double density, double silo
         settled = std::move(s);
     }
     std::vector<std::pair<double, double>> lost;  // (time, mass)
-    for (const auto& l : readSummary(run).at("final").at("lost_particles"))
+    // The summary in a local: a range-for over a member of a temporary reads freed memory.
+    const nlohmann::json summary = readSummary(run);
+    for (const auto& l : summary.at("final").at("lost_particles"))
         lost.emplace_back(l.at("time").get<double>(), mass.at(l.at("id").get<std::uint64_t>()));
     std::sort(lost.begin(), lost.end());
     double gone = 0, t0 = NAN, t1 = NAN, m0 = 0, m1 = 0;
