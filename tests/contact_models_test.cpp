@@ -244,6 +244,192 @@ TEST(LimitForce, TheClippedLinearLawReboundsWithTheSpeedItHasWhenTheForceReaches
     EXPECT_NEAR(collide(s, kD, v, true).restitution, e, 0.002 * e);
 }
 
+// ---- JKR (Johnson, Kendall & Roberts 1971), independently of the solver ----------------------
+// In the contact radius a: F(a) = 4/3 Y* a³/R* − √(8πW Y* a³), δ(a) = a²/R* − √(2πW a/Y*).
+
+constexpr double kWork = 0.1;  // W, J/m²
+
+double jkrForce(double a, double w, double yEff, double rEff) {
+    return 4.0 / 3.0 * yEff * a * a * a / rEff - std::sqrt(8.0 * M_PI * w * yEff * a * a * a);
+}
+
+double jkrOverlap(double a, double w, double yEff, double rEff) {
+    return a * a / rEff - std::sqrt(2.0 * M_PI * w * a / yEff);
+}
+
+/// The energy a JKR contact takes in one approach and separation: the spheres touch at δ = 0
+/// with no force before, and part at the break point a* = (c R*/4)^{2/3} (dδ/da = 0), so the
+/// loop's area is −∫ F dδ from δ = 0 (a₀ = (c R*)^{2/3}, c = √(2πW/Y*)) down to the break,
+/// integrated in a by the midpoint rule.
+double jkrLoopEnergy(double w, double yEff, double rEff) {
+    const double c = std::sqrt(2.0 * M_PI * w / yEff);
+    const double aBreak = std::pow(0.25 * c * rEff, 2.0 / 3.0),
+                 aTouch = std::pow(c * rEff, 2.0 / 3.0);
+    const int n = 200000;
+    const double h = (aTouch - aBreak) / n;
+    double energy = 0.0;
+    for (int k = 0; k < n; ++k) {
+        const double a = aBreak + (k + 0.5) * h;
+        const double dDeltaDa = 2.0 * a / rEff - 0.5 * c / std::sqrt(a);
+        energy -= jkrForce(a, w, yEff, rEff) * dDeltaDa * h;
+    }
+    return energy;
+}
+
+Scenario jkrScenario(double e) {
+    Scenario s = hertzScenario(1e-7, e);
+    s.contact.cohesion = CohesionModel::Jkr;
+    s.contact.workOfAdhesion = kWork;
+    s.simulation.skin = 4e-7;  // rebuilds every few steps: contacts past δ = 0 must survive them
+    return s;
+}
+
+// The law along the JKR curve (a sphere on a plane, no motion): the force at δ is the curve's
+// at the a with δ(a) = δ; the contact formed at δ = 0 pulls with 8/9 F_c there, with F_c =
+// 3/2 π W R* at most (the pull-off force), and with 5/9 F_c where it breaks, δ = −δ_c.
+TEST(Jkr, TheForceFollowsTheJkrCurveAndPullsOffWithThreeHalvesPiWR) {
+    const Scenario s = jkrScenario(1.0);
+    const PairLaw& law = ContactTable(s).law(0, 1);
+    ASSERT_TRUE(law.features & kJkr);
+    const double yEff = effectiveModulus(kGlassY, kGlassNu, kSteelY, kSteelNu);
+    const double pullOff = 1.5 * M_PI * kWork * kR;
+    auto forceAt = [&](double overlap) {
+        Vec3 spring = Vec3::Zero();
+        return evaluateContact(law, kMass, Vec3::UnitZ(), overlap, Vec3::Zero(), Vec3::Zero(), kR,
+                               0.0, 1e-7, spring)
+            .normal;
+    };
+    const double a0 = std::pow(9.0 * M_PI * kWork * kR * kR / (2.0 * yEff), 1.0 / 3.0);
+    for (double f : {0.35, 0.5, 0.63, 0.8, 1.0, 1.5, 3.0}) {
+        const double a = f * a0;
+        const double expected = jkrForce(a, kWork, yEff, kR);
+        EXPECT_NEAR(forceAt(jkrOverlap(a, kWork, yEff, kR)), expected,
+                    1e-9 * std::abs(expected) + 1e-15)
+            << "a = " << f << " a0";
+    }
+    EXPECT_NEAR(forceAt(0.0), -8.0 / 9.0 * pullOff, 1e-9 * pullOff);
+    const double breakGap = 0.75 * std::cbrt(M_PI * M_PI * kWork * kWork * kR / (yEff * yEff));
+    EXPECT_TRUE(jkrHolds(law, kR, -0.999 * breakGap));
+    EXPECT_FALSE(jkrHolds(law, kR, -1.001 * breakGap));
+    EXPECT_NEAR(forceAt(-breakGap * (1.0 - 1e-9)), -5.0 / 9.0 * pullOff, 1e-3 * pullOff);
+    double strongest = 0.0;
+    for (int k = 0; k <= 20000; ++k)
+        strongest = std::min(strongest, forceAt(-breakGap * k / 20000.0));
+    EXPECT_NEAR(-strongest, pullOff, 0.01 * pullOff);
+}
+
+/// A head-on elastic (e = 1) JKR impact at speed v, on the plane z = 0 or of two spheres: the
+/// normal speed once the contact has broken, and whether it did.
+struct JkrImpact {
+    double speedAfter = 0.0;
+    bool parted = false;
+};
+
+/// A sphere of radius λR thrown at the plane z = 0 at speed v from 2 µm, or two meeting head-on.
+Scenario jkrImpactScenario(double v, bool onPlane, double lambda) {
+    Scenario s = jkrScenario(1.0);
+    s.materials[0].coarseGrain = lambda;
+    s.simulation.skin *= lambda;  // δ_c grows as λ
+    const double d =
+        2.0 * lambda * kR;  // the parcel's diameter (a scenario file gives the powder's)
+    const double centre = 0.5 * d + 2e-6;
+    if (onPlane) {
+        s.walls = {planeWall("plane", {0, 0, 0}, {0, 0, 1})};
+        s.insertions = {listInsertion({{0, 0, centre}}, d, {0, 0, -v})};
+    } else {
+        s.insertions = {listInsertion({{0, 0, -centre}}, d, {0, 0, 0.5 * v}),
+                        listInsertion({{0, 0, centre}}, d, {0, 0, -0.5 * v})};
+        s.insertions[1].name = "second";
+    }
+    return s;
+}
+
+/// The gap (−δ) and the normal speed of a jkrImpactScenario.
+double gapOf(const Simulation& sim, bool onPlane) {
+    const auto& x = sim.particles().position;
+    const double r = sim.particles().radius[0];
+    return onPlane ? x[0].z() - r : x[1].z() - x[0].z() - 2.0 * r;
+}
+double speedOf(const Simulation& sim, bool onPlane) {
+    const auto& u = sim.particles().velocity;
+    return onPlane ? u[0].z() : u[1].z() - u[0].z();
+}
+
+JkrImpact jkrImpact(double v, bool onPlane, double breakGap, double lambda = 1.0) {
+    Simulation sim(jkrImpactScenario(v, onPlane, lambda));
+    sim.initialize();
+    JkrImpact out;
+    for (int n = 0; n < 100000 && !out.parted; ++n) {
+        sim.step();
+        out.parted = gapOf(sim, onPlane) > 2.0 * breakGap && speedOf(sim, onPlane) > 0.0;
+    }
+    out.speedAfter = speedOf(sim, onPlane);
+    return out;
+}
+
+// The hysteresis of JKR: on approach nothing acts until the spheres touch, on separation the
+// contact pulls until it breaks past δ = 0. An elastic impact therefore loses the loop's energy
+// ΔW (jkrLoopEnergy): above the sticking speed v_s = √(2 ΔW / m*) it leaves with
+// √(v² − v_s²), below it stays.
+TEST(Jkr, AnElasticImpactLosesTheEnergyOfTheJkrLoop) {
+    for (const bool onPlane : {true, false}) {
+        const double yEff = onPlane ? effectiveModulus(kGlassY, kGlassNu, kSteelY, kSteelNu)
+                                    : effectiveModulus(kGlassY, kGlassNu, kGlassY, kGlassNu);
+        const double rEff = onPlane ? kR : 0.5 * kR, mEff = onPlane ? kMass : 0.5 * kMass;
+        const double sticking = std::sqrt(2.0 * jkrLoopEnergy(kWork, yEff, rEff) / mEff);
+        const double breakGap =
+            0.75 * std::cbrt(M_PI * M_PI * kWork * kWork * rEff / (yEff * yEff));
+        const double v = 1.5 * sticking;
+        const JkrImpact fast = jkrImpact(v, onPlane, breakGap);
+        ASSERT_TRUE(fast.parted) << (onPlane ? "plane" : "pair");
+        const double expected = std::sqrt(v * v - sticking * sticking);
+        EXPECT_NEAR(fast.speedAfter, expected, 0.01 * expected) << (onPlane ? "plane" : "pair");
+        EXPECT_FALSE(jkrImpact(0.9 * sticking, onPlane, breakGap).parted)
+            << (onPlane ? "plane" : "pair");
+    }
+}
+
+// A restart while a JKR contact holds past δ = 0 continues it: the contact is carried (a
+// rebuild carries it the same way), not dropped for being apart.
+TEST(Jkr, ARestartWhileTheContactHoldsPastTouchingContinuesAsIfUninterrupted) {
+    for (const bool onPlane : {true, false}) {
+        const Scenario s = jkrImpactScenario(0.01, onPlane, 1.0);
+        Simulation sim(s);
+        sim.initialize();
+        bool touched = false;
+        while (!(touched && gapOf(sim, onPlane) > 5e-8)) {
+            sim.step();
+            touched = touched || gapOf(sim, onPlane) < 0.0;
+            ASSERT_LT(sim.stepCount(), 100000u);
+        }
+        const SimulationState past = sim.state();
+        for (int n = 0; n < 3000; ++n) sim.step();
+        Simulation restarted(s);
+        restarted.restore(past);
+        for (int n = 0; n < 3000; ++n) restarted.step();
+        EXPECT_EQ(restarted.stateHash(), sim.stateHash()) << (onPlane ? "plane" : "pair");
+        EXPECT_EQ(speedOf(restarted, onPlane), speedOf(sim, onPlane));
+    }
+}
+
+// Parcels of ratio λ take W' = λ W (docs/coarse_grain.md): the loop's energy grows as λ³, as the
+// parcel's mass, so a parcel leaves a plane with the speed the powder's particle leaves it with.
+TEST(Jkr, ParcelsReboundWithThePowdersSpeed) {
+    const double yEff = effectiveModulus(kGlassY, kGlassNu, kSteelY, kSteelNu);
+    const double lambda = 2.0;
+    const double sticking = std::sqrt(2.0 * jkrLoopEnergy(kWork, yEff, kR) / kMass);
+    const double breakGap = [&](double r, double w) {
+        return 0.75 * std::cbrt(M_PI * M_PI * w * w * r / (yEff * yEff));
+    }(lambda * kR, lambda * kWork);
+    EXPECT_NEAR(lambda * lambda * lambda * jkrLoopEnergy(kWork, yEff, kR),
+                jkrLoopEnergy(lambda * kWork, yEff, lambda * kR),
+                1e-6 * jkrLoopEnergy(lambda * kWork, yEff, lambda * kR));
+    const JkrImpact parcel = jkrImpact(1.5 * sticking, true, breakGap, lambda);
+    ASSERT_TRUE(parcel.parted);
+    const double expected = std::sqrt(1.25) * sticking;
+    EXPECT_NEAR(parcel.speedAfter, expected, 0.01 * expected);
+}
+
 // ---- inputs each model refuses ------------------------------------------------------------------
 
 std::string errorOf(const Scenario& s) {
@@ -296,13 +482,48 @@ TEST(ContactInputs, CohesionOnAPairWithoutACohesionModelIsRefused) {
     p.where = "die.toml:30 [[pair]] ['steel', 'glass']";
     s.pairs = {p};
     EXPECT_NE(errorOf(s).find("die.toml:30 [[pair]] ['steel', 'glass']: key "
-                              "'cohesion_energy_density': the pair has no cohesion"),
+                              "'cohesion_energy_density': the pair has no simplified-JKR cohesion"),
               std::string::npos)
         << errorOf(s);
     s.pairs[0].cohesion = CohesionModel::Sjkr;
     EXPECT_EQ(errorOf(s), "(no error)");
     EXPECT_EQ(ContactTable(s).law(1, 0).cohesion, 1e5);
     EXPECT_FALSE(ContactTable(s).law(0, 0).features & kCohesion);
+}
+
+TEST(ContactInputs, JkrNeedsAHertzPairAndAWorkOfAdhesion) {
+    Scenario s = jkrScenario(0.5);
+    PairSpec p;
+    p.materialA = "glass";
+    p.materialB = "steel";
+    p.model = ContactModel::Linear;
+    p.where = "die.toml:30 [[pair]] ['glass', 'steel']";
+    s.contact.normalStiffness = 1e3;
+    s.pairs = {p};
+    EXPECT_NE(errorOf(s).find("die.toml:30 [[pair]] ['glass', 'steel']: cohesion = \"jkr\" on a "
+                              "pair with the linear law"),
+              std::string::npos)
+        << errorOf(s);
+    s.pairs.clear();
+    s.contact.workOfAdhesion = 0.0;
+    EXPECT_NE(errorOf(s).find("required key 'work_of_adhesion' is missing"), std::string::npos)
+        << errorOf(s);
+}
+
+TEST(ContactInputs, AJkrContactThatBreaksBeyondTheSkinIsRefused) {
+    Scenario s = jkrScenario(0.5);
+    s.simulation.skin = 1e-7;  // the glass–glass contact of 1 mm beads breaks at 2.45e-7 m
+    s.walls = {planeWall("plane", {0, 0, 0}, {0, 0, 1})};
+    s.insertions = {listInsertion({{0, 0, kD}}, kD)};
+    try {
+        Simulation sim(s);
+        ADD_FAILURE() << "no error";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find(
+                      "the JKR contact of 'glass'/'glass' breaks at gaps up to 3.08e-07 m"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // relative velocity at the contact point, the overlap circle's area) written out here one pair
 // at a time. Every lane must give the scalar contact's force, torques and spring to the last
 // bit, for any mix of lanes: sticking and sliding, fresh and carried springs, absolute and
-// restitution damping, rolling resistance, Hertz–Mindlin, limitForce and cohesion, laws
+// restitution damping, rolling resistance, Hertz–Mindlin, limitForce, cohesion and JKR (also
+// past δ = 0), laws
 // differing between lanes, and partial batches.
 #include <gtest/gtest.h>
 
@@ -79,6 +80,12 @@ PairLaw makeHertzLaw(double e, std::uint8_t extra, double muRoll = 0.0) {
     law.mu = 0.3;
     law.muRoll = muRoll;
     if (extra & kCohesion) law.cohesion = 3e5;
+    if (extra & kJkr) {  // W = 0.05 J/m² (contact_table.cpp's setJkr)
+        law.workOfAdhesion = 0.05;
+        law.jkrIndent = std::sqrt(2.0 * M_PI * 0.05 / law.youngEff);
+        law.jkrAdhesion = std::sqrt(8.0 * M_PI * 0.05 * law.youngEff);
+        law.jkrBreak = 0.75 * std::cbrt(M_PI * M_PI * 0.05 * 0.05 / (law.youngEff * law.youngEff));
+    }
     return law;
 }
 
@@ -229,6 +236,25 @@ TEST_F(PairForceBatchTest, LinearHertzLimitForceAndCohesionLanesMixedMatchTheSca
     for (int lanes = 1; lanes < kPairLanes; ++lanes)
         expectBatchEqualsScalar(lanes,
                                 [&](std::size_t k) -> const PairLaw& { return laws[(k * 7) % 6]; });
+}
+
+TEST_F(PairForceBatchTest, JkrLanesTouchingAndPastTouchingMatchTheScalarLawAmongOthers) {
+    makePairs(402, 7);
+    const PairLaw laws[] = {makeHertzLaw(0.5, kJkr), makeLaw(false, 0.0, 8000.0),
+                            makeHertzLaw(0.9, kJkr | kLimitForce, 0.1), makeHertzLaw(0.6, 0)};
+    // Every other JKR pair apart by up to 0.9 δ_c: a contact that holds past δ = 0.
+    for (std::size_t k = 0; k < bodiesI.size(); ++k) {
+        const PairLaw& law = laws[(k * 3) % 4];
+        if (!(law.features & kJkr) || k % 2) continue;
+        const Body& a = bodiesI[k];
+        Body& b = bodiesJ[k];
+        const double rEff = a.r * b.r / (a.r + b.r);
+        const double gap = 0.9 * law.jkrBreak * std::cbrt(rEff) * ((k % 7) / 6.0);
+        b.x = a.x - (a.x - b.x).normalized() * (a.r + b.r + gap);
+    }
+    expectBatchEqualsScalar(kPairLanes,
+                            [&](std::size_t k) -> const PairLaw& { return laws[(k * 3) % 4]; });
+    expectBatchEqualsScalar(3, [&](std::size_t k) -> const PairLaw& { return laws[(k * 3) % 4]; });
 }
 
 TEST_F(PairForceBatchTest, LimitForceLeavesNoPullAndCohesionPullsByTheOverlapArea) {

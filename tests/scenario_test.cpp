@@ -958,6 +958,27 @@ TEST_F(ScenarioFile, HertzMaterialInputsAreChecked) {
     EXPECT_CONTAINS(errorOf(typo), "did you mean \"hertz\"?");
 }
 
+TEST_F(ScenarioFile, JkrNeedsTheHertzLawAndAWorkOfAdhesion) {
+    const std::string linear = replaced(kMinimal, "normal_stiffness = 1000.0",
+                                        "normal_stiffness = 1000.0\ncohesion = \"jkr\"\n"
+                                        "work_of_adhesion = 0.1");
+    EXPECT_CONTAINS(errorOf(linear), at(linear, "cohesion") +
+                                         " [contact] key 'cohesion': JKR adhesion acts on Hertz "
+                                         "contacts: it needs model = \"hertz\"");
+    const std::string stray = replaced(kMinimal, "normal_stiffness = 1000.0",
+                                       "normal_stiffness = 1000.0\nwork_of_adhesion = 0.1");
+    EXPECT_CONTAINS(errorOf(stray), at(stray, "work_of_adhesion") +
+                                        " [contact] key 'work_of_adhesion': this key is for "
+                                        "cohesion = \"jkr\", but cohesion = \"none\" (the "
+                                        "default)");
+    const std::string pair = kMinimal +
+                             "\n[[pair]]\nmaterials = [\"glass\", \"steel\"]\ncohesion = "
+                             "\"sjkr\"\nwork_of_adhesion = 0.1\n";
+    EXPECT_CONTAINS(errorOf(pair), at(pair, "work_of_adhesion") +
+                                       " [[pair]] ['glass', 'steel'] key 'work_of_adhesion': "
+                                       "this pair has cohesion = \"sjkr\"");
+}
+
 TEST_F(ScenarioFile, CohesionKeysNeedACohesionModel) {
     const std::string without =
         replaced(kMinimal, "normal_stiffness = 1000.0",

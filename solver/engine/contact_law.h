@@ -20,6 +20,14 @@
 //   limitForce  F_n ← max(F_n, 0): the dashpot may not pull (a receding wall, a fast separation)
 //   cohesion    F ← F − k_c A n (simplified JKR, LIGGGHTS `cohesion sjkr`): k_c in J/m³, A the
 //               area of the overlap's circle, π a²; no force once the spheres part (δ ≤ 0)
+//   JKR         on a Hertz pair with work of adhesion W (J/m²; Johnson, Kendall & Roberts 1971):
+//               the contact radius a solves δ = a²/R* − √(2πW a / Y*), and
+//               F_n = 4/3 Y* a³/R* − √(8πW Y* a³) − η_n v_n, with k_t, η_n, η_t of Hertz at
+//               √(R* δ) → a. The contact forms when the spheres touch (δ = 0, a = (2πW
+//               R*²/Y*)^{1/3}, F = −8/9 F_c) and holds past δ = 0 until δ = −δ_c = −3/4 (π² W²
+//               R*/Y*²)^{1/3}, where it breaks at −5/9 F_c; the largest pull, F_c = 3/2 π W R*, is
+//               the pull-off force. Coulomb and rolling see 4/3 Y* a³/R* − η_n v_n (the adhesion
+//               left out, as with sjkr)
 //   tangential  ξ ← ξ rotated into the current tangent plane (length kept),
 //               ξ ← ξ + v_t Δt,   F_t = −k_t ξ − η_t v_t,   v_t = v_rel − v_n n
 //   Coulomb     |F_t| ≤ μ |F_n|; when sliding, F_t is scaled to μ |F_n| and the spring is set
@@ -41,6 +49,7 @@
 // F_n alone, as in LIGGGHTS (`cohesion sjkr`, tangential_reduce off by default).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -56,6 +65,7 @@ enum ContactFeature : std::uint8_t {
     kHertz = 1,       ///< Hertz–Mindlin normal and tangential stiffness and damping
     kLimitForce = 2,  ///< F_n clipped at zero before cohesion
     kCohesion = 4,    ///< simplified JKR, k_c > 0
+    kJkr = 8,         ///< JKR adhesion on a Hertz pair; the contact outlives δ = 0
 };
 
 /// Contact parameters of one pair of materials.
@@ -82,9 +92,40 @@ struct PairLaw {
     double hertzEtaN = 0.0;  ///< √(5/6) β √(2 Y*)
     double hertzEtaT = 0.0;  ///< √(5/6) β √(8 G*)
     double cohesion = 0.0;   ///< k_c, J/m³ (simplified JKR)
+    // JKR: δ = a²/R* − jkrIndent √a, F = hertzKn a³/R* − jkrAdhesion a^{3/2},
+    // δ_c = jkrBreak ∛R*.
+    double workOfAdhesion = 0.0;  ///< W, J/m²
+    double jkrIndent = 0.0;       ///< √(2πW / Y*)
+    double jkrAdhesion = 0.0;     ///< √(8πW Y*)
+    double jkrBreak = 0.0;        ///< 3/4 (π² W² / Y*²)^{1/3}
 
     bool hertz() const { return features & kHertz; }
 };
+
+/// Whether a JKR contact still holds at overlap δ (it may be negative): δ > −δ_c(R*).
+inline bool jkrHolds(const PairLaw& law, double rEff, double overlap) {
+    return overlap > -law.jkrBreak * std::cbrt(rEff);
+}
+
+/// The JKR contact radius a at overlap δ ≥ −δ_c: the largest root of δ = a²/R* − c √a, c =
+/// jkrIndent. In s = √a it is the largest root of the convex f(s) = s⁴/R* − c s − δ; Newton's
+/// method from an s₀ right of it, s₀ = (R* max(δ, 0))^{1/4} + (c R*)^{1/3} (f(s₀) ≥ 0), falls
+/// onto it monotonically. It stops at f's minimum s* = (c R*/4)^{1/3}, the break point, when
+/// rounding leaves δ just below it.
+inline double jkrContactRadius(const PairLaw& law, double rEff, double overlap) {
+    const double c = law.jkrIndent;
+    const double sMin = std::cbrt(0.25 * c * rEff);
+    double s = std::sqrt(std::sqrt(rEff * std::max(overlap, 0.0))) + std::cbrt(c * rEff);
+    for (int k = 0; k < 100; ++k) {
+        const double s3 = s * s * s;
+        const double f = s3 * s / rEff - c * s - overlap;
+        const double next = s - f / (4.0 * s3 / rEff - c);
+        if (!(next > sMin)) return sMin * sMin;
+        if (!(next < s)) break;  // converged: rounding stops the monotone descent
+        s = next;
+    }
+    return s * s;
+}
 
 /// β of the restitution coefficient e ∈ (0, 1]: β = −2 ln e / √(π² + ln² e).
 inline double dampingRatioFactor(double e) {
@@ -136,11 +177,29 @@ struct ContactForce {
     return out;
 }
 
+/// JKR on a Hertz pair (the header's "JKR"): the contact radius a from δ, the Hertz stiffness
+/// and damping at a, the adhesion −√(8πW Y* a³) added after the Coulomb cap reads F_n.
+[[gnu::always_inline]] inline ContactForce jkrContact(const PairLaw& law, double mEff,
+                                                      const Vec3& n, double overlap,
+                                                      const Vec3& vRel, const Vec3& omegaRel,
+                                                      double rEff, double dt, Vec3& spring) {
+    const double a = jkrContactRadius(law, rEff, overlap);
+    const double sqrtMA = std::sqrt(mEff * a);
+    const double vn = vRel.dot(n);
+    double fn = law.hertzKn * (a * a * a) / rEff - law.hertzEtaN * sqrtMA * vn;
+    if ((law.features & kLimitForce) && fn < 0.0) fn = 0.0;
+    const double fnTotal = fn - law.jkrAdhesion * (a * std::sqrt(a));
+    const Vec3 vt = vRel - vn * n;
+    const Vec3 ft = mindlinTangential(law.hertzKt * a, law.hertzEtaT * sqrtMA,
+                                      law.mu * std::abs(fn), n, vt, dt, spring);
+    return finish(law, fn, fnTotal, n, ft, omegaRel, rEff);
+}
+
 /// Evaluates the law and advances the tangential spring ξ by one time step.
 /// @param law        the pair's parameters
 /// @param mEff       reduced mass m* (the particle's mass for a wall)
 /// @param n          unit normal into particle i
-/// @param overlap    δ > 0
+/// @param overlap    δ > 0 (JKR: δ > −δ_c, for a contact that formed at δ > 0)
 /// @param vRel       velocity of i relative to the other body at the contact point
 /// @param omegaRel   ω_i − ω_j (ω_i for a wall)
 /// @param rEff       R* = r_i r_j / (r_i + r_j) (r_i for a wall): Hertz and rolling resistance
@@ -156,6 +215,8 @@ struct ContactForce {
                                                            const Vec3& vRel, const Vec3& omegaRel,
                                                            double rEff, double areaOverPi,
                                                            double dt, Vec3& spring) {
+    if (law.features & kJkr)
+        return jkrContact(law, mEff, n, overlap, vRel, omegaRel, rEff, dt, spring);
     double kn = law.kn, kt = law.kt, etaN = law.etaN, etaT = law.etaT;
     if (law.hertz()) {
         // k ∝ √(R* δ) and η ∝ √(m* √(R* δ)): two square roots for the four coefficients.

@@ -49,6 +49,21 @@ void setHertz(const MaterialSpec& a, const MaterialSpec& b, PairLaw& law) {
     law.hertzEtaT = tsuji * std::sqrt(8.0 * law.shearEff);
 }
 
+/// JKR's constants for a Hertz pair of effective modulus Y* (contact_law.h): with W the work of
+/// adhesion, δ = a²/R* − √(2πW a / Y*) and F = 4/3 Y* a³/R* − √(8πW Y* a³); the contact breaks at
+/// δ_c = −(3/4) (π² W² R* / Y*²)^{1/3}. Parcels of ratio λ get W' = λ W (docs/coarse_grain.md):
+/// with R' = λ R it scales every length of the contact (a, δ_c, the resting overlap) by λ, the
+/// forces by λ² and the loop's energy by λ³, as the parcel's mass, so the sticking speed is
+/// the powder's. λ = 1: the scenario's W.
+void setJkr(double w, double lambda, PairLaw& law) {
+    law.features |= kJkr;
+    w *= lambda;
+    law.workOfAdhesion = w;
+    law.jkrIndent = std::sqrt(2.0 * M_PI * w / law.youngEff);
+    law.jkrAdhesion = std::sqrt(8.0 * M_PI * w * law.youngEff);
+    law.jkrBreak = 0.75 * std::cbrt(M_PI * M_PI * w * w / (law.youngEff * law.youngEff));
+}
+
 /// Refuses a pair whose law lacks an input, naming the section to complete.
 void checkInputs(const Scenario& s, const MaterialSpec& a, const MaterialSpec& b,
                  const PairSpec* pair, ContactModel model) {
@@ -69,6 +84,47 @@ void checkInputs(const Scenario& s, const MaterialSpec& a, const MaterialSpec& b
                         s.contact.where, what,
                         pair && pair->model ? fmt::format(" ({})", pair->where) : ""),
             "give [contact] normal_stiffness in N/m for the linear pairs");
+    }
+}
+
+/// Simplified JKR (k_c) or JKR (W) on the pair's law, or a refusal naming the key that its
+/// cohesion does not use or lacks.
+void setCohesion(const Scenario& s, const PairSpec* p, ContactModel model, CohesionModel cohesion,
+                 double cohesionDensity, double workOfAdhesion, double lambda, PairLaw& law) {
+    const std::string& where = p ? p->where : s.contact.where;
+    if (cohesion == CohesionModel::Sjkr) {
+        if (!(cohesionDensity > 0.0))
+            throw UsageError(fmt::format("{}: required key 'cohesion_energy_density' is missing "
+                                         "(cohesion = \"sjkr\")",
+                                         where),
+                             "give k_c in J/m³ (the cohesion force is k_c times the contact area)");
+        law.features |= kCohesion;
+        law.cohesion = cohesionDensity;
+    } else if (p && p->cohesionEnergyDensity) {
+        throw UsageError(
+            fmt::format("{}: key 'cohesion_energy_density': the pair has no "
+                        "simplified-JKR cohesion ([contact] cohesion = \"{}\")",
+                        p->where, s.contact.cohesion == CohesionModel::Jkr ? "jkr" : "none"),
+            "add cohesion = \"sjkr\" to the pair, or remove the key");
+    }
+    if (cohesion == CohesionModel::Jkr) {
+        if (model != ContactModel::Hertz)
+            throw UsageError(
+                fmt::format("{}: cohesion = \"jkr\" on a pair with the linear law", where),
+                "JKR adhesion acts on Hertz contacts: give the pair model = "
+                "\"hertz\", or use cohesion = \"sjkr\"");
+        if (!(workOfAdhesion > 0.0))
+            throw UsageError(fmt::format("{}: required key 'work_of_adhesion' is missing "
+                                         "(cohesion = \"jkr\")",
+                                         where),
+                             "give W in J/m² (twice the surface energy γ of like surfaces)");
+        setJkr(workOfAdhesion, lambda, law);
+    } else if (p && p->workOfAdhesion) {
+        throw UsageError(
+            fmt::format("{}: key 'work_of_adhesion': the pair has no JKR cohesion "
+                        "([contact] cohesion = \"{}\")",
+                        p->where, s.contact.cohesion == CohesionModel::Sjkr ? "sjkr" : "none"),
+            "add cohesion = \"jkr\" to the pair, or remove the key");
     }
 }
 
@@ -95,6 +151,7 @@ ContactTable::ContactTable(const Scenario& s) {
             ContactModel model = s.contact.model;
             CohesionModel cohesion = s.contact.cohesion;
             double cohesionDensity = s.contact.cohesionEnergyDensity;
+            double workOfAdhesion = s.contact.workOfAdhesion;
             bool limitForce = s.contact.limitForce;
             if (p) {
                 if (p->restitution) law.restitution = *p->restitution;
@@ -103,6 +160,7 @@ ContactTable::ContactTable(const Scenario& s) {
                 model = p->model.value_or(model);
                 cohesion = p->cohesion.value_or(cohesion);
                 cohesionDensity = p->cohesionEnergyDensity.value_or(cohesionDensity);
+                workOfAdhesion = p->workOfAdhesion.value_or(workOfAdhesion);
                 limitForce = p->limitForce.value_or(limitForce);
             }
             checkInputs(s, ma, mb, p, model);
@@ -114,21 +172,7 @@ ContactTable::ContactTable(const Scenario& s) {
                 law.betaSqrtKn = law.beta * std::sqrt(law.kn);
                 law.betaSqrtKt = law.beta * std::sqrt(law.kt);
             }
-            if (cohesion == CohesionModel::Sjkr) {
-                if (!(cohesionDensity > 0.0))
-                    throw UsageError(
-                        fmt::format("{}: required key 'cohesion_energy_density' is missing "
-                                    "(cohesion = \"sjkr\")",
-                                    p ? p->where : s.contact.where),
-                        "give k_c in J/m³ (the cohesion force is k_c times the contact area)");
-                law.features |= kCohesion;
-                law.cohesion = cohesionDensity;
-            } else if (p && p->cohesionEnergyDensity) {
-                throw UsageError(fmt::format("{}: key 'cohesion_energy_density': the pair has no "
-                                             "cohesion ([contact] cohesion = \"none\")",
-                                             p->where),
-                                 "add cohesion = \"sjkr\" to the pair, or remove the key");
-            }
+            setCohesion(s, p, model, cohesion, cohesionDensity, workOfAdhesion, lambda, law);
             if (limitForce) law.features |= kLimitForce;
             laws_[a * count_ + b] = law;
         }

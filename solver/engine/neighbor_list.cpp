@@ -110,6 +110,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     struct Found {
         std::vector<PairContact> pairs;
         std::vector<Vec3> springs;
+        std::vector<std::uint8_t> touching;  ///< the pair touched at the last force pass
     };
     std::vector<Found> blockWithin(blocks_), blockCross(blocks_);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, blocks_, 1), [&](const auto& range) {
@@ -145,6 +146,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
                                 Found& f = q / kBlockSize == b ? in : out;
                                 f.pairs.push_back({i, q});
                                 f.springs.push_back(spring);
+                                f.touching.push_back(h != nullptr);
                             }
                         }
                     }
@@ -158,17 +160,15 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
                       std::vector<std::uint32_t>& start) {
         pairs.clear();
         springs.clear();
+        touching.clear();
         start.assign(blocks_ + 1, 0);
         for (std::uint32_t b = 0; b < blocks_; ++b) {
             start[b] = static_cast<std::uint32_t>(pairs.size());
             pairs.insert(pairs.end(), found[b].pairs.begin(), found[b].pairs.end());
             springs.insert(springs.end(), found[b].springs.begin(), found[b].springs.end());
+            touching.insert(touching.end(), found[b].touching.begin(), found[b].touching.end());
         }
         start[blocks_] = static_cast<std::uint32_t>(pairs.size());
-        // A carried spring means the pair was touching; the force pass keeps the flag current.
-        touching.resize(springs.size());
-        for (std::size_t p = 0; p < springs.size(); ++p)
-            touching[p] = springs[p].squaredNorm() != 0.0;
     };
     gather(blockWithin, within, withinSpring, withinTouching, withinStart);
     gather(blockCross, cross, crossSpring, crossTouching, crossStart);
@@ -190,15 +190,18 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
 
 std::vector<PairHistory> NeighborList::history(const std::vector<std::uint64_t>& ids) const {
     std::vector<PairHistory> h;
-    auto collect = [&](const std::vector<PairContact>& list, const std::vector<Vec3>& springs) {
+    // The pairs that touched at the last force pass (the flag it keeps), springs or not: a JKR
+    // contact past δ = 0 holds only while it lasts.
+    auto collect = [&](const std::vector<PairContact>& list, const std::vector<Vec3>& springs,
+                       const std::vector<std::uint8_t>& touching) {
         for (std::size_t p = 0; p < list.size(); ++p) {
-            if (springs[p].squaredNorm() == 0.0) continue;
+            if (!touching[p]) continue;
             const std::uint64_t a = ids[list[p].i], b = ids[list[p].j];
             h.push_back({std::min(a, b), std::max(a, b), a < b ? springs[p] : Vec3(-springs[p])});
         }
     };
-    collect(within, withinSpring);
-    collect(cross, crossSpring);
+    collect(within, withinSpring, withinTouching);
+    collect(cross, crossSpring, crossTouching);
     std::sort(h.begin(), h.end(), [](const PairHistory& u, const PairHistory& v) {
         return u.idLow < v.idLow || (u.idLow == v.idLow && u.idHigh < v.idHigh);
     });

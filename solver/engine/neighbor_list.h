@@ -32,8 +32,9 @@ struct PairContact {
     std::uint32_t i, j;
 };
 
-/// A tangential spring keyed by the ids of its two particles (idLow < idHigh), for carrying
-/// history across list rebuilds and checkpoints. The spring is as seen from particle idLow.
+/// A contact keyed by the ids of its two particles (idLow < idHigh), for carrying history
+/// across list rebuilds and checkpoints: the pair touched at the last force pass, and its
+/// tangential spring is `spring`, as seen from particle idLow.
 struct PairHistory {
     std::uint64_t idLow, idHigh;
     Vec3 spring;
@@ -45,12 +46,13 @@ class NeighborList {
     /// @param radius  per slot
     /// @param ids     per slot, to look up carried-over history
     /// @param skin    m
-    /// @param history springs to carry over, sorted by (idLow, idHigh)
+    /// @param history contacts to carry over, sorted by (idLow, idHigh): each pair found in it
+    ///                starts touching, with its spring
     void build(const std::vector<Vec3>& positions, const std::vector<double>& radius,
                const std::vector<std::uint64_t>& ids, double skin,
                const std::vector<PairHistory>& history);
 
-    /// The non-zero springs of the current list, sorted by ids.
+    /// The contacts of the current list that touched at the last force pass, sorted by ids.
     std::vector<PairHistory> history(const std::vector<std::uint64_t>& ids) const;
 
     std::uint32_t blockCount() const { return blocks_; }

@@ -27,6 +27,8 @@
 #include <cstdint>
 #include <experimental/simd>
 
+#include <Eigen/Geometry>
+
 #include "solver/engine/contact_law.h"
 
 namespace sdfdem {
@@ -178,7 +180,29 @@ struct Lanes3 {
     where(hertz, ft.z) = f.z;
 }
 
-/// Evaluates the batch's kPairLanes contacts (all must touch: |d| < r_i + r_j).
+/// A JKR lane, computed alone: jkrContact()'s Newton iteration for the contact radius runs a
+/// different number of steps in each lane, and JKR contacts are few (the cohesive pairs that
+/// touch). It takes the lane's geometry (n, v_rel at the contact point) from the vector code,
+/// so that its result is the scalar law's on the same numbers.
+inline void jkrLane(const PairBatch& in, int k, double dt, const Vec3& n, const Vec3& vRel,
+                    PairBatchResult& out) {
+    const double ri = in.ri[k], rj = in.rj[k];
+    const double overlap = out.overlap[k];
+    const Vec3 wi(in.wix[k], in.wiy[k], in.wiz[k]), wj(in.wjx[k], in.wjy[k], in.wjz[k]);
+    Vec3 spring(in.sx[k], in.sy[k], in.sz[k]);
+    const ContactForce cf = jkrContact(*in.law[k], 1.0 / in.invMassSum[k], n, overlap, vRel,
+                                       wi - wj, ri * rj / (ri + rj), dt, spring);
+    const Vec3 nxft = n.cross(cf.tangential);
+    const Vec3 ti = -(ri - 0.5 * overlap) * nxft + cf.rollTorque;
+    const Vec3 tj = -(rj - 0.5 * overlap) * nxft - cf.rollTorque;
+    out.fx[k] = cf.force.x(), out.fy[k] = cf.force.y(), out.fz[k] = cf.force.z();
+    out.tix[k] = ti.x(), out.tiy[k] = ti.y(), out.tiz[k] = ti.z();
+    out.tjx[k] = tj.x(), out.tjy[k] = tj.y(), out.tjz[k] = tj.z();
+    out.sx[k] = spring.x(), out.sy[k] = spring.y(), out.sz[k] = spring.z();
+}
+
+/// Evaluates the batch's kPairLanes contacts (all must touch, |d| < r_i + r_j, or be JKR
+/// contacts that still hold, jkrHolds()).
 /// @param in   the pairs, every lane filled (padFrom for a partial batch)
 /// @param dt   time step, s
 /// @param out  per-lane results
@@ -321,6 +345,17 @@ struct Lanes3 {
     xiz.copy_to(out.sz, aligned);
     overlap.copy_to(out.overlap, aligned);
     (overlap / stdx::min(ri, rj)).copy_to(out.overlapRatio, aligned);
+
+    // JKR lanes: what the vector code computed for them (Hertz at a negative δ) is replaced.
+    if (features & kJkr) {
+        alignas(32) double n3[3][kPairLanes], v3[3][kPairLanes];
+        nx.copy_to(n3[0], aligned), ny.copy_to(n3[1], aligned), nz.copy_to(n3[2], aligned);
+        vx.copy_to(v3[0], aligned), vy.copy_to(v3[1], aligned), vz.copy_to(v3[2], aligned);
+        for (int k = 0; k < kPairLanes; ++k)
+            if (in.law[k]->features & kJkr)
+                jkrLane(in, k, dt, Vec3(n3[0][k], n3[1][k], n3[2][k]),
+                        Vec3(v3[0][k], v3[1][k], v3[2][k]), out);
+    }
 }
 
 }  // namespace sdfdem

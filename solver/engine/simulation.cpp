@@ -87,6 +87,8 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
     skin_ = sim.skin >= 0.0 ? sim.skin : 0.1 * dMax;
     if (!(skin_ > 0.0)) skin_ = 1e-5;  // no particles yet: any positive skin works
 
+    checkJkrBreakWithinSkin(0.5 * dMax);
+
     const TimeStepReport ts = checkTimeStep(scenario_, table_, warn_);
     contactTime_ = ts.contactTime;
 
@@ -119,6 +121,9 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
         }
         walls_.push_back(std::move(wall));
     }
+    if (walls_.size() > 65535)  // WallContact keeps the wall in 16 bits
+        throw UsageError(fmt::format("{} walls: at most 65535 are supported", walls_.size()),
+                         "merge walls that do not move relative to each other into one grid");
     wallNow_.resize(walls_.size());
     wallAtRebuild_.resize(walls_.size());
     insertionDone_.assign(scenario_.insertions.size(), 0);
@@ -228,6 +233,26 @@ void Simulation::checkStreamRegionsAreFree() const {
     }
 }
 
+void Simulation::checkJkrBreakWithinSkin(double rMax) const {
+    // A JKR contact holds until the gap reaches δ_c. A rebuild lists the pairs and wall contacts
+    // closer than the skin, so a contact that still holds must be within it.
+    for (std::uint32_t a = 0; a < table_.materialCount(); ++a)
+        for (std::uint32_t b = 0; b < table_.materialCount(); ++b) {
+            const PairLaw& law = table_.law(a, b);
+            if (!(law.features & kJkr)) continue;
+            const double breakGap = law.jkrBreak * std::cbrt(rMax);
+            if (breakGap >= skin_)
+                throw UsageError(
+                    fmt::format("{}: the JKR contact of '{}'/'{}' breaks at gaps up to {:.3g} m "
+                                "(W = {:.3g} J/m²), beyond the neighbour skin {:.3g} m",
+                                scenario_.contact.where, table_.names()[a], table_.names()[b],
+                                breakGap, law.workOfAdhesion, skin_),
+                    fmt::format("give [simulation] skin > {:.3g} m, or a smaller "
+                                "work_of_adhesion",
+                                breakGap));
+        }
+}
+
 void Simulation::takeHistory() {
     if (historyTaken_) return;
     pendingPairHistory_ = pairs_.history(particles_.id);
@@ -303,9 +328,12 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
         const WallKinematics& kin = wallNow_[c.wall];
         WallSample s;
         const double r = radius[i];
+        const PairLaw& law = walls_[c.wall].laws[material[i]];
+        // Touching, or a JKR contact that holds past δ = 0 (contact_law.h).
         if (!walls_[c.wall].shape.sample(kin.pose.toWall(x[i]), wallContacts_.cells[k], s) ||
-            s.phi >= r) {
+            (s.phi >= r && !(c.touching && (law.features & kJkr) && jkrHolds(law, r, r - s.phi)))) {
             c.spring.setZero();
+            c.touching = 0;
             continue;
         }
         if (s.phi < 0.0 && lastInside != i) {
@@ -317,8 +345,10 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
             // Deep inside the wall's material, where the grid holds a constant: there is no
             // direction to push. The particle is counted as inside and gets no force.
             c.spring.setZero();
+            c.touching = 0;
             continue;
         }
+        c.touching = 1;
         // Contact with the wall: δ = r − φ, n = R ∇φ/|∇φ| (out of the wall, into i).
         const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
         const double overlap = r - s.phi;
@@ -326,9 +356,8 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
         const Vec3 contactPoint = x[i] - a * n;
         const Vec3 vRel = v[i] - (a * w[i]).cross(n) - kin.velocityAt(contactPoint);
         // The overlap's circle on the wall: a² = r² − (r − δ)² = δ (2r − δ).
-        const ContactForce cf =
-            evaluateContact(walls_[c.wall].laws[material[i]], mass[i], n, overlap, vRel, w[i], r,
-                            overlap * (2.0 * r - overlap), dt, c.spring);
+        const ContactForce cf = evaluateContact(law, mass[i], n, overlap, vRel, w[i], r,
+                                                overlap * (2.0 * r - overlap), dt, c.spring);
         force[i] += cf.force;
         torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
         // Newton's third law: the wall gets −F at the contact point and −M_r.
@@ -396,9 +425,14 @@ void Simulation::blockForces(std::uint32_t b) {
             const Vec3 d = x[i] - x[j];
             const double ri = radius[i], rj = radius[j];
             const double reach = ri + rj;
-            if (d.squaredNorm() < reach * reach) {
+            const double dist2 = d.squaredNorm();
+            const PairLaw* const law = &laws[material[i] * materials + material[j]];
+            // Touching, or a JKR contact that holds past δ = 0 (contact_law.h).
+            if (dist2 < reach * reach ||
+                (touching[p] && (law->features & kJkr) &&
+                 jkrHolds(*law, ri * rj / reach, reach - std::sqrt(dist2)))) {
                 batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
-                                 invMass[j], &laws[material[i] * materials + material[j]]);
+                                 invMass[j], law);
                 lanePairs[cur][n] = p;
                 if (++n == kPairLanes) {
                     if (previousFull) evaluate(cur ^ 1, kPairLanes);
@@ -588,17 +622,9 @@ Simulation::ContactState Simulation::contactState() const {
     };
     countPairs(pairs_.within, pairs_.withinTouching);
     countPairs(pairs_.cross, pairs_.crossTouching);
-    // A wall contact touches when the force pass gave it a force: the same test at the same
-    // positions and poses.
-    for (std::size_t k = 0; k < wallContacts_.contacts.size(); ++k) {
-        const WallContact& c = wallContacts_.contacts[k];
-        const std::uint32_t i = c.particle;
-        WallSample s;
-        WallCell cell = wallContacts_.cells[k];
-        if (walls_[c.wall].shape.sample(wallNow_[c.wall].pose.toWall(P.position[i]), cell, s) &&
-            s.phi < P.radius[i] && s.gradient.norm() > 1e-6)
-            ++out.coordination[i];
-    }
+    // The force pass flags the wall contacts it gave a force (JKR ones past δ = 0 included).
+    for (const WallContact& c : wallContacts_.contacts)
+        if (c.touching) ++out.coordination[c.particle];
     return out;
 }
 
@@ -766,12 +792,16 @@ std::string Simulation::stateHash() const {
         put(particles_.velocity[k].data(), 3 * sizeof(double));
         put(particles_.angularVelocity[k].data(), 3 * sizeof(double));
     }
+    // The non-zero springs alone: the hash is defined over them (whether a contact without a
+    // spring touches shows in the next step's positions).
     for (const PairHistory& h : pairs_.history(particles_.id)) {
+        if (h.spring.squaredNorm() == 0.0) continue;
         put(&h.idLow, sizeof h.idLow);
         put(&h.idHigh, sizeof h.idHigh);
         put(h.spring.data(), 3 * sizeof(double));
     }
     for (const WallHistory& h : wallContacts_.history(particles_.id)) {
+        if (h.spring.squaredNorm() == 0.0) continue;
         put(&h.id, sizeof h.id);
         put(&h.wall, sizeof h.wall);
         put(h.spring.data(), 3 * sizeof(double));

@@ -177,6 +177,9 @@ class Simulation {
     void addInserted(const std::vector<NewParticle>& placed, std::size_t k);
     /// UsageError for a stream region with no room outside the walls (at their start poses).
     void checkStreamRegionsAreFree() const;
+    /// Refuses JKR pairs whose break gap δ_c (for particles of radius ≤ rMax) is not within the
+    /// skin: the neighbour lists would drop a contact that still holds.
+    void checkJkrBreakWithinSkin(double rMax) const;
     void takeHistory();
     void rebuild(bool reorder, const std::vector<Vec3>* listPositions);
     void rebuildNow(bool reorder);

@@ -78,7 +78,9 @@ void WallContactList::build(const std::vector<Vec3>& x, const std::vector<double
                         if (!walls[w].shape.sample(q, cell, s) || s.phi >= reach) continue;
                     }
                     const Vec3* h = findWallHistory(history, ids[p], w);
-                    perBlock[b].push_back({p, w, h ? *h : Vec3::Zero()});
+                    perBlock[b].push_back({p, static_cast<std::uint16_t>(w),
+                                           static_cast<std::uint8_t>(h != nullptr),
+                                           h ? *h : Vec3::Zero()});
                     perBlockCells[b].push_back(cell);
                     perBlockIds[b].push_back(ids[p]);
                 }
@@ -102,7 +104,7 @@ void WallContactList::build(const std::vector<Vec3>& x, const std::vector<double
 std::vector<WallHistory> WallContactList::history(const std::vector<std::uint64_t>& ids) const {
     std::vector<WallHistory> h;
     for (const WallContact& c : contacts)
-        if (c.spring.squaredNorm() != 0.0) h.push_back({ids[c.particle], c.wall, c.spring});
+        if (c.touching) h.push_back({ids[c.particle], c.wall, c.spring});
     std::sort(h.begin(), h.end(), [](const WallHistory& a, const WallHistory& b) {
         return historyLess(a, b.id, b.wall);
     });

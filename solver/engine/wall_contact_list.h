@@ -20,10 +20,14 @@ namespace sdfdem {
 
 struct WallContact {
     std::uint32_t particle;  ///< slot
-    std::uint32_t wall;
+    std::uint16_t wall;
+    /// 1 while the particle touches the wall (the force pass keeps it current): a JKR contact
+    /// holds past δ = 0 only if it formed (contact_law.h).
+    std::uint8_t touching;
     Vec3 spring;  ///< tangential history ξ, m
 };
 
+/// A contact that touched at the last force pass, carried across a rebuild by its particle's id.
 struct WallHistory {
     std::uint64_t id;
     std::uint32_t wall;

@@ -38,7 +38,7 @@ MaterialSpec readMaterial(const Section& s, Names& names) {
 const std::vector<std::pair<std::string_view, ContactModel>> kModels = {
     {"linear", ContactModel::Linear}, {"hertz", ContactModel::Hertz}};
 const std::vector<std::pair<std::string_view, CohesionModel>> kCohesions = {
-    {"none", CohesionModel::None}, {"sjkr", CohesionModel::Sjkr}};
+    {"none", CohesionModel::None}, {"sjkr", CohesionModel::Sjkr}, {"jkr", CohesionModel::Jkr}};
 
 /// "[[pair]] ['steel', 'glass']" when the materials can be read, else "[[pair]] #2".
 std::string pairLabel(const toml::table& t, std::size_t index) {
@@ -75,9 +75,20 @@ PairSpec readPair(const Section& s, const Names& materials, PairsSeen& seen) {
     p.model = s.choice<ContactModel>("model", kModels);
     p.cohesion = s.choice<CohesionModel>("cohesion", kCohesions);
     p.cohesionEnergyDensity = s.number("cohesion_energy_density", Range::Positive);
-    if (p.cohesion == CohesionModel::None && p.cohesionEnergyDensity)
-        s.fail("cohesion_energy_density", "this pair has cohesion = \"none\"",
-               "remove the key, or set cohesion = \"sjkr\"");
+    p.workOfAdhesion = s.number("work_of_adhesion", Range::Positive);
+    // A key the pair's own cohesion does not use is refused here; one the cohesion it takes
+    // from [contact] does not use, by the contact table.
+    if (p.cohesion) {
+        const auto refuse = [&](const char* name, const char* model, const char* fix) {
+            s.fail(name, fmt::format("this pair has cohesion = \"{}\"", model), fix);
+        };
+        if (*p.cohesion != CohesionModel::Sjkr && p.cohesionEnergyDensity)
+            refuse("cohesion_energy_density", *p.cohesion == CohesionModel::Jkr ? "jkr" : "none",
+                   "remove the key, or set cohesion = \"sjkr\"");
+        if (*p.cohesion != CohesionModel::Jkr && p.workOfAdhesion)
+            refuse("work_of_adhesion", *p.cohesion == CohesionModel::Sjkr ? "sjkr" : "none",
+                   "remove the key, or set cohesion = \"jkr\"");
+    }
     p.limitForce = s.boolean("limit_force");
     p.where = s.where();
     return p;
@@ -89,7 +100,7 @@ ContactSpec readContact(const SourceFile& f, const toml::table& t) {
     const Section s(f, t, "[contact]", "",
                     {"model", "normal_stiffness", "tangential_stiffness", "damping",
                      "normal_damping", "tangential_damping", "impact_speed", "cohesion",
-                     "cohesion_energy_density", "limit_force"});
+                     "cohesion_energy_density", "work_of_adhesion", "limit_force"});
     ContactSpec c;
     const auto model = s.choice<ContactModel>("model", kModels);
     c.model = model.value_or(ContactModel::Linear);
@@ -118,12 +129,23 @@ ContactSpec readContact(const SourceFile& f, const toml::table& t) {
     }
     const auto cohesion = s.choice<CohesionModel>("cohesion", kCohesions);
     c.cohesion = cohesion.value_or(CohesionModel::None);
-    const bool sjkr = c.cohesion == CohesionModel::Sjkr;
-    s.rejectKeysNotFor("cohesion", sjkr ? "sjkr" : "none", cohesion.has_value(),
-                       {{"cohesion_energy_density", {"sjkr"}}});
+    const bool sjkr = c.cohesion == CohesionModel::Sjkr, jkr = c.cohesion == CohesionModel::Jkr;
+    if (jkr && !hertz)
+        s.fail("cohesion", "JKR adhesion acts on Hertz contacts: it needs model = \"hertz\"",
+               "add model = \"hertz\" (with each material's youngs_modulus), or use "
+               "cohesion = \"sjkr\"");
+    s.rejectKeysNotFor("cohesion",
+                       sjkr  ? "sjkr"
+                       : jkr ? "jkr"
+                             : "none",
+                       cohesion.has_value(),
+                       {{"cohesion_energy_density", {"sjkr"}}, {"work_of_adhesion", {"jkr"}}});
     if (sjkr)
         c.cohesionEnergyDensity =
             s.requiredNumber("cohesion_energy_density", Range::Positive, "cohesion = \"sjkr\"");
+    if (jkr)
+        c.workOfAdhesion =
+            s.requiredNumber("work_of_adhesion", Range::Positive, "cohesion = \"jkr\"");
     c.limitForce = s.boolean("limit_force").value_or(false);
     c.where = s.where();
     return c;
@@ -151,11 +173,11 @@ std::vector<PairSpec> readPairs(const SourceFile& f, const toml::table& root,
     std::vector<PairSpec> pairs;
     PairsSeen seen;
     forEachElement(root, "pair", [&](const toml::table& t, std::size_t i) {
-        pairs.push_back(
-            readPair(Section(f, t, pairLabel(t, i), "",
-                             {"materials", "restitution", "friction", "rolling_friction", "model",
-                              "cohesion", "cohesion_energy_density", "limit_force"}),
-                     materials, seen));
+        pairs.push_back(readPair(
+            Section(f, t, pairLabel(t, i), "",
+                    {"materials", "restitution", "friction", "rolling_friction", "model",
+                     "cohesion", "cohesion_energy_density", "work_of_adhesion", "limit_force"}),
+            materials, seen));
     });
     return pairs;
 }

@@ -43,8 +43,9 @@ struct DomainSpec {
 
 /// The normal law of a pair (contact_law.h).
 enum class ContactModel { Linear, Hertz };
-/// Cohesion of a pair: none, or simplified JKR (F = k_c × contact area).
-enum class CohesionModel { None, Sjkr };
+/// Cohesion of a pair: none, simplified JKR (F = k_c × contact area), or JKR (work of adhesion
+/// W; the contact survives past δ = 0 until pull-off).
+enum class CohesionModel { None, Sjkr, Jkr };
 
 struct ContactSpec {
     ContactModel model = ContactModel::Linear;  ///< every pair's, unless its [[pair]] says
@@ -56,6 +57,7 @@ struct ContactSpec {
     double tangentialDamping = 0.0;  ///< η_t, N s/m, absolute damping only
     CohesionModel cohesion = CohesionModel::None;
     double cohesionEnergyDensity = 0.0;  ///< k_c, J/m³ (simplified JKR)
+    double workOfAdhesion = 0.0;         ///< W, J/m² (JKR)
     bool limitForce = false;             ///< F_n clipped at zero for every pair
     /// m/s: the impact speed of the Hertz time-step check; < 0: the solver derives one
     /// (time_step_check.h)
@@ -86,6 +88,7 @@ struct PairSpec {
     std::optional<ContactModel> model;
     std::optional<CohesionModel> cohesion;
     std::optional<double> cohesionEnergyDensity;  ///< J/m³
+    std::optional<double> workOfAdhesion;         ///< J/m²
     std::optional<bool> limitForce;
     std::string where;
 };
