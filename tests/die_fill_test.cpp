@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "solver/diefill/die_fill.h"
 #include "solver/diefill/die_fill_fields.h"
 #include "solver/diefill/die_fill_pictures.h"
@@ -175,6 +176,83 @@ TEST(DieFill, FrontProjectedAreaOfOneLayerIsNPiRSquaredAndItsProfileTheLayersTop
     const int column = static_cast<int>((-0.004 + 0.006) / profile.du);  // x = −4 mm
     ASSERT_GT(profile.nu, column);
     EXPECT_NEAR(profile.value[column], top, profile.du);
+}
+
+// Suction filling: the punch goes down by `travel` while the shoe travels from `from` to `to`,
+// at travel / (to − from) × the shoe's speed, from the stroke's start on (also after a restart,
+// which starts the stroke through the same DieFill::restore).
+TEST(DieFill, ThePunchGoesDownInStepWithTheShoe) {
+    Scenario s = dieScenario({{0, 0, 0.002}});
+    s.walls.push_back(test::planeWall("punch", {0, 0, -0.002}, {0, 0, 1}));
+    s.dieFill.punchWall = "punch";
+    s.dieFill.punchTravel = 0.004;
+    s.dieFill.punchFrom = 0.002;
+    s.dieFill.punchTo = 0.006;
+    s.dieFill.shoeSpeed = 0.1;
+    Simulation sim(s);
+    sim.initialize();
+    DieFill fill(s, sim);
+    DieFillState stroke;
+    stroke.strokeStart = 0.03;
+    stroke.phase = static_cast<int>(DieFillPhase::Stroke);
+    fill.restore(stroke, sim);
+    const WallMotion& punch = sim.walls()[2].motion;
+    // The shoe reaches 2 mm at 0.05 s and 6 mm at 0.09 s.
+    EXPECT_EQ(punch.at(0.045).pose.translation.z(), 0.0);
+    EXPECT_NEAR(punch.at(0.07).pose.translation.z(), -0.002, 1e-12);
+    EXPECT_NEAR(punch.at(0.07).velocity.z(), -0.1, 1e-12);
+    EXPECT_NEAR(punch.at(0.2).pose.translation.z(), -0.004, 1e-12);
+    EXPECT_EQ(punch.at(0.2).velocity.z(), 0.0);
+    EXPECT_NEAR(sim.walls()[1].motion.at(0.07).pose.translation.x(), 0.004, 1e-12);  // the shoe
+}
+
+TEST(DieFill, APunchThatIsTheShoeOrOutlastsTheStrokeIsRefused) {
+    const std::string base = R"([simulation]
+time_step = 1e-6
+end_time = 0.1
+[domain]
+min = [-0.03, -0.03, -0.03]
+max = [0.03, 0.03, 0.03]
+[contact]
+normal_stiffness = 1000.0
+[[material]]
+name = "steel"
+density = 7800.0
+[[wall]]
+name = "table"
+plane = { point = [0, 0, 0], normal = [0, 0, 1] }
+material = "steel"
+[[wall]]
+name = "shoe"
+plane = { point = [0, 0, 0.02], normal = [0, 0, -1] }
+material = "steel"
+[[wall]]
+name = "punch"
+plane = { point = [0, 0, -0.004], normal = [0, 0, 1] }
+material = "steel"
+[die_fill]
+die = "table"
+shoe = "shoe"
+cavity = { min = [-0.01, -0.01, -0.01], max = [0.01, 0.01, 0.0] }
+shoe_inner = { min = [-0.01, -0.01, 0.0], max = [0.01, 0.01, 0.01] }
+stroke = 0.05
+)";
+    auto errorOf = [&](const std::string& punch) {
+        try {
+            parseScenario(base + punch, "fill.toml");
+        } catch (const UsageError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    EXPECT_NE(errorOf("punch = { wall = \"shoe\", travel = 0.008, to = 0.02 }\n")
+                  .find("[die_fill] key 'punch.wall': wall 'shoe' is the die or the shoe"),
+              std::string::npos)
+        << errorOf("punch = { wall = \"shoe\", travel = 0.008, to = 0.02 }\n");
+    EXPECT_NE(errorOf("punch = { wall = \"punch\", travel = 0.008, from = 0.01, to = 0.06 }\n")
+                  .find("key 'punch.to': 0.06 m is beyond the stroke, 0.05 m"),
+              std::string::npos)
+        << errorOf("punch = { wall = \"punch\", travel = 0.008, from = 0.01, to = 0.06 }\n");
 }
 
 TEST(DieFill, AParticleInsideTheTableBreaksTheMassBalance) {

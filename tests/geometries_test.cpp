@@ -94,6 +94,10 @@ std::vector<Part> parts() {
                     Vector3d(-15, -15, 0.2), Vector3d(15, 15, 15.2)});
     list.push_back({"validation/pedestal.stl", pi * 40 * 40 * 10, 0, Vector3d(-40, -40, -10),
                     Vector3d(40, 40, 0)});
+    // The suction-fill die: a through-hole, and the punch that stands in it.
+    list.push_back({"die_through.stl", kPlate - pi * 8 * 8 * 20, 0, tableLo, tableHi});
+    list.push_back(
+        {"punch.stl", pi * 7.9 * 7.9 * 20, 0, Vector3d(-7.9, -7.9, -20), Vector3d(7.9, 7.9, 0)});
     return list;
 }
 

@@ -87,6 +87,7 @@ DieFill::DieFill(const Scenario& scenario, Simulation& sim) : spec_(scenario.die
     SDFDEM_ASSERT(spec_.enabled, "a DieFill needs a [die_fill] section");
     die_ = wallIndex(sim, spec_.dieWall);
     shoe_ = wallIndex(sim, spec_.shoeWall);
+    if (!spec_.punchWall.empty()) punch_ = wallIndex(sim, spec_.punchWall);
     gravity_ = toVec(scenario.simulation.gravity).norm();
     // The grid's box reaches one voxel plus the exterior band beyond the solid.
     const WallShape& table = sim.walls()[die_].shape;
@@ -212,6 +213,16 @@ void DieFill::startStroke(Simulation& sim, double time) {
     m.start = time;
     m.stop = time + spec_.stroke / spec_.shoeSpeed;
     sim.setWallMotion(shoe_, m);
+    if (punch_ == kNoPunch) return;
+    // The punch follows the shoe like a cam: down by `travel` while the shoe goes from `from`
+    // to `to`.
+    MotionSpec down;
+    down.type = MotionSpec::Type::Velocity;
+    down.velocity = {0.0, 0.0,
+                     -spec_.punchTravel / (spec_.punchTo - spec_.punchFrom) * spec_.shoeSpeed};
+    down.start = time + spec_.punchFrom / spec_.shoeSpeed;
+    down.stop = time + spec_.punchTo / spec_.shoeSpeed;
+    sim.setWallMotion(punch_, down);
 }
 
 void DieFill::afterStep(Simulation& sim) {

@@ -97,7 +97,8 @@ class DieFill {
     double reducedKineticEnergy(const Simulation& sim, Select select) const;
 
     DieFillSpec spec_;
-    std::size_t die_ = 0, shoe_ = 0;
+    static constexpr std::size_t kNoPunch = ~std::size_t{0};
+    std::size_t die_ = 0, shoe_ = 0, punch_ = kNoPunch;
     double cavityVolume_ = 0.0;
     Vec3 footprintMin_, footprintMax_;  ///< the table's extent in its own frame (x, y used)
     double meanMass_ = 0.0, meanDiameter_ = 0.0, gravity_ = 9.81;

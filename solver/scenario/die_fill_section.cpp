@@ -46,6 +46,36 @@ void readFrontViews(const Section& s, DieFillSpec& d) {
     std::sort(d.frontViews.begin(), d.frontViews.end());
 }
 
+/// punch = { wall, travel, from, to }: the lower punch of a suction fill.
+void readPunch(const Section& s, const std::vector<WallSpec>& walls, DieFillSpec& d) {
+    const auto punch = s.table("punch", {"wall", "travel", "from", "to"});
+    if (!punch) return;
+    d.punchWall = wallRef(*punch, "wall", walls);
+    if (d.punchWall == d.dieWall || d.punchWall == d.shoeWall)
+        punch->fail("wall", fmt::format("wall '{}' is the die or the shoe", d.punchWall),
+                    "the punch is a wall of its own, inside the die's through-hole");
+    for (const WallSpec& w : walls)
+        if (w.name == d.punchWall && w.motion.type != MotionSpec::Type::Fixed)
+            punch->fail("wall",
+                        fmt::format("wall '{}' has its own [wall.motion]; [die_fill] moves the "
+                                    "punch itself",
+                                    d.punchWall),
+                        "remove the punch's motion table");
+    d.punchTravel = punch->requiredNumber("travel", Range::Positive);
+    d.punchFrom = punch->number("from", 0.0, Range::NonNegative);
+    d.punchTo = punch->requiredNumber("to", Range::Positive);
+    if (!(d.punchTo > d.punchFrom))
+        punch->fail("to",
+                    fmt::format("{} m is not past from = {} m", formatNumber(d.punchTo),
+                                formatNumber(d.punchFrom)),
+                    "the punch moves while the shoe travels from `from` to `to`");
+    if (d.punchTo > d.stroke)
+        punch->fail("to",
+                    fmt::format("{} m is beyond the stroke, {} m", formatNumber(d.punchTo),
+                                formatNumber(d.stroke)),
+                    "the punch must be down before the shoe stops");
+}
+
 }  // namespace
 
 DieFillSpec readDieFill(const SourceFile& f, const toml::table& t,
@@ -53,7 +83,7 @@ DieFillSpec readDieFill(const SourceFile& f, const toml::table& t,
     const Section s(
         f, t, "[die_fill]", "",
         {"die", "shoe", "cavity", "shoe_inner", "shoe_speed", "stroke", "settled_kinetic_energy",
-         "rest_kinetic_energy", "min_settle_time", "measure_interval", "front_views"});
+         "rest_kinetic_energy", "min_settle_time", "measure_interval", "front_views", "punch"});
     DieFillSpec d;
     d.enabled = true;
     d.where = s.where();
@@ -78,6 +108,7 @@ DieFillSpec readDieFill(const SourceFile& f, const toml::table& t,
     d.minSettleTime = s.number("min_settle_time", d.minSettleTime, Range::NonNegative);
     d.measureInterval = s.number("measure_interval", d.measureInterval, Range::Positive);
     readFrontViews(s, d);
+    readPunch(s, walls, d);
     return d;
 }
 

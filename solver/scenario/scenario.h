@@ -201,6 +201,11 @@ struct DieFillSpec {
     /// high-speed camera would keep; the settled state, the stroke's end and the end are
     /// always drawn.
     std::vector<double> frontViews{0.5};
+    /// Suction filling: a lower punch (a wall) drawn down by `punchTravel` while the shoe
+    /// travels from `punchFrom` to `punchTo` (m of the stroke), like a cam on a rotary press:
+    /// its speed is punchTravel / (punchTo − punchFrom) × shoeSpeed. Empty: no punch.
+    std::string punchWall;
+    double punchTravel = 0.0, punchFrom = 0.0, punchTo = 0.0;  ///< m
     std::string where;
 };
 
