@@ -11,3 +11,8 @@ target_link_libraries(coarse_grain_measure PRIVATE sdfdem_output sdfdem_imaging 
 add_executable(diefill_snapshot diefill/diefill_snapshot.cpp)
 target_link_libraries(diefill_snapshot PRIVATE sdfdem_output sdfdem_core CLI11::CLI11 fmt::fmt
                       sdfdem_warnings)
+
+# bench/cohesion and the suction fill (docs/diefill.md): several sweeps on one plot, with fits.
+add_executable(sweep_compare diefill/sweep_compare.cpp)
+target_link_libraries(sweep_compare PRIVATE sdfdem_diefill sdfdem_imaging CLI11::CLI11 fmt::fmt
+                      sdfdem_warnings)
