@@ -19,6 +19,13 @@ namespace sdfdem {
 
 namespace {
 
+/// A pair apart by √dist2 that touched at the last step still touches if its law is JKR and
+/// the gap has not reached the break (contact_law.h's jkrHolds). Out of line: it is the pair
+/// loop's cold path (pairs that just parted), kept out of the loop's code.
+[[gnu::noinline]] bool jkrContactHolds(const PairLaw& law, double ri, double rj, double dist2) {
+    return (law.features & kJkr) && jkrHolds(law, ri * rj / (ri + rj), ri + rj - std::sqrt(dist2));
+}
+
 Vec3 toVec(const Vec3Spec& v) {
     return Vec3(v[0], v[1], v[2]);
 }
@@ -400,12 +407,15 @@ void Simulation::blockForces(std::uint32_t b) {
     // alternate: a full batch is evaluated only once the next one is full, so that its lanes,
     // stored one number at a time, are read back as vectors long after (a vector load right
     // behind the narrow stores it reads waits for them to retire). A lambda, not a function of
-    // its own: inlined here, the loop keeps its bounds and lane counter in registers.
+    // its own, and forced inline: inlined here, the loop keeps its bounds and lane counter in
+    // registers (left to itself, GCC stopped inlining one of its two uses once the JKR test
+    // made it larger: 7 % slower on the linear lattice).
     PairBatch batches[2];
     std::uint32_t lanePairs[2][kPairLanes];
     PairBatchResult res;
     auto forTouchingPairs = [&](const PairContact* list, Vec3* springs, std::uint8_t* touching,
-                                std::uint32_t begin, std::uint32_t end, auto&& apply) {
+                                std::uint32_t begin, std::uint32_t end, auto&& apply)
+        __attribute__((always_inline)) {
         int cur = 0, n = 0;
         bool previousFull = false;
         auto evaluate = [&](int which, int count) {
@@ -426,13 +436,13 @@ void Simulation::blockForces(std::uint32_t b) {
             const double ri = radius[i], rj = radius[j];
             const double reach = ri + rj;
             const double dist2 = d.squaredNorm();
-            const PairLaw* const law = &laws[material[i] * materials + material[j]];
-            // Touching, or a JKR contact that holds past δ = 0 (contact_law.h).
+            // Touching, or a JKR contact that holds past δ = 0 (contact_law.h). The law is
+            // looked up only for the pairs that need it: most candidates do not touch.
             if (dist2 < reach * reach ||
-                (touching[p] && (law->features & kJkr) &&
-                 jkrHolds(*law, ri * rj / reach, reach - std::sqrt(dist2)))) {
+                (touching[p] &&
+                 jkrContactHolds(laws[material[i] * materials + material[j]], ri, rj, dist2))) {
                 batches[cur].set(n, d, ri, rj, v[i] - v[j], w[i], w[j], springs[p], invMass[i],
-                                 invMass[j], law);
+                                 invMass[j], &laws[material[i] * materials + material[j]]);
                 lanePairs[cur][n] = p;
                 if (++n == kPairLanes) {
                     if (previousFull) evaluate(cur ^ 1, kPairLanes);
