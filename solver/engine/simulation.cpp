@@ -644,15 +644,14 @@ std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_
     const WallKinematics& kin = wallNow_[w];
     for (std::size_t k = 0; k < wallContacts_.contacts.size(); ++k) {
         const WallContact& c = wallContacts_.contacts[k];
-        if (c.wall != w) continue;
+        // The force pass flagged the contacts it gave a force, at these positions and poses.
+        if (c.wall != w || !c.touching) continue;
         const std::uint32_t i = c.particle;
         const double r = P.radius[i];
         WallSample s;
         WallCell cell = wallContacts_.cells[k];
-        if (!walls_[w].shape.sample(kin.pose.toWall(P.position[i]), cell, s) || s.phi >= r)
-            continue;
+        if (!walls_[w].shape.sample(kin.pose.toWall(P.position[i]), cell, s)) continue;
         const double gradNorm = s.gradient.norm();
-        if (!(gradNorm > 1e-6)) continue;
         // As wallForces(), on a copy of the spring.
         const Vec3 n = kin.pose.rotation * (s.gradient * (1.0 / gradNorm));
         const double overlap = r - s.phi, a = r - 0.5 * overlap;
