@@ -69,6 +69,7 @@ add_executable(solver_tests
   simulation_test.cpp
   coarse_grain_test.cpp
   contact_models_test.cpp
+  contact_record_test.cpp
   liggghts_comparison_test.cpp
   wall_shape_test.cpp
   crease_planes_test.cpp

@@ -470,6 +470,31 @@ TEST(SdfdemCommandLine, VersionAndThreads) {
     EXPECT_EQ(j["final"]["step"].get<int>(), 1000);
 }
 
+// [output] contacts = true: every snapshot holds the contact dataset, with as many pairs and
+// wall contacts as the run's final statistics count, and snapshots.xdmf draws it.
+TEST(SdfdemRun, ContactsTrueWritesTheContactDatasetOfEverySnapshot) {
+    const auto dir = test::freshDirectory("sdfdem_contacts");
+    std::string text = slurp(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
+    const std::size_t output = text.find("[output]\n");
+    ASSERT_NE(output, std::string::npos);
+    text.insert(output + 9, "contacts = true\n");
+    const auto scenario = writeFile(dir / "contacts.toml", text);
+    const fs::path out = dir / "out";
+    const ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q -o " + out.string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+    const Hdf5File last = Hdf5File::openReadOnly(out / "snapshots" / "000001.h5");
+    EXPECT_EQ(last.datasetShape("/contacts/pairs/force"),
+              (Hdf5Shape{j["final"]["pair_contacts"].get<std::uint64_t>(), 3}));
+    EXPECT_EQ(last.datasetShape("/contacts/walls/force"),
+              (Hdf5Shape{j["final"]["wall_contacts"].get<std::uint64_t>(), 3}));
+    EXPECT_EQ(last.readStrings("/contacts/walls/wall_names"),
+              (std::vector<std::string>{"floor", "left", "pusher", "front", "back"}));
+    const std::string xdmf = slurp(out / "snapshots.xdmf");
+    EXPECT_NE(xdmf.find("<Grid Name=\"contacts\""), std::string::npos);
+    EXPECT_NE(xdmf.find("<Grid Name=\"wall_contacts\""), std::string::npos);
+}
+
 // A rerun into the same folder replaces what sdfdem wrote there, and only that: a file of the
 // user's in DIR/snapshots/ stays.
 TEST(SdfdemRun, ARerunKeepsTheUsersFilesInSnapshots) {

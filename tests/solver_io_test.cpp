@@ -821,6 +821,61 @@ TEST(SnapshotWriter, ResumeKeepsEarlierSnapshotsAndContinuesNumbering) {
     expectNoTemporaries(dir.path());
 }
 
+// [output] contacts: the snapshot's /contacts holds the pairs and wall contacts with their
+// particles' ids, the normal and tangential parts of each force, and snapshots.xdmf draws them
+// (pairs as lines between the centres, wall contacts as points); a resume keeps them drawn.
+TEST(SnapshotWriter, AContactDatasetIsWrittenDrawnAndKeptOnResume) {
+    TempDir dir;
+    SnapshotFrame frame = makeFrame(0.25, 50, 3);
+    SnapshotContacts c;
+    c.pairRows = {0, 1, 2, 1};
+    c.pairForce = {3.0, 4.0, 0.0, 0.0, 0.0, -2.0};
+    c.pairNormal = {1.0, 0.0, 0.0, 0.0, 0.0, -1.0};
+    c.pairOverlap = {1e-6, 2e-6};
+    c.wallRow = {2};
+    c.wallIndex = {1};
+    c.wallForce = {0.0, 1.0, 5.0};
+    c.wallPoint = {0.5, 0.5, 0.0};
+    c.wallNormal = {0.0, 0.0, 1.0};
+    c.wallOverlap = {3e-6};
+    c.wallNames = {"die", "punch", "shoe"};
+    frame.contacts = c;
+    {
+        SnapshotWriter out(dir.path(), testWalls(), {"steel", "glass"});
+        out.write(makeFrame(0.0, 0, 3));  // one without: no /contacts, no contact grids
+        out.write(frame);
+    }
+    {
+        const Hdf5File s = Hdf5File::openReadOnly(dir / "snapshots/000001.h5");
+        EXPECT_EQ(s.readUInt32s("/contacts/pairs/particles"), c.pairRows);
+        EXPECT_EQ(s.readUInt64s("/contacts/pairs/id"),
+                  (std::vector<std::uint64_t>{1000, 1001, 1002, 1001}));
+        EXPECT_EQ(s.readDoubles("/contacts/pairs/normal_force"), (std::vector<double>{3.0, 2.0}));
+        EXPECT_EQ(s.readDoubles("/contacts/pairs/tangential_force"),
+                  (std::vector<double>{4.0, 0.0}));
+        EXPECT_EQ(s.readDoubles("/contacts/pairs/overlap"), c.pairOverlap);
+        EXPECT_EQ(s.readUInt64s("/contacts/walls/id"), (std::vector<std::uint64_t>{1002}));
+        EXPECT_EQ(s.readUInt32s("/contacts/walls/wall"), c.wallIndex);
+        EXPECT_EQ(s.readStrings("/contacts/walls/wall_names"), c.wallNames);
+        EXPECT_EQ(s.readDoubles("/contacts/walls/normal_force"), (std::vector<double>{5.0}));
+        EXPECT_EQ(s.readDoubles("/contacts/walls/tangential_force"), (std::vector<double>{1.0}));
+        EXPECT_EQ(s.readDoubles("/contacts/walls/point"), c.wallPoint);
+        EXPECT_FALSE(Hdf5File::openReadOnly(dir / "snapshots/000000.h5").exists("/contacts"));
+    }
+    const std::string xml = readText(dir / "snapshots.xdmf");
+    expectWellFormed(xml);
+    EXPECT_EQ(countOf(xml, "TopologyType=\"Polyline\" NumberOfElements=\"2\""), 1u);
+    EXPECT_EQ(countOf(xml, "<Grid Name=\"wall_contacts\""), 1u);
+    EXPECT_EQ(countOf(xml,
+                      "<Attribute Name=\"normal_force\" AttributeType=\"Scalar\" "
+                      "Center=\"Cell\">"),
+              1u);
+    expectDataItemsExist(dir.path(), xml);
+    // A restart from a checkpoint at that snapshot keeps it, contacts drawn as before.
+    SnapshotWriter::resume(dir.path(), 0.25, 50, testWalls(), {"steel", "glass"});
+    EXPECT_EQ(readText(dir / "snapshots.xdmf"), xml);
+}
+
 TEST(SnapshotWriter, ResumeBeforeEverySnapshotAndOnAnEmptyDirectory) {
     TempDir dir;
     {

@@ -61,6 +61,7 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
     : scenario_(scenario), warn_(std::move(warn)), table_(scenario) {
     const SimulationSpec& sim = scenario_.simulation;
     dt_ = sim.timeStep;
+    recordContacts_ = scenario_.output.contacts;
     gravity_ = toVec(sim.gravity);
     domainMin_ = toVec(scenario_.domain.min);
     domainMax_ = toVec(scenario_.domain.max);
@@ -285,6 +286,10 @@ void Simulation::rebuild(bool reorder, const std::vector<Vec3>* listPositions) {
     historyTaken_ = false;
     referencePositions_ = x;
     crossForces_.resize(pairs_.cross.size());
+    if (recordContacts_) {
+        withinForce_.resize(pairs_.within.size());
+        wallContactForce_.resize(wallContacts_.contacts.size());
+    }
     blockStats_.resize(pairs_.blockCount());
 }
 
@@ -308,13 +313,18 @@ void Simulation::computeForces() {
     blockWallLoads_.assign(static_cast<std::size_t>(blocks) * walls_.size(), WallLoad{});
     // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
     // contacts, and the cross pairs it owns (into the buffer).
-    scheduler_.run(blocks, [&](std::uint32_t b) { blockForces(b); });
+    if (recordContacts_)
+        scheduler_.run(blocks, [&](std::uint32_t b) { blockForces<true>(b); });
+    else
+        scheduler_.run(blocks, [&](std::uint32_t b) { blockForces<false>(b); });
+    contactsRecorded_ = recordContacts_;
     // The cross pairs' second half, adding their forces to the other block, is left to the
     // next pass over the particles (addCrossForces).
     crossPending_ = true;
     sumBlockStatistics();
 }
 
+template <bool Record>
 inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
     // Raw pointers in locals, as in blockForces().
     Particles& P = particles_;
@@ -365,6 +375,7 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
         // The overlap's circle on the wall: a² = r² − (r − δ)² = δ (2r − δ).
         const ContactForce cf = evaluateContact(law, mass[i], n, overlap, vRel, w[i], r,
                                                 overlap * (2.0 * r - overlap), dt, c.spring);
+        if constexpr (Record) wallContactForce_[k] = {cf.force, n, overlap};
         force[i] += cf.force;
         torque[i] += -a * n.cross(cf.tangential) + cf.rollTorque;
         // Newton's third law: the wall gets −F at the contact point and −M_r.
@@ -376,6 +387,7 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
     }
 }
 
+template <bool Record>
 void Simulation::blockForces(std::uint32_t b) {
     // The loops read the arrays through raw pointers held in locals: Eigen's vector stores may
     // alias anything, so data reached through references (P's vectors, members) would be
@@ -461,16 +473,18 @@ void Simulation::blockForces(std::uint32_t b) {
         if (n > 0) evaluate(cur, n);
     };
     const PairContact* const within = pairs_.within.data();
+    Vec3* const withinForce = withinForce_.data();
     forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
                      pairs_.withinStart[b], pairs_.withinStart[b + 1], [&](std::uint32_t p, int l) {
                          const std::uint32_t i = within[p].i, j = within[p].j;
                          const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
+                         if constexpr (Record) withinForce[p] = f;
                          force[i] += f;
                          force[j] -= f;
                          torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
                          torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
                      });
-    wallForces(b, st);
+    wallForces<Record>(b, st);
     // Only touching cross pairs get a buffer entry: pass 2 reads their flags.
     CrossForce* const crossOut = crossForces_.data();
     forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(), pairs_.crossTouching.data(),
@@ -667,6 +681,34 @@ std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_
     return out;
 }
 
+std::optional<ContactList> Simulation::contacts() const {
+    if (!contactsRecorded_) return std::nullopt;
+    const Particles& P = particles();  // completes the cross pairs (their buffer is read below)
+    ContactList out;
+    auto addPairs = [&](const std::vector<PairContact>& list,
+                        const std::vector<std::uint8_t>& touching, auto&& forceOf) {
+        for (std::size_t p = 0; p < list.size(); ++p) {
+            if (!touching[p]) continue;
+            const std::uint32_t i = list[p].i, j = list[p].j;
+            const Vec3 d = P.position[i] - P.position[j];
+            const double dist = d.norm();
+            out.pairs.push_back({i, j, forceOf(p), d / dist, P.radius[i] + P.radius[j] - dist});
+        }
+    };
+    addPairs(pairs_.within, pairs_.withinTouching, [&](std::size_t p) { return withinForce_[p]; });
+    addPairs(pairs_.cross, pairs_.crossTouching,
+             [&](std::size_t p) { return crossForces_[p].force; });
+    for (std::size_t k = 0; k < wallContacts_.contacts.size(); ++k) {
+        const WallContact& c = wallContacts_.contacts[k];
+        if (!c.touching) continue;
+        const WallContactForce& f = wallContactForce_[k];
+        const Vec3 point =
+            P.position[c.particle] - (P.radius[c.particle] - 0.5 * f.overlap) * f.normal;
+        out.walls.push_back({c.particle, c.wall, f.force, point, f.normal, f.overlap});
+    }
+    return out;
+}
+
 Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     const Particles& P = particles_;
     Vec3 v = P.velocity[slot];
@@ -779,6 +821,7 @@ void Simulation::restore(const SimulationState& s) {
         pendingWallHistory_ = s.wallHistory;
         historyTaken_ = true;
         rebuild(false, &s.referencePositions);
+        contactsRecorded_ = false;  // the state holds no contact forces
         // Statistics of the state's last force evaluation are not stored; recompute them
         // without touching forces or springs is not possible cheaply, so they start at zero.
         stats_ = StepStatistics{};

@@ -16,6 +16,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 
 #include "core/error.h"
 #include "solver/engine/block_scheduler.h"
+#include "solver/engine/contact_record.h"
 #include "solver/engine/contact_table.h"
 #include "solver/engine/neighbor_list.h"
 #include "solver/engine/particles.h"
@@ -147,9 +149,16 @@ class Simulation {
         Vec3 normal;  ///< out of the wall, world
     };
     /// The touching contacts of wall `w` at the last force evaluation, their forces evaluated
-    /// again from the same state (the normal force exactly; the tangential one with the
-    /// spring advanced once more, which changes it by k_t v_t Δt).
+    /// again at the same positions: the elastic normal force exactly; the dashpots see the
+    /// velocities at the end of the step (the force pass saw them half a step earlier), and the
+    /// tangential spring is advanced once more (by v_t Δt). For a die at rest the difference
+    /// is nil; contacts() has the force pass's own values.
     std::vector<WallContactLoad> wallContactLoads(std::size_t w) const;
+    /// Every touching contact of the last force evaluation with the force that evaluation gave
+    /// it, in list order (the same for any thread count). Recorded only when the scenario has
+    /// [output] contacts = true, which costs the force pass a store per contact; nullopt
+    /// without it, and after restore() until the first step.
+    std::optional<ContactList> contacts() const;
     const std::vector<LostParticle>& lost() const { return lost_; }
     std::uint64_t insertedCount() const { return nextId_; }
     /// True while an insertion (a stream still pouring, or one due later) has not been made.
@@ -234,10 +243,24 @@ class Simulation {
     std::vector<WallLoad> blockWallLoads_;
     /// Pass 1 of a force evaluation for block b: gravity, the block's own pairs, its wall
     /// contacts and the cross pairs it owns (into crossForces_).
+    /// Record: also store each contact's force (contacts()); a template parameter, so that
+    /// the pass without it is the same code as before.
+    template <bool Record>
     void blockForces(std::uint32_t b);
     /// The block's wall contacts: δ = r − φ along the grid's gradient. Inlined into
     /// blockForces(), as the loop it was.
+    template <bool Record>
     [[gnu::always_inline]] void wallForces(std::uint32_t b, BlockStats& st);
+    // The contact forces of the last evaluation, when recording ([output] contacts): per
+    // within pair (valid where it touches), and per wall contact. Cross pairs keep theirs in
+    // crossForces_ anyway.
+    struct WallContactForce {
+        Vec3 force, normal;
+        double overlap;
+    };
+    bool recordContacts_ = false, contactsRecorded_ = false;
+    std::vector<Vec3> withinForce_;
+    std::vector<WallContactForce> wallContactForce_;
     /// The statistics of the last evaluation from the blocks', in block order.
     void sumBlockStatistics();
     struct Drift {

@@ -3,6 +3,7 @@
 add_library(sdfdem_output STATIC
   hdf5_file.cpp
   series_file.cpp
+  snapshot_contacts.cpp
   snapshot_file.cpp
   wall_surface.cpp)
 target_include_directories(sdfdem_output SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -245,6 +245,11 @@ SnapshotWriter::Record SnapshotWriter::readKeptSnapshot(const Hdf5File& f, std::
     rec.step = step;
     const Hdf5Shape shape = f.datasetShape("/radius");
     rec.particles = shape.empty() ? 1 : shape[0];
+    if (f.exists("/contacts/pairs/overlap") && f.exists("/contacts/walls/overlap")) {
+        rec.contacts = true;
+        rec.pairContacts = f.datasetShape("/contacts/pairs/overlap").at(0);
+        rec.wallContacts = f.datasetShape("/contacts/walls/overlap").at(0);
+    }
     for (std::size_t i = 0; i < surfaces_.size(); ++i) {
         // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
         const std::string& name = surfaces_[i].first;
@@ -329,6 +334,12 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
     f.writeStrings("/material_names", materialNames_);
     f.writeDoubles("/material_coarse_grain", materialCoarseGrain_.data(),
                    {materialCoarseGrain_.size()});
+    if (frame.contacts) {
+        writeSnapshotContacts(f, *frame.contacts, frame.id);
+        rec.contacts = true;
+        rec.pairContacts = frame.contacts->pairCount();
+        rec.wallContacts = frame.contacts->wallContactCount();
+    }
 
     for (const WallFrame& w : frame.walls) {
         f.writeDoubles("/walls/" + w.name + "/pose", w.pose.data(), {4, 4});
@@ -418,6 +429,7 @@ std::string SnapshotWriter::xdmfGrid(const Record& rec) const {
         x += attribute("id", false, "Int", 8);
         x += attribute("material", false, "UInt", 4);
         x += "        </Grid>\n";
+        if (rec.contacts) x += xdmfContactGrids(file, n, rec.pairContacts, rec.wallContacts);
     }
     for (std::size_t i = 0; i < surfaces_.size(); ++i) {
         const auto& [name, surface] = surfaces_[i];

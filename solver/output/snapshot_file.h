@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "solver/output/snapshot_contacts.h"
 #include "solver/output/wall_surface.h"
 
 namespace sdfdem {
@@ -55,6 +56,8 @@ struct SnapshotFrame {
     std::vector<double> contactForce;
     /// Per particle: its touching contacts, particles and walls; empty: written as zeros.
     std::vector<std::uint32_t> coordination;
+    /// The contact dataset ([output] contacts = true); none: the snapshot has no /contacts.
+    std::optional<SnapshotContacts> contacts;
     /// Poses of the walls. A wall with a surface that is not listed here is drawn at the
     /// identity pose; a listed wall without a surface only has its pose recorded.
     std::vector<WallFrame> walls;
@@ -117,6 +120,8 @@ class SnapshotWriter {
         double time = 0;
         std::uint64_t step = 0;
         std::uint64_t particles = 0;
+        bool contacts = false;  ///< the file has /contacts, with these counts
+        std::uint64_t pairContacts = 0, wallContacts = 0;
         std::vector<std::string> wallRefs;  ///< per surface, like surfaces_
         std::string xdmf;                   ///< this snapshot's part of snapshots.xdmf
     };

@@ -41,6 +41,30 @@ std::array<double, 16> poseMatrix(const RigidPose& p) {
     return m;
 }
 
+/// The contact dataset of a snapshot from the force pass's record.
+SnapshotContacts snapshotContacts(const Simulation& sim, const ContactList& list) {
+    SnapshotContacts c;
+    auto push3 = [](std::vector<double>& out, const Vec3& v) {
+        out.insert(out.end(), {v.x(), v.y(), v.z()});
+    };
+    for (const PairContactRecord& p : list.pairs) {
+        c.pairRows.insert(c.pairRows.end(), {p.i, p.j});
+        push3(c.pairForce, p.force);
+        push3(c.pairNormal, p.normal);
+        c.pairOverlap.push_back(p.overlap);
+    }
+    for (const WallContactRecord& w : list.walls) {
+        c.wallRow.push_back(w.particle);
+        c.wallIndex.push_back(w.wall);
+        push3(c.wallForce, w.force);
+        push3(c.wallPoint, w.point);
+        push3(c.wallNormal, w.normal);
+        c.wallOverlap.push_back(w.overlap);
+    }
+    for (const Wall& w : sim.walls()) c.wallNames.push_back(w.name);
+    return c;
+}
+
 SnapshotFrame makeFrame(const Simulation& sim) {
     SnapshotFrame f;
     f.time = sim.time();
@@ -60,6 +84,8 @@ SnapshotFrame makeFrame(const Simulation& sim) {
     for (const Vec3& force : contacts.force)
         for (int c = 0; c < 3; ++c) f.contactForce.push_back(force[c]);
     f.coordination = contacts.coordination;
+    if (const std::optional<ContactList> list = sim.contacts())
+        f.contacts = snapshotContacts(sim, *list);
     for (std::size_t w = 0; w < sim.walls().size(); ++w)
         f.walls.push_back({sim.walls()[w].name, poseMatrix(sim.wallKinematics(w).pose)});
     return f;

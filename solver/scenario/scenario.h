@@ -181,6 +181,7 @@ struct OutputSpec {
     double seriesInterval = 0.0;      ///< s; 0: every 100 steps
     double checkpointInterval = 0.0;  ///< s; 0: at the end only
     bool wallSurfaces = true;         ///< extract wall iso-surfaces for ParaView
+    bool contacts = false;            ///< a contact dataset (pairs, forces, overlaps) per snapshot
 };
 
 /// The die-filling job (docs/diefill.md): pour into the shoe, settle, move the shoe across the

@@ -44,14 +44,15 @@ DomainSpec readDomain(const SourceFile& f, const toml::table& t) {
 }
 
 OutputSpec readOutput(const SourceFile& f, const toml::table& t) {
-    const Section s(
-        f, t, "[output]", "",
-        {"snapshot_interval", "series_interval", "checkpoint_interval", "wall_surfaces"});
+    const Section s(f, t, "[output]", "",
+                    {"snapshot_interval", "series_interval", "checkpoint_interval", "wall_surfaces",
+                     "contacts"});
     OutputSpec o;
     o.snapshotInterval = s.number("snapshot_interval", 0.0, Range::NonNegative);
     o.seriesInterval = s.number("series_interval", 0.0, Range::NonNegative);
     o.checkpointInterval = s.number("checkpoint_interval", 0.0, Range::NonNegative);
     o.wallSurfaces = s.boolean("wall_surfaces").value_or(true);
+    o.contacts = s.boolean("contacts").value_or(false);
     return o;
 }
 
