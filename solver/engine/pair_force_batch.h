@@ -9,7 +9,8 @@
 // with absolute damping, the Coulomb cap when nothing slides, rolling resistance when μ_r = 0)
 // is skipped for the whole batch. So are Hertz–Mindlin, limitForce and cohesion when no lane's
 // law has them (PairLaw::features): a batch of linear contacts runs the linear law's
-// instructions only.
+// instructions only, and a batch of Hertz contacts skips the linear law's damping and
+// tangential spring, which Hertz–Mindlin replaces.
 //
 // Every lane performs exactly the IEEE operations of evaluateContact() and of the pair geometry
 // in the same order, and the solver is compiled with -ffp-contract=off (no fused multiply–add
@@ -180,6 +181,52 @@ struct Lanes3 {
     where(hertz, ft.z) = f.z;
 }
 
+/// The linear law's tangential force in every lane (evaluateContact's linear branch): the
+/// spring ξ (`xi`, the pairs' on entry) rotated into the tangent plane with its length kept,
+/// then ξ ← ξ + v_t Δt; F_t = −k_t ξ − η_t v_t, capped at `limit` = μ |F_n|, the spring then
+/// holding the capped force. The new spring and F_t replace `xi` and `ft`.
+[[gnu::always_inline]] inline void linearTangentialLanes(const Lanes3& n, const Lanes3& vt,
+                                                         const PairLanes& kt, const PairLanes& etaT,
+                                                         const PairLanes& limit, double dt,
+                                                         Lanes3& xi, Lanes3& ft) {
+    namespace stdx = std::experimental;
+    using stdx::where;
+    const PairLanes springNorm2 = xi.x * xi.x + xi.y * xi.y + xi.z * xi.z;
+    const PairMask rotate = springNorm2 > 0.0;
+    if (stdx::any_of(rotate)) {
+        const PairLanes along = xi.x * n.x + xi.y * n.y + xi.z * n.z;
+        const PairLanes rx = xi.x - along * n.x, ry = xi.y - along * n.y, rz = xi.z - along * n.z;
+        const PairLanes rotatedNorm2 = rx * rx + ry * ry + rz * rz;
+        where(rotate, xi.x) = rx;
+        where(rotate, xi.y) = ry;
+        where(rotate, xi.z) = rz;
+        const PairMask rescale = rotate && rotatedNorm2 > 0.0;
+        const PairLanes factor = stdx::sqrt(springNorm2 / rotatedNorm2);
+        where(rescale, xi.x) = xi.x * factor;
+        where(rescale, xi.y) = xi.y * factor;
+        where(rescale, xi.z) = xi.z * factor;
+    }
+    xi.x = xi.x + vt.x * dt;
+    xi.y = xi.y + vt.y * dt;
+    xi.z = xi.z + vt.z * dt;
+    const PairLanes minusKt = -kt;
+    ft.x = minusKt * xi.x - etaT * vt.x;
+    ft.y = minusKt * xi.y - etaT * vt.y;
+    ft.z = minusKt * xi.z - etaT * vt.z;
+    const PairLanes ftNorm2 = ft.x * ft.x + ft.y * ft.y + ft.z * ft.z;
+    const PairMask slide = ftNorm2 > limit * limit;
+    if (stdx::any_of(slide)) {
+        const PairLanes cap = limit / stdx::sqrt(ftNorm2);
+        where(slide, ft.x) = ft.x * cap;
+        where(slide, ft.y) = ft.y * cap;
+        where(slide, ft.z) = ft.z * cap;
+        const PairMask reset = slide && kt > 0.0;
+        where(reset, xi.x) = -(ft.x + etaT * vt.x) / kt;
+        where(reset, xi.y) = -(ft.y + etaT * vt.y) / kt;
+        where(reset, xi.z) = -(ft.z + etaT * vt.z) / kt;
+    }
+}
+
 /// A JKR lane, computed alone: jkrContact()'s Newton iteration for the contact radius runs a
 /// different number of steps in each lane, and JKR contacts are few (the cohesive pairs that
 /// touch). It takes the lane's geometry (n, v_rel at the contact point) from the vector code,
@@ -246,9 +293,14 @@ inline void jkrLane(const PairBatch& in, int k, double dt, const Vec3& n, const 
                               return in.law[static_cast<int>(k)]->absoluteDamping ? 1.0 : 0.0;
                           }) != 0.0;
 
+    // A batch of Hertz pairs only (one Hertz material: always) skips what Hertz–Mindlin
+    // replaces in every lane: the linear law's damping and its tangential spring. Skipping
+    // changes no bit: those lanes' values are overwritten below.
+    const bool allHertz = (features & kHertz) && (oneLaw || stdx::all_of(laws.with(kHertz)));
+
     // η = β √(m* k) with m* = 1 / (1/m_i + 1/m_j), or the scenario's absolute η.
     Lanes etaN = laws(&PairLaw::etaN), etaT = laws(&PairLaw::etaT);
-    if (!stdx::all_of(absolute)) {
+    if (!allHertz && !stdx::all_of(absolute)) {
         const Lanes sqrtM = sqrt(1.0 / load(in.invMassSum));
         where(!absolute, etaN) = laws(&PairLaw::betaSqrtKn) * sqrtM;
         where(!absolute, etaT) = laws(&PairLaw::betaSqrtKt) * sqrtM;
@@ -263,54 +315,16 @@ inline void jkrLane(const PairBatch& in, int k, double dt, const Vec3& n, const 
     const Lanes fnTotal = clipAndCohesionLanes(laws, features, ri, rj, dist2, dist, overlap, fn);
     const Lanes vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
 
-    // ξ rotated into the tangent plane with its length kept, then ξ ← ξ + v_t Δt
-    Lanes xix = load(in.sx), xiy = load(in.sy), xiz = load(in.sz);
-    {
-        const Lanes springNorm2 = xix * xix + xiy * xiy + xiz * xiz;
-        const auto rotate = springNorm2 > 0.0;
-        if (stdx::any_of(rotate)) {
-            const Lanes along = xix * nx + xiy * ny + xiz * nz;
-            const Lanes rx = xix - along * nx, ry = xiy - along * ny, rz = xiz - along * nz;
-            const Lanes rotatedNorm2 = rx * rx + ry * ry + rz * rz;
-            where(rotate, xix) = rx;
-            where(rotate, xiy) = ry;
-            where(rotate, xiz) = rz;
-            const auto rescale = rotate && rotatedNorm2 > 0.0;
-            const Lanes factor = sqrt(springNorm2 / rotatedNorm2);
-            where(rescale, xix) = xix * factor;
-            where(rescale, xiy) = xiy * factor;
-            where(rescale, xiz) = xiz * factor;
-        }
-    }
-    xix = xix + vtx * dt;
-    xiy = xiy + vty * dt;
-    xiz = xiz + vtz * dt;
-
-    // F_t = −k_t ξ − η_t v_t, capped at μ |F_n| (the spring then holds the capped force)
-    const Lanes minusKt = -kt;
-    Lanes ftx = minusKt * xix - etaT * vtx, fty = minusKt * xiy - etaT * vty,
-          ftz = minusKt * xiz - etaT * vtz;
+    // The tangential force: the linear law's, and Mindlin's in the Hertz lanes.
     const Lanes limit = mu * stdx::abs(fn);
-    const Lanes ftNorm2 = ftx * ftx + fty * fty + ftz * ftz;
-    const auto slide = ftNorm2 > limit * limit;
-    if (stdx::any_of(slide)) {
-        const Lanes cap = limit / sqrt(ftNorm2);
-        where(slide, ftx) = ftx * cap;
-        where(slide, fty) = fty * cap;
-        where(slide, ftz) = ftz * cap;
-        const auto reset = slide && kt > 0.0;
-        where(reset, xix) = -(ftx + etaT * vtx) / kt;
-        where(reset, xiy) = -(fty + etaT * vty) / kt;
-        where(reset, xiz) = -(ftz + etaT * vtz) / kt;
-    }
-
-    if (features & kHertz) {
-        Lanes3 spring{xix, xiy, xiz}, ft{ftx, fty, ftz};
+    Lanes3 spring{load(in.sx), load(in.sy), load(in.sz)}, ft{0.0, 0.0, 0.0};
+    if (!allHertz)
+        linearTangentialLanes({nx, ny, nz}, {vtx, vty, vtz}, kt, etaT, limit, dt, spring, ft);
+    if (features & kHertz)
         mindlinLanes(laws.with(kHertz), kt, etaT, limit, {nx, ny, nz}, {vtx, vty, vtz}, dt,
                      {load(in.sx), load(in.sy), load(in.sz)}, spring, ft);
-        xix = spring.x, xiy = spring.y, xiz = spring.z;
-        ftx = ft.x, fty = ft.y, ftz = ft.z;
-    }
+    const Lanes xix = spring.x, xiy = spring.y, xiz = spring.z;
+    const Lanes ftx = ft.x, fty = ft.y, ftz = ft.z;
 
     // Rolling resistance M_r = −μ_r R* |F_n| ω̂_rel, R* = r_i r_j / (r_i + r_j)
     Lanes mrx = 0.0, mry = 0.0, mrz = 0.0;
