@@ -83,13 +83,10 @@ int main(int argc, char** argv) {
             }
             fmt::print("{}  v_c = {:.3f} ± {:.3f} m/s, n = {:.2f} ± {:.2f}\n", row, fit.vc,
                        fit.vcStdError, fit.n, fit.nStdError);
-            sdfdem::PlotSeries law{
-                fmt::format("fit: v_c = {:.3f} m/s, n = {:.2f}", fit.vc, fit.n), {}, {}};
-            for (int i = 0; i <= 100; ++i) {
-                const double v = 0.8 * vMin * std::pow(1.25 * vMax / (0.8 * vMin), i / 100.0);
-                law.x.push_back(v);
-                law.y.push_back(sdfdem::criticalVelocityLaw(v, fit.vc, fit.n));
-            }
+            const auto [v, delta] =
+                sdfdem::sampleCriticalVelocityLaw(fit.vc, fit.n, 0.8 * vMin, 1.25 * vMax);
+            sdfdem::PlotSeries law{fmt::format("fit: v_c = {:.3f} m/s, n = {:.2f}", fit.vc, fit.n),
+                                   v, delta};
             law.dashed = true;
             law.colour = colour;
             series.push_back(law);

@@ -86,6 +86,17 @@ double criticalVelocityLaw(double v, double vc, double n) {
     return v <= vc ? 1.0 : std::pow(vc / v, n);
 }
 
+std::pair<std::vector<double>, std::vector<double>> sampleCriticalVelocityLaw(double vc, double n,
+                                                                              double lo,
+                                                                              double hi) {
+    std::vector<double> v, delta;
+    for (int k = 0; k <= 100; ++k) {
+        v.push_back(lo * std::pow(hi / lo, k / 100.0));
+        delta.push_back(criticalVelocityLaw(v.back(), vc, n));
+    }
+    return {v, delta};
+}
+
 namespace {
 
 constexpr const char* kWhere = "fitCriticalVelocity";

@@ -25,6 +25,9 @@
 //     }
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include <limits>
 #include <string>
 #include <vector>
@@ -36,6 +39,12 @@ namespace sdfdem {
 /// @param vc  critical speed, > 0
 /// @param n   exponent of the power law
 double criticalVelocityLaw(double v, double vc, double n);
+
+/// The law sampled for a plot: 101 speeds spaced evenly in log v from lo to hi (> 0), and δ
+/// at each.
+/// Example: auto [v, delta] = sampleCriticalVelocityLaw(fit.vc, fit.n, 0.04, 0.5);
+std::pair<std::vector<double>, std::vector<double>> sampleCriticalVelocityLaw(double vc, double n,
+                                                                              double lo, double hi);
 
 /// What the data allowed the fit to say.
 enum class CriticalVelocityFitStatus {

@@ -230,13 +230,8 @@ void writeSweepPlot(const SweepResult& sweep, const std::string& name,
     data.markers = true;
     std::vector<PlotSeries> series = {data};
     if (sweep.fit && sweep.fit->ok() && !v.empty()) {
-        std::vector<double> lv, ld;
-        const double lo = std::min(v.front(), sweep.fit->vc) * 0.8, hi = v.back() * 1.2;
-        for (int k = 0; k <= 100; ++k) {
-            const double x = lo * std::pow(hi / lo, k / 100.0);
-            lv.push_back(x);
-            ld.push_back(criticalVelocityLaw(x, sweep.fit->vc, sweep.fit->n));
-        }
+        const auto [lv, ld] = sampleCriticalVelocityLaw(
+            sweep.fit->vc, sweep.fit->n, std::min(v.front(), sweep.fit->vc) * 0.8, v.back() * 1.2);
         PlotSeries law(
             fmt::format("δ = (v_c/v)^n, v_c = {:.3g} ± {:.2g} m/s, n = {:.3g} ± {:.2g}",
                         sweep.fit->vc, sweep.fit->vcStdError, sweep.fit->n, sweep.fit->nStdError),
