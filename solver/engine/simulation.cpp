@@ -41,6 +41,61 @@ bool outsideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
     return !((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all());
 }
 
+/// The arrays and constants of one kick-and-drift pass (Simulation::kickAndDrift).
+struct KickArrays {
+    Vec3 *x, *v, *w;
+    const Vec3 *f, *t;
+    const double *invMass, *invInertia;
+    const Vec3* reference;  ///< positions at the last rebuild, or null
+    Vec3 lo, hi;            ///< the domain
+    double half, dt;        ///< Δt/2, Δt
+    bool pending;           ///< the last step's second half-kick is still to be added
+};
+
+struct KickedBlock {
+    double maxDisplacement2;  ///< largest |x − reference|² in the block (0 without reference)
+    bool anyOutside;          ///< a particle left the domain or stopped being finite
+};
+
+/// Particles [first, last): v += Δt/2 F/m, ω += Δt/2 T/I, x += Δt v. The last step's second
+/// half-kick, when pending, is added on its own first, as finishKick() would: a restart that
+/// took it there continues bit-identically.
+KickedBlock kickAndDriftBlock(const KickArrays& a, std::uint32_t first, std::uint32_t last) {
+    // The arrays in locals, neither a's members nor a lambda's captures: Eigen's stores may
+    // alias those as far as the compiler knows, so they were reloaded for every particle (the
+    // pass took 2.5 % longer on the Hertz lattice).
+    Vec3* const x = a.x;
+    Vec3* const v = a.v;
+    Vec3* const w = a.w;
+    const Vec3* const f = a.f;
+    const Vec3* const t = a.t;
+    const double* const invMass = a.invMass;
+    const double* const invInertia = a.invInertia;
+    const Vec3* const reference = a.reference;
+    const Vec3 lo = a.lo, hi = a.hi;
+    const double half = a.half, dt = a.dt;
+    const bool pending = a.pending;
+    double m = 0.0;
+    bool outside = false;
+    for (std::uint32_t k = first; k < last; ++k) {
+        const double h = half * invMass[k], alpha = half * invInertia[k];
+        Vec3 vk = v[k], wk = w[k];
+        if (pending) {
+            vk += h * f[k];
+            wk += alpha * t[k];
+        }
+        vk += h * f[k];
+        wk += alpha * t[k];
+        v[k] = vk;
+        w[k] = wk;
+        const Vec3 xk = x[k] + dt * vk;
+        x[k] = xk;
+        outside = outside | outsideBox(xk, lo, hi);
+        if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
+    }
+    return KickedBlock{m, outside};
+}
+
 /// The grid file of a wall without grid_name must hold one grid: which of several is the wall
 /// is not guessed (a die file with its shoe in it would give the wrong one quietly).
 void requireTheOnlyGrid(const WallSpec& spec) {
@@ -559,18 +614,17 @@ void Simulation::kickAndDrift() {
     const bool cross = crossPending_;
     kickPending_ = false;
     crossPending_ = false;
-    // Raw pointers and local bounds, captured by value: Eigen's vector stores may alias
-    // anything, so everything reachable through a reference (members, captured-by-reference
-    // locals) was reloaded from memory for every particle.
-    Vec3* const x = P.position.data();
-    Vec3* const v = P.velocity.data();
-    Vec3* const w = P.angularVelocity.data();
-    const Vec3* const f = P.force.data();
-    const Vec3* const t = P.torque.data();
-    const double* const invMass = P.invMass.data();
-    const double* const invInertia = P.invInertia.data();
-    const Vec3* const reference = haveReference ? referencePositions_.data() : nullptr;
-    const Vec3 lo = domainMin_, hi = domainMax_;
+    KickArrays a;
+    a.x = P.position.data();
+    a.v = P.velocity.data();
+    a.w = P.angularVelocity.data();
+    a.f = P.force.data();
+    a.t = P.torque.data();
+    a.invMass = P.invMass.data();
+    a.invInertia = P.invInertia.data();
+    a.reference = haveReference ? referencePositions_.data() : nullptr;
+    a.lo = domainMin_, a.hi = domainMax_;
+    a.half = half, a.dt = dt, a.pending = pending;
     // Max displacement since the last rebuild, and whether anyone left the domain, per block:
     // a max and an "or" are exact in any order, so their reduction is deterministic.
     drift_.assign(blocks, Drift{});
@@ -579,29 +633,10 @@ void Simulation::kickAndDrift() {
         // The last force evaluation's second pass, fused into this one: the block's forces are
         // complete before its particles are kicked, and they are still in the cache.
         if (cross) addCrossForces(b);
-        double m = 0.0;
-        bool out = false;
         const std::uint32_t first = b * kBlockSize;
-        const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, n);
-        for (std::uint32_t k = first; k < last; ++k) {
-            const double a = half * invMass[k], alpha = half * invInertia[k];
-            Vec3 vk = v[k], wk = w[k];
-            // The last step's second half-kick, added on its own as finishKick() would: a
-            // restart that took it there continues bit-identically.
-            if (pending) {
-                vk += a * f[k];
-                wk += alpha * t[k];
-            }
-            vk += a * f[k];
-            wk += alpha * t[k];
-            v[k] = vk;
-            w[k] = wk;
-            const Vec3 xk = x[k] + dt * vk;
-            x[k] = xk;
-            out = out | outsideBox(xk, lo, hi);
-            if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
-        }
-        drift[b] = Drift{m, out};
+        const KickedBlock k =
+            kickAndDriftBlock(a, first, std::min<std::uint32_t>(first + kBlockSize, n));
+        drift[b] = Drift{k.maxDisplacement2, k.anyOutside};
     });
     Drift total;
     for (const Drift& d : drift_) {
