@@ -10,6 +10,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# No RPATH, in the build or installed: every library the programs link is a Debian package in
+# the loader's default path (HDF5's link directory hdf5/serial holds only the -dev symlinks),
+# so the installed programs are the built ones and `cmake --install` has nothing to rewrite.
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
+set(CMAKE_SKIP_INSTALL_RPATH ON)
 
 option(SDFDEM_WERROR "Treat warnings in sdfdem's own code as errors" OFF)
 option(SDFDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -58,3 +63,6 @@ if(SDFDEM_BUILD_TESTS)
 endif()
 # After enable_testing(): the ordinary build runs each fuzz target over its seed corpus.
 add_subdirectory(fuzz)
+
+# After tests/: make_step, when built, is installed too.
+include(Packaging)

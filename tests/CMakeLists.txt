@@ -136,3 +136,8 @@ add_test(NAME check_layout COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layout_test
 # --fix must format it (skipped, code 77, under a clang-format other than 14).
 add_test(NAME check_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_format PROPERTIES SKIP_RETURN_CODE 77)
+
+# The .deb cpack makes from this build, unpacked into a temporary root and run from there
+# (cmake/Packaging.cmake; README.md, "Install").
+add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR}
+                              ${PROJECT_VERSION})
