@@ -2,13 +2,14 @@
 
 #include <algorithm>
 
+#include "core/build_info.h"
 #include "core/thread_count.h"
 
 namespace sdfdem::cli {
 
 ProgramFront::ProgramFront(std::string program, CLI::App& app)
     : program_(std::move(program)), app_(app) {
-    app_.set_version_flag("--version", program_ + " " + SDFDEM_VERSION);
+    app_.set_version_flag("--version", versionLine(program_));
 }
 
 void ProgramFront::addThreadsFlag(CLI::App& where, const std::string& help) {

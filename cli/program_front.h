@@ -3,7 +3,7 @@
 //
 // Example (a program's whole main):
 //   CLI::App app{"mesh2sdf: ..."};
-//   cli::ProgramFront front("mesh2sdf", app);          // --version: "mesh2sdf 0.1.0"
+//   cli::ProgramFront front("mesh2sdf", app);   // --version: "mesh2sdf 0.1.0 (commit …)"
 //   front.addThreadsFlag(app, "worker threads (default: all cores)");
 //   front.addQuietFlag(app, "print only warnings and errors");
 //   app.add_option(...);                               // the program's own flags
@@ -26,7 +26,7 @@ namespace sdfdem::cli {
 
 class ProgramFront {
   public:
-    /// Adds --version to `app`, which prints "PROGRAM VERSION" (SDFDEM_VERSION).
+    /// Adds --version to `app`, which prints "PROGRAM VERSION (commit COMMIT)" (versionLine).
     ProgramFront(std::string program, CLI::App& app);
 
     /// Adds --threads N to `where` (the app or one of its subcommands). After parsing, run()

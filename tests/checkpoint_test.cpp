@@ -37,6 +37,7 @@ Checkpoint threeParticles() {
     c.endTime = 0.5;
     c.scenarioFile = "/somewhere/drop.toml";
     c.scenarioText = "[simulation]\nname = \"drop\"\n";
+    c.build = BuildRecord{true, "0.1.0", "0123456789ab", "AVX2"};
     return c;
 }
 
@@ -46,6 +47,10 @@ TEST(Checkpoint, ReadsBackWhatWasWritten) {
     writeCheckpoint(dir / "checkpoint.h5", c);
     const Checkpoint r = readCheckpoint(dir / "checkpoint.h5");
     EXPECT_EQ(r.state.time, c.state.time);
+    EXPECT_TRUE(r.build.recorded);
+    EXPECT_EQ(r.build.version, "0.1.0");
+    EXPECT_EQ(r.build.commit, "0123456789ab");
+    EXPECT_EQ(r.build.simd, "AVX2");
     EXPECT_EQ(r.state.step, c.state.step);
     EXPECT_EQ(r.state.particles.position, c.state.particles.position);
     EXPECT_EQ(r.state.particles.angularVelocity, c.state.particles.angularVelocity);
@@ -117,6 +122,47 @@ TEST(Checkpoint, ArraysOfDifferentLengthsAreRefusedNamingTheDataset) {
             EXPECT_NE(std::string(e.what()).find(dataset), std::string::npos) << e.what();
         }
     }
+}
+
+TEST(Checkpoint, AnUnrecordedBuildReadsBackAsUnrecorded) {
+    const auto dir = test::freshDirectory("checkpoint_no_build");
+    Checkpoint c = threeParticles();
+    c.build = BuildRecord{};
+    writeCheckpoint(dir / "checkpoint.h5", c);
+    EXPECT_FALSE(readCheckpoint(dir / "checkpoint.h5").build.recorded);
+}
+
+// The restart rule: the same commit continues, another commit is refused, and what cannot be
+// checked continues with a warning that says so.
+TEST(Checkpoint, ARestartContinuesOnlyTheSameSources) {
+    const BuildRecord running{true, "0.1.0", "0123456789ab", "AVX2"};
+    const std::filesystem::path file = "out/run/checkpoint.h5";
+    EXPECT_EQ(checkpointBuildNote(running, running, file), "");
+
+    BuildRecord other = running;
+    other.commit = "ba9876543210";
+    try {
+        checkpointBuildNote(other, running, file);
+        FAIL() << "a checkpoint of another commit was accepted";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("out/run/checkpoint.h5"), std::string::npos) << what;
+        EXPECT_NE(what.find("ba9876543210"), std::string::npos) << what;
+        EXPECT_NE(what.find("0123456789ab"), std::string::npos) << what;
+        EXPECT_NE(e.hint().find("ba9876543210"), std::string::npos) << e.hint();
+    }
+
+    BuildRecord sse2 = running;
+    sse2.simd = "SSE2";
+    const std::string simdNote = checkpointBuildNote(sse2, running, file);
+    EXPECT_NE(simdNote.find("SSE2"), std::string::npos) << simdNote;
+    EXPECT_NE(simdNote.find("continues"), std::string::npos) << simdNote;
+
+    BuildRecord dirty = running;
+    dirty.commit = "0123456789ab-dirty";
+    EXPECT_NE(checkpointBuildNote(dirty, dirty, file).find("cannot be checked"), std::string::npos);
+    EXPECT_NE(checkpointBuildNote(BuildRecord{}, running, file).find("does not say"),
+              std::string::npos);
 }
 
 }  // namespace

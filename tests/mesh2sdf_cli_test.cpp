@@ -214,7 +214,7 @@ TEST(Mesh2SdfCli, VersionAndThreads) {
     const auto dir = test::freshDirectory("cli_flags");
     ToolRun r = run("--version", dir);
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(r.out, std::string("mesh2sdf ") + SDFDEM_VERSION + "\n");
+    EXPECT_TRUE(test::isVersionOutput("mesh2sdf", r.out)) << r.out;
 
     test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
     const std::string box = (dir / "box.obj").string() + " --voxel 0.5mm -o ";

@@ -27,7 +27,8 @@ dpkg-deb -x "$deb" "$tmp/root"
 usr=$tmp/root/usr
 for p in mesh2sdf sdfcheck sdfdem; do
   out=$("$usr/bin/$p" --version)
-  [ "$out" = "$p $version" ] || fail "$p --version printed '$out', not '$p $version'"
+  [[ $out =~ ^$p\ $version\ \(commit\ ([0-9a-f]{12}(-dirty)?|unknown)\)$ ]] ||
+    fail "$p --version printed '$out', not '$p $version (commit …)'"
 done
 for f in share/sdfdem/scenarios/diefill_gear.toml share/sdfdem/geometries/die_gear.stl \
          share/sdfdem/make-grids share/doc/sdfdem/README.md share/doc/sdfdem/scenario.md; do

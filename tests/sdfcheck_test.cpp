@@ -492,7 +492,7 @@ TEST(SdfCheck, VersionAndThreads) {
     const auto dir = test::freshDirectory("check_flags");
     Result r = runTool("sdfcheck", "--version", dir);
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(r.out, std::string("sdfcheck ") + SDFDEM_VERSION + "\n");
+    EXPECT_TRUE(test::isVersionOutput("sdfcheck", r.out)) << r.out;
 
     test::writeObj(dir / "box.obj", test::makeBox(kLo, kHi));
     mesh2sdf(dir / "box.obj", dir / "box.vdb", "--voxel 0.2mm --band 4vox --interior-band 3vox",

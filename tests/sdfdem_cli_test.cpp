@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <thread>
@@ -16,8 +17,10 @@
 #include <openvdb/openvdb.h>
 #include <nlohmann/json.hpp>
 
+#include "core/build_info.h"
 #include "core/thread_count.h"
 #include "solver/output/hdf5_file.h"
+#include "solver/run/checkpoint.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
 #include "tests/tool_run.h"
@@ -438,11 +441,62 @@ TEST(SdfdemRun, SigtermAndSighupStopWithACheckpointThatRestarts) {
     }
 }
 
+/// sha256sum's answer for a file: an implementation other than the solver's.
+std::string sha256sumOf(const fs::path& file) {
+    FILE* pipe = ::popen(("sha256sum '" + file.string() + "'").c_str(), "r");
+    char digits[64] = {};
+    const std::size_t n = pipe ? std::fread(digits, 1, sizeof digits, pipe) : 0;
+    if (pipe) ::pclose(pipe);
+    return std::string(digits, n);
+}
+
+// Every output names the build that made it, and summary.json the inputs' SHA-256; a
+// checkpoint of another build is refused before anything is written.
+TEST(SdfdemCommandLine, OutputsNameTheirBuildAndInputs) {
+    const auto dir = test::freshDirectory("sdfdem_provenance");
+    const fs::path grid = test::plateGrid();
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(grid));
+    const auto out = dir / "run";
+    ToolRun r = runTool("sdfdem", "run " + scenario.string() + " -q -o " + out.string(), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+
+    const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(j["build"]["program"], "sdfdem");
+    EXPECT_EQ(j["build"]["version"], SDFDEM_VERSION);
+    EXPECT_EQ(j["build"]["commit"], buildCommit());
+    EXPECT_EQ(j["build"]["simd"], SDFDEM_SIMD_LEVEL);
+    EXPECT_EQ(j["inputs"]["scenario_sha256"], sha256sumOf(scenario));
+    ASSERT_EQ(j["inputs"]["grid_files"].size(), 1u);
+    EXPECT_EQ(j["inputs"]["grid_files"][0]["file"], fs::absolute(grid).string());
+    EXPECT_EQ(j["inputs"]["grid_files"][0]["sha256"], sha256sumOf(grid));
+    for (const fs::path& h5 :
+         {out / "snapshots.h5", out / "snapshots" / "000000.h5", out / "checkpoint.h5"}) {
+        const Hdf5File f = Hdf5File::openReadOnly(h5);
+        EXPECT_EQ(f.readAttributeString("/", "sdfdem_commit"), buildCommit()) << h5;
+        EXPECT_EQ(f.readAttributeString("/", "sdfdem_version"), SDFDEM_VERSION) << h5;
+        EXPECT_EQ(f.readAttributeString("/", "sdfdem_simd"), SDFDEM_SIMD_LEVEL) << h5;
+    }
+
+    // The same checkpoint as another commit wrote it.
+    Checkpoint c = readCheckpoint(out / "checkpoint.h5");
+    c.build.commit = "000000000000";
+    fs::create_directories(dir / "other");
+    writeCheckpoint(dir / "other" / "checkpoint.h5", c);
+    r = runTool("sdfdem", "run -q --restart " + (dir / "other" / "checkpoint.h5").string(), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("was written by sdfdem " SDFDEM_VERSION " (commit 000000000000)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("restart it with the build of commit 000000000000"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "other"), fs::directory_iterator()), 1);
+}
+
 TEST(SdfdemCommandLine, VersionAndThreads) {
     const auto dir = test::freshDirectory("sdfdem_flags");
     ToolRun r = runTool("sdfdem", "--version", dir);
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(r.out, std::string("sdfdem ") + SDFDEM_VERSION + "\n");
+    EXPECT_TRUE(test::isVersionOutput("sdfdem", r.out)) << r.out;
 
     const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
     r = runTool("sdfdem",

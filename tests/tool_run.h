@@ -12,9 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
+
+#include "core/build_info.h"
 
 namespace sdfdem::test {
 
@@ -104,6 +107,14 @@ inline SignalledRun runToolAndSignal(const std::string& tool, const std::string&
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
     result.run = {code, slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
     return result;
+}
+
+/// What `PROGRAM --version` must print: the version and the commit this build was made from,
+/// the commit as 12 hex digits, "-dirty" when the sources differed from it, or "unknown".
+inline bool isVersionOutput(const std::string& program, const std::string& out) {
+    const std::regex form(program + " " + SDFDEM_VERSION +
+                          R"( \(commit ([0-9a-f]{12}(-dirty)?|unknown)\)\n)");
+    return std::regex_match(out, form) && out == versionLine(program) + "\n";
 }
 
 }  // namespace sdfdem::test

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/atomic_file.h"
+#include "solver/output/build_attributes.h"
 #include "solver/output/hdf5_file.h"
 
 namespace sdfdem {
@@ -41,6 +42,7 @@ void DieFillRecord::write(const std::filesystem::path& path) const {
     AtomicFile out(path);
     {
         Hdf5File f = Hdf5File::create(out.tempPath());
+        writeBuildAttributes(f);
         f.writeAttribute("/", "coarse_grain", coarseGrain_);
         std::vector<double> t, fill, mass, area, x;
         for (const DieFillSample& s : samples_) {

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "solver/output/build_attributes.h"
 #include "solver/output/hdf5_file.h"
 
 namespace sdfdem {
@@ -306,6 +307,7 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
 
     AtomicFile out(snapshotPath(dir_, rec.number));
     Hdf5File f = Hdf5File::create(out.tempPath());
+    writeBuildAttributes(f);
     f.writeAttribute("/", "time", frame.time);
     f.writeAttribute("/", "step", frame.step);
     f.writeDoubles("/position", frame.position.data(), {n, 3});
@@ -458,6 +460,7 @@ void SnapshotWriter::writeIndex() const {
     {
         AtomicFile out(dir_ / kIndexFile);
         Hdf5File f = Hdf5File::create(out.tempPath());
+        writeBuildAttributes(f);
         std::vector<double> time;
         std::vector<std::uint64_t> step, particles;
         for (const Record& r : records_) {

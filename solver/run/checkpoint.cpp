@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "solver/output/build_attributes.h"
 #include "solver/output/hdf5_file.h"
 
 namespace sdfdem {
@@ -155,6 +156,7 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
         Hdf5File f = Hdf5File::create(out.tempPath());
         const SimulationState& s = c.state;
         f.writeAttribute("/", "format", kFormat);
+        writeBuildAttributes(f, c.build);
         f.writeAttribute("/", "time", s.time);
         f.writeAttribute("/", "step", s.step);
         f.writeAttribute("/", "next_id", s.nextId);
@@ -235,6 +237,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
                                     path.string(), kFormat),
                         "pass the checkpoint.h5 of an sdfdem run");
     Checkpoint c;
+    c.build = readBuildAttributes(f);
     SimulationState& s = c.state;
     s.time = f.readAttributeDouble("/", "time");
     s.step = static_cast<std::uint64_t>(f.readAttributeInt("/", "step"));
@@ -258,6 +261,36 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     readParticles(f, s);
     readHistories(f, s);
     return c;
+}
+
+std::string checkpointBuildNote(const BuildRecord& written, const BuildRecord& running,
+                                const std::filesystem::path& checkpoint) {
+    const std::string file = checkpoint.string();
+    if (!written.recorded)
+        return fmt::format(
+            "{} does not say which build wrote it (it is older than that record); "
+            "it continues bit-identically only if that build was this one ({})",
+            file, running.commit);
+    if (written.commit != running.commit)
+        throw UsageError(
+            fmt::format("{} was written by sdfdem {} (commit {}), this is sdfdem {} (commit {}): "
+                        "another build's results may differ, so the restart would not continue "
+                        "the run exactly",
+                        file, written.version, written.commit, running.version, running.commit),
+            fmt::format("restart it with the build of commit {}, or run the scenario again "
+                        "from the start with this one",
+                        written.commit));
+    if (written.commit == "unknown" || written.commit.find("-dirty") != std::string::npos)
+        return fmt::format(
+            "{} was written by a build of commit {}: whether its sources were "
+            "this build's cannot be checked",
+            file, written.commit);
+    if (written.simd != running.simd)
+        return fmt::format(
+            "{} was written at SIMD level {}, this build is {}: the levels give "
+            "the same results, so the run continues exactly",
+            file, written.simd, running.simd);
+    return {};
 }
 
 }  // namespace sdfdem

@@ -10,7 +10,7 @@
 // Example:
 //   writeCheckpoint("out/run/checkpoint.h5",
 //                   {sim.state(), counters, scenario.simulation.endTime, DieFillState{},
-//                    std::filesystem::absolute(scenario.file), scenario.text});
+//                    std::filesystem::absolute(scenario.file), scenario.text, thisBuild()});
 //   Checkpoint c = readCheckpoint("out/run/checkpoint.h5");
 #pragma once
 
@@ -19,6 +19,7 @@
 
 #include "solver/diefill/die_fill.h"
 #include "solver/engine/simulation.h"
+#include "solver/output/build_attributes.h"
 
 namespace sdfdem {
 
@@ -37,6 +38,7 @@ struct Checkpoint {
     DieFillState dieFill;                ///< the die-filling job's phase (when it has one)
     std::filesystem::path scenarioFile;  ///< absolute
     std::string scenarioText;
+    BuildRecord build;  ///< the build that wrote it (sdfdem writes thisBuild())
 };
 
 /// Writes atomically (temporary file, then rename).
@@ -44,5 +46,18 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& checkp
 
 /// Throws InputError naming the file and dataset when it is not an sdfdem checkpoint.
 Checkpoint readCheckpoint(const std::filesystem::path& path);
+
+/// Whether the running build may continue a checkpoint written by `written`. A run continues
+/// bit-identically only within one build of the same sources; the SIMD level does not matter
+/// (an SSE2 and an AVX2 build end a run in the same state: tests/determinism_test.cpp).
+/// - another commit: throws UsageError (exit 2) with both commits and the fix (the build that wrote
+/// it,
+///   or the scenario from the start);
+/// - the same commit: continues; returns a warning when that cannot be checked (uncommitted
+///   changes, an unknown commit, a checkpoint from before builds were recorded);
+/// - a different SIMD level only: continues, and says why.
+/// @return a warning to print, or empty
+std::string checkpointBuildNote(const BuildRecord& written, const BuildRecord& running,
+                                const std::filesystem::path& checkpoint);
 
 }  // namespace sdfdem

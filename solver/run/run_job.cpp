@@ -103,6 +103,11 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
 
     // 1. Everything that can be wrong with the input, before any output exists.
     const RunConfig config = resolveRunConfig(options);
+    if (config.checkpoint) {
+        const std::string note =
+            checkpointBuildNote(config.checkpoint->build, thisBuild(), options.restart);
+        if (!note.empty()) progress.warning("sdfdem: warning: " + note);
+    }
     checkRunDestination(config, options.restart);  // and the destination, before any work
     const Scenario& scenario = config.scenario;
     Simulation sim(scenario,
@@ -126,6 +131,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     const std::vector<std::string> walls = wallNames(scenario);
     RunFacts facts;
     facts.restartedFrom = options.restart;
+    facts.gridFiles = hashGridFiles(scenario);
     const std::uint64_t firstStep = sim.stepCount();
     StepLoopProgress loop(progress, scenario.simulation.name, sim, endStep);
     while (sim.stepCount() < endStep && !(fill && fill->done())) {

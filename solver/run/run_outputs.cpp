@@ -231,7 +231,7 @@ void RunOutputs::saveCheckpoint(const Simulation& sim) {
     writeCheckpoint(dir_ / "checkpoint.h5",
                     {sim.state(), cadence_.counters(), scenario_.simulation.endTime,
                      dieFill_ ? dieFill_->job().state() : DieFillState{},
-                     std::filesystem::absolute(scenario_.file), scenario_.text});
+                     std::filesystem::absolute(scenario_.file), scenario_.text, thisBuild()});
 }
 
 void RunOutputs::appendSeries(const Simulation& sim) {

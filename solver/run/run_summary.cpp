@@ -1,12 +1,15 @@
 #include "solver/run/run_summary.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
 #include "solver/diefill/die_fill_observer.h"
+#include "solver/output/build_attributes.h"
 #include "solver/run/overlap_record.h"
 #include "solver/scenario/coarse_grain.h"
 
@@ -14,9 +17,11 @@ namespace sdfdem {
 
 namespace {
 
-nlohmann::json inputs(const Scenario& scenario, const Simulation& sim,
-                      const std::filesystem::path& restartedFrom) {
+nlohmann::json inputs(const Scenario& scenario, const Simulation& sim, const RunFacts& facts) {
     const double dt = sim.timeStep();
+    nlohmann::json grids = nlohmann::json::array();
+    for (const HashedFile& g : facts.gridFiles)
+        grids.push_back({{"file", g.path.string()}, {"sha256", g.sha256}});
     return {{"time_step", dt},
             {"end_time", scenario.simulation.endTime},
             {"contact_time", sim.contactTime()},
@@ -25,7 +30,9 @@ nlohmann::json inputs(const Scenario& scenario, const Simulation& sim,
             {"threads", scenario.simulation.threads},
             {"seed", scenario.simulation.seed},
             {"walls", sim.walls().size()},
-            {"restarted_from", restartedFrom.string()}};
+            {"restarted_from", facts.restartedFrom.string()},
+            {"scenario_sha256", sha256Hex(scenario.text)},
+            {"grid_files", grids}};
 }
 
 nlohmann::json diameterJson(const DiameterSpec& d) {
@@ -155,6 +162,17 @@ nlohmann::json dieFillSummary(const Scenario& scenario, const Simulation& sim,
 
 }  // namespace
 
+std::vector<HashedFile> hashGridFiles(const Scenario& scenario) {
+    std::vector<HashedFile> files;
+    for (const WallSpec& w : scenario.walls) {
+        if (w.gridFile.empty()) continue;
+        const bool seen = std::any_of(files.begin(), files.end(),
+                                      [&](const HashedFile& f) { return f.path == w.gridFile; });
+        if (!seen) files.push_back({w.gridFile, sha256OfFile(w.gridFile)});
+    }
+    return files;
+}
+
 nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const RunFacts& facts,
                           const OverlapRecord& overlaps, const DieFillObserver* dieFill) {
     const double seconds = facts.loopSeconds;
@@ -163,7 +181,7 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     summary["scenario"] = {{"file", std::filesystem::absolute(scenario.file).string()},
                            {"name", scenario.simulation.name},
                            {"text", scenario.text}};
-    summary["inputs"] = inputs(scenario, sim, facts.restartedFrom);
+    summary["inputs"] = inputs(scenario, sim, facts);
     summary["interrupted"] = facts.interrupted;
     summary["wall_clock_s"] = seconds;
     summary["total_wall_clock_s"] = facts.totalSeconds;
@@ -174,6 +192,7 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
         seconds > 0 ? steps * static_cast<double>(sim.particles().size()) / seconds : 0.0;
     summary["neighbour_rebuilds"] = sim.rebuildCount();
     summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
+    summary["build"] = buildJson();
     summary["final"] = finalState(sim, overlaps);
     summary["overlap"] = overlaps.toJson();
     if (dieFill) summary["die_fill"] = dieFillSummary(scenario, sim, *dieFill);

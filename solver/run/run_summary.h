@@ -30,12 +30,22 @@ class DieFillObserver;
 class OverlapRecord;
 
 /// What the simulation does not hold about the run.
+/// An input file of a run and the SHA-256 of its bytes.
+struct HashedFile {
+    std::filesystem::path path;
+    std::string sha256;
+};
+
+/// Each grid file the scenario's walls read (once each, in the walls' order), hashed.
+std::vector<HashedFile> hashGridFiles(const Scenario& scenario);
+
 struct RunFacts {
     std::filesystem::path restartedFrom;  ///< the checkpoint, or empty for a fresh run
     bool interrupted = false;
-    std::uint64_t steps = 0;    ///< steps taken by this process
-    double loopSeconds = 0.0;   ///< wall clock of the step loop
-    double totalSeconds = 0.0;  ///< wall clock of the whole run so far
+    std::uint64_t steps = 0;            ///< steps taken by this process
+    double loopSeconds = 0.0;           ///< wall clock of the step loop
+    double totalSeconds = 0.0;          ///< wall clock of the whole run so far
+    std::vector<HashedFile> gridFiles;  ///< hashGridFiles, as the run started
 };
 
 /// @param scenario  as run (with the command line's overrides)

@@ -1,5 +1,6 @@
 #include "tools/mesh2sdf/grid_metadata.h"
 
+#include "core/build_info.h"
 #include "core/sha256.h"
 
 namespace sdfdem {
@@ -8,7 +9,7 @@ GridContract gridContractFor(const Mesh2SdfOptions& o, const ImportedMesh& impor
                              const std::string& signMethod, const GridLengths& lengths,
                              const MeshDiagnosis& diagnosis) {
     GridContract contract;
-    contract.generator = std::string("mesh2sdf ") + SDFDEM_VERSION;
+    contract.generator = versionLine("mesh2sdf");
     contract.source = o.input.filename().string();
     contract.sourceSha256 = sha256OfFile(o.input);
     contract.sourceUnit = imported.unit;

@@ -1,5 +1,6 @@
 #include "tools/sdfcheck/sdfcheck_report.h"
 
+#include "core/build_info.h"
 #include "tools/sdfcheck/fitness_checks.h"
 #include "tools/sdfcheck/mesh_checks.h"
 
@@ -56,6 +57,8 @@ json sdfCheckReport(const SdfCheckOptions& o, const WallGrid& wall, const SdfChe
                           : json(nullptr);
     const double diameter = f.particleDiameterM;
     return {{"schema", "sdfcheck-report/1"},
+            {"build",
+             {{"program", "sdfcheck"}, {"version", buildVersion()}, {"commit", buildCommit()}}},
             {"grid", gridJson(o, wall, f.levelSet)},
             {"tolerances", {{"distance_m", f.toleranceM}, {"eikonal_p99", o.toleranceEikonal}}},
             {"particle_diameter_m", diameter > 0 ? json(diameter) : json(nullptr)},
