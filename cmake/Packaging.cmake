@@ -1,7 +1,8 @@
 # Install rules and the Debian package (README.md, "Install").
 #   cmake --install build --prefix P   → P/bin/{mesh2sdf,sdfcheck,sdfdem,sdfdem-workspace,make_step},
 #                                          P/share/sdfdem/{scenarios,geometries,make-grids},
-#                                          P/share/doc/sdfdem/ (README and docs/)
+#                                          P/share/doc/sdfdem/ (README and docs/),
+#                                          P/lib/python3/dist-packages/sdfdem (docs/python.md)
 #   cd build && cpack                  → sdfdem_VERSION_amd64.deb, installing under /usr
 # The installed programs read nothing from the source tree; sdfdem-workspace DIR copies the
 # scenarios into DIR and makes the grids they point at (DIR/out/grids) with the installed
@@ -20,6 +21,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/geometri
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sdfdem
         PATTERN "make" EXCLUDE PATTERN "*.cpp" EXCLUDE)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The Python package where Debian's python3 finds it (/usr/lib/python3/dist-packages).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/sdfdem DESTINATION lib/python3/dist-packages
+        PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The .deb: its dependencies are the runtime packages of the libraries the programs link
@@ -36,6 +40,7 @@ set(CPACK_DEBIAN_PACKAGE_MAINTAINER "sdfdem developers <sdfdem@localhost>")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-numpy, python3-h5py, python3-matplotlib")
 set(CPACK_PACKAGE_DESCRIPTION
     "mesh2sdf turns die CAD into exact narrow-band signed distance grids (OpenVDB level sets), sdfcheck checks them, and sdfdem runs spheres against them as walls to show how powder fills a die.")
 include(CPack)

@@ -137,6 +137,14 @@ add_test(NAME check_layout COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layout_test
 add_test(NAME check_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_format PROPERTIES SKIP_RETURN_CODE 77)
 
+# The Python package (python/sdfdem) on a small sweep the solver runs here, with Debian's
+# python3 (numpy, h5py, matplotlib: scripts/install-deps); skipped (77) without them.
+set(SDFDEM_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python with numpy, h5py and matplotlib")
+add_test(NAME python_results COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_results_test.sh
+                                     ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                                     ${SDFDEM_PYTHON})
+set_tests_properties(python_results PROPERTIES SKIP_RETURN_CODE 77)
+
 # The .deb cpack makes from this build, unpacked into a temporary root and run from there
 # (cmake/Packaging.cmake; README.md, "Install").
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR}

@@ -52,4 +52,14 @@ PY
 [ -s ws/out/grids/shoe.vdb ] || fail "sdfdem-workspace made no ws/out/grids/shoe.vdb"
 [ -f ws/scenarios/diefill_gear.toml ] || fail "sdfdem-workspace copied no scenarios"
 grep -q "grids/shoe.vdb" ws/scenarios/diefill_gear.toml || fail "the copied scenario does not point at the grids"
+# The Python package, from the unpacked dist-packages (when this python3 has numpy and h5py).
+if /usr/bin/python3 -c "import numpy, h5py" 2>/dev/null; then
+  PYTHONPATH=$usr/lib/python3/dist-packages /usr/bin/python3 -c "
+import sdfdem, sys
+run = sdfdem.load_run('drop')
+assert sdfdem.__file__.startswith('$usr/'), sdfdem.__file__
+assert run.summary['final']['particles'] == 1 and len(run.snapshots) > 1, run
+assert run.snapshots[-1].position.shape == (1, 3)
+" || fail "the unpacked Python package does not read the drop run"
+fi
 echo "package_test: $deb unpacked and run"
