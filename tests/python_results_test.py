@@ -12,6 +12,7 @@ import sys
 import unittest
 from pathlib import Path
 
+import h5py
 import numpy as np
 
 import sdfdem
@@ -79,6 +80,10 @@ class RunTest(unittest.TestCase):
         d = self.run.diefill
         self.assertIsNotNone(d)
         self.assertEqual(d.coarse_grain, 3.0)
+        with h5py.File(d.path, "r") as f:
+            commit = f.attrs["sdfdem_commit"]
+        self.assertEqual(commit.decode() if isinstance(commit, bytes) else commit,
+                         self.run.summary["build"]["commit"])
         self.assertEqual(d.samples, len(d.series["time"]))
         self.assertEqual(d.piv(-1)["time"], d.series["time"][-1])
         self.assertEqual(d.piv(0)["time"], d.series["time"][0])

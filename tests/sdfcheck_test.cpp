@@ -231,7 +231,13 @@ TEST(SdfCheck, FindsAThinWallAndANarrowGapWhereTheyAre) {
         runTool("sdfcheck",
                 (dir / "plate.vdb").string() + " --report " + (dir / "plate.json").string(), dir);
     EXPECT_EQ(r.code, 1) << r.out;
-    json wall = thinRegion(report(dir / "plate.json"), "thin wall");
+    // The report names the build that checked the grid, and the grid the one that made it.
+    const json plate = report(dir / "plate.json");
+    EXPECT_EQ(plate["build"]["program"], "sdfcheck");
+    EXPECT_EQ(plate["build"]["version"], SDFDEM_VERSION);
+    EXPECT_EQ(plate["build"]["commit"], buildCommit());
+    EXPECT_EQ(plate["grid"]["generator"], versionLine("mesh2sdf"));
+    json wall = thinRegion(plate, "thin wall");
     ASSERT_FALSE(wall.is_null()) << r.out;
     EXPECT_NEAR(wall["centroid_m"][2].get<double>(), 2.08e-3, 0.2e-3);
     EXPECT_GT(wall["voxels"].get<int>(), 500);
