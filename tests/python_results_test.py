@@ -34,11 +34,9 @@ class SweepTest(unittest.TestCase):
 
     def test_the_fit_reproduces_the_law_column(self):
         sweep = sdfdem.load_sweep(SWEEP)
+        # δ falls with speed in this die (about 0.88, 0.85, 0.60): the sweep has a fit.
         fit = sweep.fit()
-        if fit is None:
-            self.assertTrue(np.isnan(sweep.law_fill_ratio).all() or
-                            (sweep.law_fill_ratio >= 1.0).sum() >= 2)
-            return
+        self.assertIsNotNone(fit, sweep.law_fill_ratio)
         vc, n = fit
         for v, law in zip(sweep.shoe_speed, sweep.law_fill_ratio):
             expected = 1.0 if v <= vc else (vc / v) ** n
