@@ -489,6 +489,30 @@ TEST_F(ScenarioFile, AbsentKeysTakeTheirDefaults) {
     EXPECT_EQ(s.output.seriesInterval, 0.0);
     EXPECT_EQ(s.output.checkpointInterval, 0.0);
     EXPECT_TRUE(s.output.wallSurfaces);
+    EXPECT_EQ(s.output.wallSurfaceAdaptivity, 0.1);
+    EXPECT_EQ(s.output.snapshotCompression, OutputSpec::Compression::Auto);
+}
+
+// [output]'s drawing and storage keys: read when valid, refused with the key and the range.
+TEST_F(ScenarioFile, OutputCompressionAndWallAdaptivity) {
+    const std::string text =
+        kMinimal + "\n[output]\nsnapshot_compression = \"on\"\nwall_surface_adaptivity = 0.5\n";
+    const Scenario s = parseScenario(text, dir_ / "drop.toml");
+    EXPECT_EQ(s.output.snapshotCompression, OutputSpec::Compression::On);
+    EXPECT_DOUBLE_EQ(s.output.wallSurfaceAdaptivity, 0.5);
+    const Scenario off = parseScenario(replaced(text, "\"on\"", "\"off\""), dir_ / "drop.toml");
+    EXPECT_EQ(off.output.snapshotCompression, OutputSpec::Compression::Off);
+
+    const std::string bad = replaced(text, "\"on\"", "\"gzip\"");
+    EXPECT_CONTAINS(errorOf(bad), at(bad, "snapshot_compression") +
+                                      " [output] key 'snapshot_compression': must be \"auto\", "
+                                      "\"on\" or \"off\", got \"gzip\"");
+    const std::string over = replaced(text, "= 0.5", "= 1.5");
+    EXPECT_CONTAINS(errorOf(over), at(over, "wall_surface_adaptivity") +
+                                       " [output] key 'wall_surface_adaptivity': is 1.5; "
+                                       "volumeToMesh's adaptivity runs from 0 to 1");
+    EXPECT_CONTAINS(errorOf(replaced(text, "= 0.5", "= -0.1")),
+                    "key 'wall_surface_adaptivity': must be >= 0");
 }
 
 TEST_F(ScenarioFile, TangentialDampingDefaultsToNormalDamping) {

@@ -20,6 +20,7 @@
 #include "core/build_info.h"
 #include "core/thread_count.h"
 #include "solver/output/hdf5_file.h"
+#include "solver/output/snapshot_file.h"
 #include "solver/run/checkpoint.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
@@ -565,6 +566,45 @@ TEST(SdfdemRun, ARerunKeepsTheUsersFilesInSnapshots) {
     EXPECT_EQ(slurp(out / "snapshots" / "notes.txt"), "mine\n");
     EXPECT_FALSE(fs::exists(out / "snapshots" / "999999.h5")) << "a stale snapshot was kept";
     EXPECT_TRUE(fs::exists(out / "snapshots" / "000000.h5"));
+}
+
+// [output]'s drawing and storage keys change the files, not the physics: adaptive wall
+// surfaces have fewer vertices, compressed snapshots read back the same, the state is the same,
+// and summary.json says what the snapshots cost.
+TEST(SdfdemRun, WallAdaptivityAndCompressionChangeTheFilesNotTheRun) {
+    const auto dir = test::freshDirectory("sdfdem_storage");
+    const std::string plain = dropScenario(test::plateGrid());
+    const auto a =
+        writeFile(dir / "plain.toml", plain + "\n[output]\nwall_surface_adaptivity = 0\n");
+    const auto b = writeFile(dir / "lean.toml", plain +
+                                                    "\n[output]\nwall_surface_adaptivity = 0.8\n"
+                                                    "snapshot_compression = \"on\"\n");
+    for (const char* name : {"plain", "lean"}) {
+        const fs::path scenario = std::string(name) == "plain" ? a : b;
+        const ToolRun r =
+            runTool("sdfdem", "run " + scenario.string() + " -q -o " + (dir / name).string(), dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    EXPECT_EQ(finalHash(dir / "plain"), finalHash(dir / "lean"));
+    const auto vertices = [&](const char* name) {
+        return Hdf5File::openReadOnly(dir / name / "walls.h5").datasetShape("/plate/vertices")[0];
+    };
+    EXPECT_LT(vertices("lean"), vertices("plain") / 4) << "a flat plate drawn adaptively";
+    const Hdf5File p = Hdf5File::openReadOnly(dir / "plain" / "snapshots" / "000001.h5");
+    const Hdf5File l = Hdf5File::openReadOnly(dir / "lean" / "snapshots" / "000001.h5");
+    EXPECT_EQ(p.readDoubles("/position"), l.readDoubles("/position"));
+    EXPECT_EQ(p.readUInt64s("/id"), l.readUInt64s("/id"));
+    for (const char* name : {"plain", "lean"}) {
+        const auto j = nlohmann::json::parse(slurp(dir / name / "summary.json"))["snapshots"];
+        EXPECT_EQ(j["compression"], std::string(name) == "plain" ? "auto" : "on");
+        EXPECT_EQ(j["wall_surface_adaptivity"], std::string(name) == "plain" ? 0.0 : 0.8);
+        EXPECT_EQ(j["written"].get<int>(), 2);  // the first and the last state
+        std::uint64_t bytes = 0;
+        for (int k = 0; k < 2; ++k)
+            bytes += fs::file_size(SnapshotWriter::snapshotPath(dir / name, k));
+        EXPECT_EQ(j["bytes"].get<std::uint64_t>(), bytes);
+        EXPECT_GT(j["write_s"].get<double>(), 0.0);
+    }
 }
 
 // A flag's value that cannot be meant is refused, never ignored: exit 2, a message naming the

@@ -9,10 +9,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <openvdb/tools/LevelSetSphere.h>
 
 #include "core/error.h"
@@ -400,6 +402,92 @@ double signedVolume(const WallSurface& s) {
              6.0;
     }
     return v;
+}
+
+// How a dataset is stored, read with the HDF5 C API directly (not through Hdf5File): chunked or
+// contiguous, its filters in pipeline order, and the rows per chunk.
+struct DatasetStorage {
+    bool chunked = false;
+    std::vector<H5Z_filter_t> filters;
+    hsize_t chunkRows = 0;
+};
+
+DatasetStorage storageOf(const fs::path& file, const std::string& dataset) {
+    DatasetStorage st;
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    EXPECT_GE(f, 0) << file;
+    const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+    EXPECT_GE(d, 0) << file << ":" << dataset;
+    const hid_t dcpl = H5Dget_create_plist(d);
+    st.chunked = H5Pget_layout(dcpl) == H5D_CHUNKED;
+    if (st.chunked) {
+        hsize_t dims[8] = {};
+        H5Pget_chunk(dcpl, 8, dims);
+        st.chunkRows = dims[0];
+    }
+    for (int k = 0; k < H5Pget_nfilters(dcpl); ++k) {
+        unsigned flags = 0;
+        std::size_t n = 0;
+        st.filters.push_back(H5Pget_filter2(dcpl, k, &flags, &n, nullptr, 0, nullptr, nullptr));
+    }
+    H5Pclose(dcpl);
+    H5Dclose(d);
+    H5Fclose(f);
+    return st;
+}
+
+// With compression on, a dataset of at least minRows rows is chunked, shuffled and deflated,
+// reads back bit for bit, and makes a smaller file (even of doubles whose mantissas look
+// random, as particle positions do: shuffling lets deflate squeeze their sign and exponent
+// bytes); smaller datasets, scalars and empty ones stay contiguous.
+TEST(Hdf5File, CompressedDatasetsAreChunkedShuffledAndReadBackExactly) {
+    TempDir dir;
+    std::vector<double> smooth(3 * 20000);
+    for (std::size_t i = 0; i < smooth.size(); ++i) smooth[i] = 1e-3 * std::sin(1e-3 * double(i));
+    const std::vector<float> small(3 * 499, 0.5f);
+    {
+        Hdf5File f = Hdf5File::create(dir / "c.h5");
+        f.setCompression(1, 500);
+        f.writeDoubles("/smooth", smooth.data(), {20000, 3});
+        f.writeFloats("/small", small.data(), {499, 3});
+        f.writeDoubles("/none", nullptr, {0, 3});
+        f.writeDoubles("/scalar", smooth.data(), {});
+        f.close();
+        Hdf5File g = Hdf5File::create(dir / "plain.h5");
+        g.writeDoubles("/smooth", smooth.data(), {20000, 3});
+        g.writeFloats("/small", small.data(), {499, 3});
+        g.close();
+    }
+    const DatasetStorage st = storageOf(dir / "c.h5", "/smooth");
+    EXPECT_TRUE(st.chunked);
+    EXPECT_EQ(st.filters, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
+    EXPECT_EQ(st.chunkRows, 20000u);  // 20000 rows of 24 bytes fit one 1 MiB chunk
+    EXPECT_FALSE(storageOf(dir / "c.h5", "/small").chunked);
+    EXPECT_FALSE(storageOf(dir / "c.h5", "/none").chunked);
+    EXPECT_FALSE(storageOf(dir / "c.h5", "/scalar").chunked);
+    EXPECT_FALSE(storageOf(dir / "plain.h5", "/smooth").chunked);
+
+    const Hdf5File r = Hdf5File::openReadOnly(dir / "c.h5");
+    Hdf5Shape shape;
+    EXPECT_EQ(r.readDoubles("/smooth", &shape), smooth);
+    EXPECT_EQ(shape, (Hdf5Shape{20000, 3}));
+    EXPECT_EQ(r.readFloats("/small"), small);
+    EXPECT_LT(fs::file_size(dir / "c.h5"), 0.9 * double(fs::file_size(dir / "plain.h5")));
+}
+
+// A dataset larger than a chunk is split into whole rows of about 1 MiB.
+TEST(Hdf5File, LargeDatasetsAreSplitIntoChunksOfWholeRows) {
+    TempDir dir;
+    std::vector<std::uint64_t> ids(200000);
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = 7 * i;
+    {
+        Hdf5File f = Hdf5File::create(dir / "ids.h5");
+        f.setCompression(6);
+        f.writeUInt64s("/id", ids.data(), {ids.size()});
+        f.close();
+    }
+    EXPECT_EQ(storageOf(dir / "ids.h5", "/id").chunkRows, (1u << 20) / 8);
+    EXPECT_EQ(Hdf5File::openReadOnly(dir / "ids.h5").readUInt64s("/id"), ids);
 }
 
 struct SphereCase {
@@ -948,6 +1036,56 @@ TEST(SnapshotWriter, EmptySurfaceIsLeftOutOfTheXdmf) {
     const std::string xml = readText(dir / "snapshots.xdmf");
     EXPECT_EQ(countOf(xml, "TopologyType=\"Triangle\""), 0u);
     expectDataItemsExist(dir.path(), xml);
+}
+
+// Auto compresses the wall vertices and the snapshots of more than kAutoCompressRows
+// particles, and leaves smaller ones as they were; On compresses everything; Off nothing.
+// What is read back does not depend on it.
+TEST(SnapshotWriter, CompressionFollowsTheModeAndTheParticleCount) {
+    TempDir dir;
+    const auto datasetOf = [&](const char* sub, std::size_t number, const char* dataset) {
+        return storageOf(SnapshotWriter::snapshotPath(dir / sub, number), dataset);
+    };
+    NamedWallSurfaces walls = testWalls();
+    walls.emplace_back("ball", extractWallSurface(*SphereCase().grid()));
+    ASSERT_GT(walls.back().second.vertexCount(), 1000u);
+    SnapshotFrame small = makeFrame(0.0, 0, 3);
+    small.walls = {{"ball", translation(0, 0, 0.01)}};
+    const SnapshotFrame big = makeFrame(1.0, 10, kAutoCompressRows + 1);
+    const SnapshotFrame limit = makeFrame(2.0, 20, kAutoCompressRows);
+    for (const char* sub : {"auto", "on", "off"}) {
+        fs::create_directories(dir / sub);
+        const SnapshotCompression mode = std::string(sub) == "auto" ? SnapshotCompression::Auto
+                                         : std::string(sub) == "on" ? SnapshotCompression::On
+                                                                    : SnapshotCompression::Off;
+        SnapshotWriter out(dir / sub, walls, {"steel", "glass"}, {}, mode);
+        for (const SnapshotFrame* f : {&std::as_const(small), &big, &limit}) out.write(*f);
+    }
+    for (const char* dataset : {"/position", "/velocity", "/radius", "/id", "/connectivity"}) {
+        EXPECT_FALSE(datasetOf("auto", 0, dataset).chunked) << dataset;
+        EXPECT_TRUE(datasetOf("auto", 1, dataset).chunked) << dataset;
+        EXPECT_FALSE(datasetOf("auto", 2, dataset).chunked) << dataset;
+        EXPECT_TRUE(datasetOf("on", 0, dataset).chunked) << dataset;
+        EXPECT_FALSE(datasetOf("off", 1, dataset).chunked) << dataset;
+    }
+    // Wall surfaces: the ball's thousands of vertices are compressed under Auto, in walls.h5
+    // and where it moves in the snapshots; the planes' squares only under On.
+    EXPECT_TRUE(storageOf(dir / "on/walls.h5", "/die/vertices").chunked);
+    EXPECT_FALSE(storageOf(dir / "auto/walls.h5", "/die/vertices").chunked);
+    EXPECT_TRUE(storageOf(dir / "auto/walls.h5", "/ball/vertices").chunked);
+    EXPECT_FALSE(storageOf(dir / "off/walls.h5", "/ball/vertices").chunked);
+    EXPECT_TRUE(datasetOf("auto", 0, "/walls/ball/vertices").chunked);
+    EXPECT_FALSE(datasetOf("auto", 0, "/walls/ball/pose").chunked);
+    EXPECT_FALSE(datasetOf("off", 0, "/walls/ball/vertices").chunked);
+    EXPECT_LT(fs::file_size(SnapshotWriter::snapshotPath(dir / "auto", 1)),
+              fs::file_size(SnapshotWriter::snapshotPath(dir / "off", 1)) / 2);
+    const Hdf5File on = Hdf5File::openReadOnly(SnapshotWriter::snapshotPath(dir / "on", 1));
+    const Hdf5File off = Hdf5File::openReadOnly(SnapshotWriter::snapshotPath(dir / "off", 1));
+    for (const char* dataset : {"/position", "/velocity", "/speed", "/radius"}) {
+        EXPECT_EQ(on.readDoubles(dataset), off.readDoubles(dataset)) << dataset;
+    }
+    EXPECT_EQ(on.readUInt64s("/id"), big.id);
+    EXPECT_EQ(on.readUInt32s("/material"), big.material);
 }
 
 }  // namespace

@@ -238,7 +238,9 @@ Hdf5File::Hdf5File(Hdf5File&& other) noexcept
     : path_(std::move(other.path_)),
       id_(other.id_),
       inMemory_(other.inMemory_),
-      writable_(other.writable_) {
+      writable_(other.writable_),
+      deflateLevel_(other.deflateLevel_),
+      compressMinRows_(other.compressMinRows_) {
     other.id_ = -1;
 }
 
@@ -255,6 +257,8 @@ Hdf5File& Hdf5File::operator=(Hdf5File&& other) noexcept {
         id_ = other.id_;
         inMemory_ = other.inMemory_;
         writable_ = other.writable_;
+        deflateLevel_ = other.deflateLevel_;
+        compressMinRows_ = other.compressMinRows_;
         other.id_ = -1;
     }
     return *this;
@@ -426,7 +430,37 @@ std::uint64_t elementCount(const Hdf5Shape& shape) {
     return n;
 }
 
+// Creation properties for a dataset of `shape`: contiguous (the default) unless compression
+// is on and the dataset has at least `minRows` rows. Chunks are whole rows, about 1 MiB: big
+// enough that the chunk index and zlib's start-up are negligible, small enough that reading a
+// few rows (h5py slicing) does not inflate the whole dataset.
+Handle datasetCreation(const Hdf5Shape& shape, hid_t fileType, int level, std::uint64_t minRows) {
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    if (level <= 0 || shape.empty() || shape[0] < minRows || elementCount(shape) == 0) {
+        return dcpl;
+    }
+    const std::uint64_t rowBytes = elementCount(shape) / shape[0] * H5Tget_size(fileType);
+    constexpr std::uint64_t kChunkBytes = 1 << 20;
+    std::vector<hsize_t> chunk(shape.begin(), shape.end());
+    chunk[0] =
+        std::clamp<std::uint64_t>(kChunkBytes / std::max<std::uint64_t>(rowBytes, 1), 1, shape[0]);
+    // Shuffling groups the bytes of equal significance (all exponents, then mantissas), which
+    // is what lets deflate find the repetition in floating-point arrays.
+    if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 ||
+        H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), level) < 0) {
+        return Handle(-1, H5Pclose);
+    }
+    return dcpl;
+}
+
 }  // namespace
+
+void Hdf5File::setCompression(int level, std::uint64_t minRows) {
+    SDFDEM_ASSERT(level >= 0 && level <= 9 && minRows >= 1,
+                  "Hdf5File::setCompression: level 0-9, minRows >= 1");
+    deflateLevel_ = level;
+    compressMinRows_ = minRows;
+}
 
 void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType, std::int64_t fileType,
                             const void* data, const Hdf5Shape& shape) {
@@ -439,8 +473,10 @@ void Hdf5File::writeNumbers(const std::string& path, std::int64_t memType, std::
         fail("cannot replace dataset", p);
     }
     Handle lcpl = makeLcpl();
+    Handle dcpl = datasetCreation(shape, fileType, deflateLevel_, compressMinRows_);
+    if (!dcpl.valid()) fail("cannot set up chunked, compressed storage for", p);
     Handle dataset(
-        H5Dcreate2(id_, p.c_str(), fileType, space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Dcreate2(id_, p.c_str(), fileType, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
         H5Dclose);
     if (!dataset.valid()) failWrite("cannot create dataset", p);
     // An empty dataset needs no write, and H5Dwrite refuses a null buffer even for 0 values.

@@ -57,6 +57,14 @@ class Hdf5File {
     void close();
 
     // ---- datasets -------------------------------------------------------------------------
+    /// Numeric datasets written from now on with at least `minRows` rows (their first
+    /// dimension) are stored chunked, byte-shuffled and deflate-compressed at `level` (1–9;
+    /// 0 turns it off again). HDF5 decompresses on reading, so h5py, ParaView and this class
+    /// read them as before. Scalars, empty datasets and strings are stored as they are.
+    /// @param level    zlib level: 1 is fastest, 9 smallest
+    /// @param minRows  the smallest dataset (first dimension) worth a chunk index, >= 1
+    void setCompression(int level, std::uint64_t minRows = 1);
+
     // Writing: `path` is absolute ("/a/b/c") or relative to the root; missing groups are
     // created. An existing dataset at `path` is replaced (HDF5 does not reclaim its space).
     // `data` holds the product of `shape` values in C order; it may be null if that is 0.
@@ -156,6 +164,8 @@ class Hdf5File {
     std::int64_t id_ = -1;   ///< hid_t of the file (int64_t in HDF5 ≥ 1.10), -1 when closed
     bool inMemory_ = false;  ///< made by create(): written to path_ by close(), not before
     bool writable_ = false;  ///< opened by openReadWrite(): its checksum is rewritten at close
+    int deflateLevel_ = 0;   ///< setCompression(): 0 stores datasets contiguous, uncompressed
+    std::uint64_t compressMinRows_ = 1;
 };
 
 }  // namespace sdfdem

@@ -154,26 +154,29 @@ fs::path SnapshotWriter::snapshotPath(const fs::path& dir, std::size_t number) {
 
 SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
                                std::vector<std::string> materialNames,
-                               std::vector<double> materialCoarseGrain)
+                               std::vector<double> materialCoarseGrain,
+                               SnapshotCompression compression)
     : SnapshotWriter(std::move(dir), std::move(wallSurfaces), std::move(materialNames),
-                     std::move(materialCoarseGrain), std::nullopt) {}
+                     std::move(materialCoarseGrain), compression, std::nullopt) {}
 
 SnapshotWriter SnapshotWriter::resume(fs::path dir, double time, std::uint64_t step,
                                       NamedWallSurfaces wallSurfaces,
                                       std::vector<std::string> materialNames,
-                                      std::vector<double> materialCoarseGrain) {
+                                      std::vector<double> materialCoarseGrain,
+                                      SnapshotCompression compression) {
     return SnapshotWriter(std::move(dir), std::move(wallSurfaces), std::move(materialNames),
-                          std::move(materialCoarseGrain), Resume{time, step});
+                          std::move(materialCoarseGrain), compression, Resume{time, step});
 }
 
 SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
                                std::vector<std::string> materialNames,
                                std::vector<double> materialCoarseGrain,
-                               std::optional<Resume> resume)
+                               SnapshotCompression compression, std::optional<Resume> resume)
     : dir_(std::move(dir)),
       surfaces_(std::move(wallSurfaces)),
       materialNames_(std::move(materialNames)),
-      materialCoarseGrain_(std::move(materialCoarseGrain)) {
+      materialCoarseGrain_(std::move(materialCoarseGrain)),
+      compression_(compression) {
     if (materialCoarseGrain_.empty()) materialCoarseGrain_.assign(materialNames_.size(), 1.0);
     SDFDEM_ASSERT(materialCoarseGrain_.size() == materialNames_.size(),
                   "snapshot: one coarse-grain ratio per material name");
@@ -202,9 +205,36 @@ SnapshotWriter::SnapshotWriter(fs::path dir, NamedWallSurfaces wallSurfaces,
     writeIndex();
 }
 
+// zlib level 1. Measured on a gear die-fill snapshot (10,661 particles and the moving shoe's
+// 1.1 M vertices): with the shuffle filter, level 9 makes the particle arrays 1 % smaller than
+// level 1 for 5 times the write time, level 6 the whole file 13 % smaller for 1.7 times.
+constexpr int kDeflateLevel = 1;
+
+Hdf5File SnapshotWriter::createFile(const fs::path& path) const {
+    Hdf5File f = Hdf5File::create(path);
+    if (compression_ == SnapshotCompression::On) f.setCompression(kDeflateLevel, 1);
+    if (compression_ == SnapshotCompression::Auto) {
+        f.setCompression(kDeflateLevel, kAutoCompressRows + 1);
+    }
+    return f;
+}
+
+// Under Auto, wall vertices are compressed from a thousand on: moved by a rigid pose they
+// deflate to a tenth (the gear fill's shoe: 0.55 MB to 0.05 MB a snapshot), and a moving wall
+// writes a copy into every snapshot. Below that (a plane's square, the poses) a chunk index
+// costs more than it saves.
+constexpr std::uint64_t kAutoCompressWallRows = 1000;
+
+void SnapshotWriter::compressWallVertices(Hdf5File& f) const {
+    if (compression_ == SnapshotCompression::Auto) {
+        f.setCompression(kDeflateLevel, kAutoCompressWallRows);
+    }
+}
+
 void SnapshotWriter::writeWalls() const {
     AtomicFile out(dir_ / kWallsFile);
-    Hdf5File f = Hdf5File::create(out.tempPath());
+    Hdf5File f = createFile(out.tempPath());
+    compressWallVertices(f);
     for (const auto& [name, s] : surfaces_) {
         f.writeFloats("/" + name + "/vertices", s.vertices.data(), {s.vertexCount(), 3});
         f.writeUInt32s("/" + name + "/triangles", s.triangles.data(), {s.triangleCount(), 3});
@@ -306,7 +336,7 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
     std::vector<WallVertices> state = wallState_;  // adopted only once the file is in place
 
     AtomicFile out(snapshotPath(dir_, rec.number));
-    Hdf5File f = Hdf5File::create(out.tempPath());
+    Hdf5File f = createFile(out.tempPath());
     writeBuildAttributes(f);
     f.writeAttribute("/", "time", frame.time);
     f.writeAttribute("/", "step", frame.step);
@@ -343,6 +373,7 @@ void SnapshotWriter::write(const SnapshotFrame& frame) {
         rec.wallContacts = frame.contacts->wallContactCount();
     }
 
+    compressWallVertices(f);
     for (const WallFrame& w : frame.walls) {
         f.writeDoubles("/walls/" + w.name + "/pose", w.pose.data(), {4, 4});
     }

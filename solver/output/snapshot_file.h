@@ -65,6 +65,17 @@ struct SnapshotFrame {
 
 using NamedWallSurfaces = std::vector<std::pair<std::string, WallSurface>>;
 
+/// Whether the writer stores its datasets chunked and compressed (shuffle + deflate; HDF5
+/// decompresses on reading, so every reader opens them as before).
+enum class SnapshotCompression {
+    Auto,  ///< wall surfaces of 1000 vertices or more, and datasets of more than
+           ///< kAutoCompressRows rows
+    On,    ///< every numeric dataset that is not empty
+    Off,   ///< none: contiguous datasets, as small runs have always had
+};
+/// Above this many rows (particles, contacts) Auto compresses a dataset.
+constexpr std::uint64_t kAutoCompressRows = 100000;
+
 class SnapshotWriter {
   public:
     /// Starts a new series: writes DIR/walls.h5 and empty index files, and removes the
@@ -76,23 +87,27 @@ class SnapshotWriter {
     /// @param materialCoarseGrain  each material's coarse-grain ratio λ, stored with every
     ///                       snapshot (a parcel's powder diameter is its diameter / λ); empty:
     ///                       all 1
+    /// @param compression    which datasets are stored compressed
     /// Throws UsageError for a bad wall name, InputError if a file cannot be written.
     SnapshotWriter(std::filesystem::path dir, NamedWallSurfaces wallSurfaces,
                    std::vector<std::string> materialNames,
-                   std::vector<double> materialCoarseGrain = {});
+                   std::vector<double> materialCoarseGrain = {},
+                   SnapshotCompression compression = SnapshotCompression::Auto);
 
     /// Continues a series after a restart from a checkpoint at (time, step): keeps the
     /// snapshots with time <= `time` and step <= `step`, deletes the later ones, rewrites the
     /// index files and continues the numbering. A directory without snapshots starts a new
     /// series. Throws InputError if a snapshot to keep is unreadable, or if a wall surface
     /// no longer matches the vertices the kept snapshots hold.
-    /// @param dir, wallSurfaces, materialNames, materialCoarseGrain  as for the constructor
+    /// @param dir, wallSurfaces, materialNames, materialCoarseGrain, compression  as for the
+    ///        constructor
     /// @param time  s, the checkpoint's time
     /// @param step  the checkpoint's step
     static SnapshotWriter resume(std::filesystem::path dir, double time, std::uint64_t step,
                                  NamedWallSurfaces wallSurfaces,
                                  std::vector<std::string> materialNames,
-                                 std::vector<double> materialCoarseGrain = {});
+                                 std::vector<double> materialCoarseGrain = {},
+                                 SnapshotCompression compression = SnapshotCompression::Auto);
 
     /// Writes DIR/snapshots/NNNNNN.h5, then rewrites both index files. The vectors of `frame`
     /// must agree in length (3 per particle or 1 per particle); that is asserted.
@@ -128,7 +143,9 @@ class SnapshotWriter {
 
     SnapshotWriter(std::filesystem::path dir, NamedWallSurfaces wallSurfaces,
                    std::vector<std::string> materialNames, std::vector<double> materialCoarseGrain,
-                   std::optional<Resume> resume);
+                   SnapshotCompression compression, std::optional<Resume> resume);
+    Hdf5File createFile(const std::filesystem::path& path) const;
+    void compressWallVertices(Hdf5File& f) const;
     void keepSnapshots(const Resume& resume);
     Record readKeptSnapshot(const Hdf5File& f, std::size_t number, double time, std::uint64_t step);
     std::string xdmfGrid(const Record& record) const;
@@ -139,7 +156,8 @@ class SnapshotWriter {
     NamedWallSurfaces surfaces_;
     std::vector<std::string> materialNames_;
     std::vector<double> materialCoarseGrain_;  ///< one per name
-    std::vector<WallVertices> wallState_;      ///< per surface: the last snapshot's vertices
+    SnapshotCompression compression_ = SnapshotCompression::Auto;
+    std::vector<WallVertices> wallState_;  ///< per surface: the last snapshot's vertices
     std::vector<Record> records_;
 };
 

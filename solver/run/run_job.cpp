@@ -157,6 +157,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         progress.endStage();
     }
     outputs.saveCheckpoint(sim);
+    facts.snapshots = outputs.snapshotCost();
     facts.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
     writeRunSummary(config.outputDir / "summary.json",

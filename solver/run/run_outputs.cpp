@@ -1,6 +1,7 @@
 #include "solver/run/run_outputs.h"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -104,10 +105,23 @@ NamedWallSurfaces wallSurfaces(const Scenario& s) {
             out.emplace_back(w.name, planeSurface(w.planePoint, w.planeNormal, size));
         } else {
             WallGrid grid = loadWallGrid(w.gridFile, w.gridName);
-            out.emplace_back(w.name, extractWallSurface(*grid.grid));
+            out.emplace_back(w.name,
+                             extractWallSurface(*grid.grid, s.output.wallSurfaceAdaptivity));
         }
     }
     return out;
+}
+
+SnapshotCompression snapshotCompression(const OutputSpec& o) {
+    switch (o.snapshotCompression) {
+        case OutputSpec::Compression::On:
+            return SnapshotCompression::On;
+        case OutputSpec::Compression::Off:
+            return SnapshotCompression::Off;
+        case OutputSpec::Compression::Auto:
+            break;
+    }
+    return SnapshotCompression::Auto;
 }
 
 /// The output files a run writes in its directory, removed before a fresh run so nothing stale
@@ -192,15 +206,15 @@ RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint
     const std::string extraHeader =
         joinColumns(dieFill_ ? DieFillObserver::seriesHeader() : "", wallLoadHeader(sim.walls()));
     if (config.checkpoint) {
-        snapshots_.emplace(SnapshotWriter::resume(dir_, sim.time(), sim.stepCount(), surfaces,
-                                                  sim.contactTable().names(),
-                                                  materialCoarseGrain(scenario_, sim)));
+        snapshots_.emplace(SnapshotWriter::resume(
+            dir_, sim.time(), sim.stepCount(), surfaces, sim.contactTable().names(),
+            materialCoarseGrain(scenario_, sim), snapshotCompression(scenario_.output)));
         series_.emplace(SeriesFile::resume(dir_ / "series.csv", sim.stepCount(), extraHeader));
         return;
     }
     clearPreviousRun(dir_);
     snapshots_.emplace(dir_, surfaces, sim.contactTable().names(),
-                       materialCoarseGrain(scenario_, sim));
+                       materialCoarseGrain(scenario_, sim), snapshotCompression(scenario_.output));
     series_.emplace(SeriesFile::create(dir_ / "series.csv", extraHeader));
     appendSeries(sim);
     writeSnapshot(sim);
@@ -240,7 +254,15 @@ void RunOutputs::appendSeries(const Simulation& sim) {
 }
 
 void RunOutputs::writeSnapshot(const Simulation& sim) {
+    const auto start = std::chrono::steady_clock::now();
     snapshots_->write(makeFrame(sim));
+    snapshotCost_.seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::error_code ec;  // a size we cannot read counts as 0: it only informs the summary
+    const auto size =
+        std::filesystem::file_size(SnapshotWriter::snapshotPath(dir_, snapshots_->count() - 1), ec);
+    snapshotCost_.bytes += ec ? 0 : size;
+    ++snapshotCost_.written;
     cadence_.snapshotWritten(sim.stepCount());
 }
 

@@ -24,6 +24,7 @@
 #include "solver/output/snapshot_file.h"
 #include "solver/run/output_cadence.h"
 #include "solver/run/run_config.h"
+#include "solver/run/run_summary.h"
 
 namespace sdfdem {
 
@@ -56,6 +57,7 @@ class RunOutputs {
     void saveCheckpoint(const Simulation& sim);
 
     const std::filesystem::path& directory() const { return dir_; }
+    const SnapshotCost& snapshotCost() const { return snapshotCost_; }
 
   private:
     void appendSeries(const Simulation& sim);
@@ -67,6 +69,7 @@ class RunOutputs {
     OutputCadence cadence_;
     std::optional<SnapshotWriter> snapshots_;
     std::optional<SeriesFile> series_;
+    SnapshotCost snapshotCost_;
 };
 
 }  // namespace sdfdem

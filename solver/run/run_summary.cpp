@@ -35,6 +35,19 @@ nlohmann::json inputs(const Scenario& scenario, const Simulation& sim, const Run
             {"grid_files", grids}};
 }
 
+/// The snapshots this process wrote and what they cost; bytes are the snapshot files' sizes.
+nlohmann::json snapshotsJson(const OutputSpec& o, const SnapshotCost& c) {
+    using C = OutputSpec::Compression;
+    const char* compression = o.snapshotCompression == C::On    ? "on"
+                              : o.snapshotCompression == C::Off ? "off"
+                                                                : "auto";
+    return {{"written", c.written},
+            {"bytes", c.bytes},
+            {"write_s", c.seconds},
+            {"compression", compression},
+            {"wall_surface_adaptivity", o.wallSurfaceAdaptivity}};
+}
+
 nlohmann::json diameterJson(const DiameterSpec& d) {
     switch (d.distribution) {
         case DiameterSpec::Distribution::Fixed:
@@ -191,6 +204,7 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     summary["particle_steps_per_s"] =
         seconds > 0 ? steps * static_cast<double>(sim.particles().size()) / seconds : 0.0;
     summary["neighbour_rebuilds"] = sim.rebuildCount();
+    summary["snapshots"] = snapshotsJson(scenario.output, facts.snapshots);
     summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
     summary["build"] = buildJson();
     summary["final"] = finalState(sim, overlaps);

@@ -29,6 +29,13 @@ namespace sdfdem {
 class DieFillObserver;
 class OverlapRecord;
 
+/// What this process's snapshots cost: for summary.json, and for judging the compression.
+struct SnapshotCost {
+    std::uint64_t written = 0;  ///< snapshot files written by this process
+    std::uint64_t bytes = 0;    ///< their sizes on disk (index files and walls.h5 not counted)
+    double seconds = 0.0;       ///< wall clock spent gathering and writing them
+};
+
 /// What the simulation does not hold about the run.
 /// An input file of a run and the SHA-256 of its bytes.
 struct HashedFile {
@@ -46,6 +53,7 @@ struct RunFacts {
     double loopSeconds = 0.0;           ///< wall clock of the step loop
     double totalSeconds = 0.0;          ///< wall clock of the whole run so far
     std::vector<HashedFile> gridFiles;  ///< hashGridFiles, as the run started
+    SnapshotCost snapshots;             ///< RunOutputs::snapshotCost at the end
 };
 
 /// @param scenario  as run (with the command line's overrides)

@@ -181,7 +181,13 @@ struct OutputSpec {
     double seriesInterval = 0.0;      ///< s; 0: every 100 steps
     double checkpointInterval = 0.0;  ///< s; 0: at the end only
     bool wallSurfaces = true;         ///< extract wall iso-surfaces for ParaView
-    bool contacts = false;            ///< a contact dataset (pairs, forces, overlaps) per snapshot
+    /// volumeToMesh adaptivity of the drawn grid walls: 0 one vertex per surface voxel, up to
+    /// 1 fewer, larger triangles where the wall is flat (drawing only; the physics keeps the
+    /// grid). 0.1 draws the gear die's table with 26 times fewer vertices than 0, as faithfully.
+    double wallSurfaceAdaptivity = 0.1;
+    bool contacts = false;  ///< a contact dataset (pairs, forces, overlaps) per snapshot
+    /// Chunked, compressed snapshot datasets: Auto above 10^5 rows, or always / never.
+    enum class Compression { Auto, On, Off } snapshotCompression = Compression::Auto;
 };
 
 /// The die-filling job (docs/diefill.md): pour into the shoe, settle, move the shoe across the

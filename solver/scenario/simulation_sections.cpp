@@ -46,13 +46,25 @@ DomainSpec readDomain(const SourceFile& f, const toml::table& t) {
 OutputSpec readOutput(const SourceFile& f, const toml::table& t) {
     const Section s(f, t, "[output]", "",
                     {"snapshot_interval", "series_interval", "checkpoint_interval", "wall_surfaces",
-                     "contacts"});
+                     "wall_surface_adaptivity", "contacts", "snapshot_compression"});
     OutputSpec o;
     o.snapshotInterval = s.number("snapshot_interval", 0.0, Range::NonNegative);
     o.seriesInterval = s.number("series_interval", 0.0, Range::NonNegative);
     o.checkpointInterval = s.number("checkpoint_interval", 0.0, Range::NonNegative);
     o.wallSurfaces = s.boolean("wall_surfaces").value_or(true);
+    o.wallSurfaceAdaptivity =
+        s.number("wall_surface_adaptivity", OutputSpec{}.wallSurfaceAdaptivity, Range::NonNegative);
+    if (o.wallSurfaceAdaptivity > 1.0) {
+        s.fail("wall_surface_adaptivity",
+               fmt::format("is {}; volumeToMesh's adaptivity runs from 0 to 1",
+                           o.wallSurfaceAdaptivity),
+               "0 keeps every voxel's vertex; 0.5 draws flat parts with few large triangles");
+    }
     o.contacts = s.boolean("contacts").value_or(false);
+    using C = OutputSpec::Compression;
+    o.snapshotCompression =
+        s.choice<C>("snapshot_compression", {{"auto", C::Auto}, {"on", C::On}, {"off", C::Off}})
+            .value_or(C::Auto);
     return o;
 }
 
