@@ -1,5 +1,6 @@
 # Install rules and the Debian package (README.md, "Install").
-#   cmake --install build --prefix P   → P/bin/{mesh2sdf,sdfcheck,sdfdem,sdfdem-workspace,make_step},
+#   cmake --install build --prefix P   → P/bin/{mesh2sdf,sdfcheck,sdfdem,sdfdem-workspace,make_step,
+#                                                sdfdem-paraview-view},
 #                                          P/share/sdfdem/{scenarios,geometries,make-grids},
 #                                          P/share/doc/sdfdem/ (README and docs/),
 #                                          P/lib/python3/dist-packages/sdfdem (docs/python.md)
@@ -15,6 +16,8 @@ if(TARGET make_step)
 endif()
 install(TARGETS ${_sdfdem_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/sdfdem-workspace DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/paraview-view DESTINATION ${CMAKE_INSTALL_BINDIR}
+        RENAME sdfdem-paraview-view)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/make-grids
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sdfdem)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_SOURCE_DIR}/geometries
@@ -40,7 +43,8 @@ set(CPACK_DEBIAN_PACKAGE_MAINTAINER "sdfdem developers <sdfdem@localhost>")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-numpy, python3-h5py, python3-matplotlib")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS
+    "python3-numpy, python3-h5py, python3-matplotlib, python3-paraview, xvfb, xauth")
 set(CPACK_PACKAGE_DESCRIPTION
     "mesh2sdf turns die CAD into exact narrow-band signed distance grids (OpenVDB level sets), sdfcheck checks them, and sdfdem runs spheres against them as walls to show how powder fills a die.")
 include(CPack)

@@ -145,6 +145,13 @@ add_test(NAME python_results COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_results_
                                      ${SDFDEM_PYTHON})
 set_tests_properties(python_results PROPERTIES SKIP_RETURN_CODE 77)
 
+# ParaView's readers on a small run, and scripts/paraview-view's screenshot; skipped (77)
+# without python3-paraview and xvfb (scripts/install-deps --with-paraview).
+add_test(NAME paraview_readers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh
+                                       ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                                       ${SDFDEM_PYTHON})
+set_tests_properties(paraview_readers PROPERTIES SKIP_RETURN_CODE 77)
+
 # The .deb cpack makes from this build, unpacked into a temporary root and run from there
 # (cmake/Packaging.cmake; README.md, "Install").
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR}

@@ -62,4 +62,10 @@ assert run.summary['final']['particles'] == 1 and len(run.snapshots) > 1, run
 assert run.snapshots[-1].position.shape == (1, 3)
 " || fail "the unpacked Python package does not read the drop run"
 fi
+# The ParaView launcher finds the unpacked package by itself, and refuses a folder without a run.
+"$usr/bin/sdfdem-paraview-view" --help | grep -q "screenshot" || fail "sdfdem-paraview-view --help"
+status=0
+"$usr/bin/sdfdem-paraview-view" ws --screenshot x.png 2> view.log || status=$?
+[ "$status" = 2 ] && grep -q "no snapshots.xdmf" view.log ||
+  fail "sdfdem-paraview-view on a folder without a run: exit $status, $(cat view.log)"
 echo "package_test: $deb unpacked and run"
