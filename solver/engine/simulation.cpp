@@ -52,15 +52,10 @@ struct KickArrays {
     bool pending;           ///< the last step's second half-kick is still to be added
 };
 
-struct KickedBlock {
-    double maxDisplacement2;  ///< largest |x − reference|² in the block (0 without reference)
-    bool anyOutside;          ///< a particle left the domain or stopped being finite
-};
-
 /// Particles [first, last): v += Δt/2 F/m, ω += Δt/2 T/I, x += Δt v. The last step's second
 /// half-kick, when pending, is added on its own first, as finishKick() would: a restart that
 /// took it there continues bit-identically.
-KickedBlock kickAndDriftBlock(const KickArrays& a, std::uint32_t first, std::uint32_t last) {
+BlockDrift kickAndDriftBlock(const KickArrays& a, std::uint32_t first, std::uint32_t last) {
     // The arrays in locals, neither a's members nor a lambda's captures: Eigen's stores may
     // alias those as far as the compiler knows, so they were reloaded for every particle (the
     // pass took 2.5 % longer on the Hertz lattice).
@@ -93,7 +88,7 @@ KickedBlock kickAndDriftBlock(const KickArrays& a, std::uint32_t first, std::uin
         outside = outside | outsideBox(xk, lo, hi);
         if (reference) m = std::max(m, (xk - reference[k]).squaredNorm());
     }
-    return KickedBlock{m, outside};
+    return BlockDrift{m, outside};
 }
 
 /// The grid file of a wall without grid_name must hold one grid: which of several is the wall
@@ -627,19 +622,17 @@ void Simulation::kickAndDrift() {
     a.half = half, a.dt = dt, a.pending = pending;
     // Max displacement since the last rebuild, and whether anyone left the domain, per block:
     // a max and an "or" are exact in any order, so their reduction is deterministic.
-    drift_.assign(blocks, Drift{});
-    Drift* const drift = drift_.data();
+    drift_.assign(blocks, BlockDrift{});
+    BlockDrift* const drift = drift_.data();
     scheduler_.run(blocks, [=](std::uint32_t b) {
         // The last force evaluation's second pass, fused into this one: the block's forces are
         // complete before its particles are kicked, and they are still in the cache.
         if (cross) addCrossForces(b);
         const std::uint32_t first = b * kBlockSize;
-        const KickedBlock k =
-            kickAndDriftBlock(a, first, std::min<std::uint32_t>(first + kBlockSize, n));
-        drift[b] = Drift{k.maxDisplacement2, k.anyOutside};
+        drift[b] = kickAndDriftBlock(a, first, std::min<std::uint32_t>(first + kBlockSize, n));
     });
-    Drift total;
-    for (const Drift& d : drift_) {
+    BlockDrift total;
+    for (const BlockDrift& d : drift_) {
         total.maxDisplacement2 = std::max(total.maxDisplacement2, d.maxDisplacement2);
         total.anyOutside = total.anyOutside || d.anyOutside;
     }

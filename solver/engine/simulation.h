@@ -98,6 +98,14 @@ struct SimulationState {
     std::vector<LostParticle> lost;
 };
 
+/// What a block's kick-and-drift pass found (Simulation::kickAndDrift): its largest move since
+/// the last rebuild, and whether a particle left the domain. Reduced over blocks by max and
+/// "or", which are exact in any order.
+struct BlockDrift {
+    double maxDisplacement2 = 0.0;  ///< largest |x − reference|² (0 without reference)
+    bool anyOutside = false;        ///< a particle left the domain or stopped being finite
+};
+
 class Simulation {
   public:
     /// Loads the walls, checks the time step and the insertions. Throws UsageError naming the
@@ -263,11 +271,7 @@ class Simulation {
     std::vector<WallContactForce> wallContactForce_;
     /// The statistics of the last evaluation from the blocks', in block order.
     void sumBlockStatistics();
-    struct Drift {
-        double maxDisplacement2 = 0.0;
-        bool anyOutside = false;
-    };
-    std::vector<Drift> drift_;
+    std::vector<BlockDrift> drift_;
     mutable BlockScheduler scheduler_;
     StepStatistics stats_;
     Vec3 gravity_;
