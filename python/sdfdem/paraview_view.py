@@ -144,7 +144,7 @@ def _show_particles(pv, rv: RunView):
 
 def speed_scale(run_dir: str, numbers=None) -> float:
     """The top of the speed colour scale: the largest 99th percentile of the particles' speeds
-    over the snapshots (read with h5py, much faster than through ParaView's reader).
+    over the snapshots (read with sdfdem.Snapshots, much faster than through ParaView's reader).
 
     A percentile rather than the maximum, so that a few fast particles (a lost one, the last
     of a pour) do not turn the whole bed the colour of rest.
@@ -153,17 +153,15 @@ def speed_scale(run_dir: str, numbers=None) -> float:
     @param numbers  the snapshots to look at (0, 1, ...); None: every one
     @return         m/s; 1 for a run without moving particles
     """
-    import h5py
     import numpy as np
 
+    from .run import Snapshots
+
+    snapshots = Snapshots(run_dir)
     top = 0.0
-    with h5py.File(os.path.join(run_dir, "snapshots.h5"), "r") as index:
-        count = len(index["time"])
-    for k in range(count) if numbers is None else numbers:
-        with h5py.File(os.path.join(run_dir, "snapshots", f"{k:06d}.h5"), "r") as snap:
-            speed = snap["speed"][...]
-        if speed.size:
-            top = max(top, float(np.percentile(speed, 99)))
+    for k in range(len(snapshots)) if numbers is None else numbers:
+        if snapshots.particle_count[k] > 0:
+            top = max(top, float(np.percentile(snapshots[k].speed, 99)))
     return top if top > 0 else 1.0
 
 
@@ -181,18 +179,18 @@ def _show_walls(pv, rv: RunView, opacity: float):
 
 
 def _place_camera(rv: RunView, first: int = 0):
-    # Frame the powder of the first snapshot from `first` on that has any (read with h5py: its
-    # positions are in the file), seen from the front (−y) and 40° above, the view of a
-    # die-fill experiment's camera tilted to see into the die, with a margin around it.
-    import h5py
+    # Frame the powder of the first snapshot from `first` on that has any (its positions read
+    # with sdfdem.Snapshots), seen from the front (−y) and 40° above, the view of a die-fill
+    # experiment's camera tilted to see into the die, with a margin around it.
     import numpy as np
 
-    run_dir = os.path.dirname(rv.xdmf)
+    from .run import Snapshots
+
+    snapshots = Snapshots(os.path.dirname(rv.xdmf))
     box = None
-    for k in range(first, len(rv.times)):
-        with h5py.File(os.path.join(run_dir, "snapshots", f"{k:06d}.h5"), "r") as snap:
-            position = snap["position"][...]
-        if len(position):
+    for k in range(first, len(snapshots)):
+        if snapshots.particle_count[k] > 0:
+            position = snapshots[k].position
             low, high = position.min(axis=0), position.max(axis=0)
             margin = 0.3 * float(np.max(high - low)) + 1e-3
             box = [v for axis in range(3) for v in (low[axis] - margin, high[axis] + margin)]
