@@ -92,8 +92,8 @@ std::vector<Part> parts() {
         {"validation/die_cylinder_6mm.stl", kPlate - pi * 8 * 8 * 6, 0, tableLo, tableHi});
     list.push_back({"validation/shoe_24mm.stl", (30.0 * 30 - 24.0 * 24) * 15, 0,
                     Vector3d(-15, -15, 0.2), Vector3d(15, 15, 15.2)});
-    list.push_back({"validation/pedestal.stl", pi * 40 * 40 * 10, 0, Vector3d(-40, -40, -10),
-                    Vector3d(40, 40, 0)});
+    list.push_back({"validation/pedestal.stl", pi * 60 * 60 * 10, 0, Vector3d(-60, -60, -10),
+                    Vector3d(60, 60, 0)});
     // The suction-fill die: a through-hole, and the punch that stands in it.
     list.push_back({"die_through.stl", kPlate - pi * 8 * 8 * 20, 0, tableLo, tableHi});
     list.push_back(

@@ -9,7 +9,7 @@
 //   coarse_grain_measure discharge RUN --density 2500 --silo-radius 0.036 --from 0.05 --to 0.25
 //       the silo's discharge rate W (kg/s) between two fractions of its powder gone, and the
 //       settled bed's bulk density in a core of the silo
-//   coarse_grain_measure heap RUN --pedestal-radius 0.04
+//   coarse_grain_measure heap RUN --pedestal-radius 0.06
 //       the angle of repose of the heap on a fixed base
 //   coarse_grain_measure plot OUT.png --title T LABEL=RUN...
 //       the fill ratio against time from the start of the stroke, one line per run
