@@ -9,8 +9,8 @@
 //   coarse_grain_measure discharge RUN --density 2500 --silo-radius 0.036 --from 0.05 --to 0.25
 //       the silo's discharge rate W (kg/s) between two fractions of its powder gone, and the
 //       settled bed's bulk density in a core of the silo
-//   coarse_grain_measure heap RUN --pedestal-radius 0.06
-//       the angle of repose of the heap on a fixed base
+//   coarse_grain_measure heap RUN --pedestal-radius 0.06 [--time T]
+//       the angle of repose of the heap on a fixed base (at its last snapshot, or at T)
 //   coarse_grain_measure plot OUT.png --title T LABEL=RUN...
 //       the fill ratio against time from the start of the stroke, one line per run
 //   coarse_grain_measure plot-tsv OUT.png DATA.tsv --title T --x-label X --y-label Y
@@ -22,6 +22,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -238,11 +239,27 @@ nlohmann::json measureDischarge(const fs::path& run, double density, double silo
 
 // --- heap ----------------------------------------------------------------------------------
 
+/// The run's last snapshot at or before `time` (its last one if `time` is NaN).
+Snapshot snapshotAt(const fs::path& run, double time) {
+    const std::vector<fs::path> files = snapshotFiles(run);
+    if (std::isnan(time)) return readSnapshot(files.back());
+    std::optional<Snapshot> found;
+    for (const fs::path& f : files) {
+        Snapshot s = readSnapshot(f);
+        if (s.time > time * (1 + 1e-9)) break;
+        found = std::move(s);
+    }
+    if (!found)
+        throw InputError(fmt::format("{}: no snapshot at or before t = {} s", run.string(), time));
+    return *found;
+}
+
 /// The angle of repose of a heap on a pedestal of radius R: the heap's surface height in 16
 /// sectors × annuli of two mean diameters (the highest sphere top in each), averaged over the
-/// sectors, and a least-squares line through it from 0.3 R to 0.85 R.
-nlohmann::json measureHeap(const fs::path& run, double pedestalRadius) {
-    const Snapshot last = readSnapshot(snapshotFiles(run).back());
+/// sectors, and a least-squares line through it from 0.3 R to 0.85 R; at `time` (the last
+/// snapshot if NaN).
+nlohmann::json measureHeap(const fs::path& run, double pedestalRadius, double time) {
+    const Snapshot last = snapshotAt(run, time);
     const int sectors = 16, rings = static_cast<int>(pedestalRadius / (2 * meanDiameter(last)));
     std::vector<double> top(sectors * rings, 0.0);
     for (std::size_t i = 0; i < last.size(); ++i) {
@@ -368,6 +385,8 @@ int main(int argc, char** argv) {
     auto* heap = app.add_subcommand("heap", "a heap's angle of repose");
     heap->add_option("run", run)->required();
     heap->add_option("--pedestal-radius", radius)->required();
+    double heapTime = NAN;
+    heap->add_option("--time", heapTime, "measure the last snapshot at or before this time, s");
     auto* plot = app.add_subcommand("plot", "δ(t) of die fills on one picture");
     plot->add_option("out", out)->required();
     plot->add_option("--title", title);
@@ -383,7 +402,7 @@ int main(int argc, char** argv) {
     try {
         if (*diefill) std::cout << measureDieFill(run, radius, depth, layers, ring) << "\n";
         if (*discharge) std::cout << measureDischarge(run, density, radius, from, to, gate) << "\n";
-        if (*heap) std::cout << measureHeap(run, radius) << "\n";
+        if (*heap) std::cout << measureHeap(run, radius, heapTime) << "\n";
         if (*plot) plotFillRatios(out, title, runs);
         if (*plotTsv) {
             sdfdem::PlotSpec spec;
