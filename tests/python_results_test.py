@@ -23,7 +23,7 @@ SWEEP = Path(sys.argv.pop(1))
 class SweepTest(unittest.TestCase):
     def test_the_sweep_table_is_each_runs_summary(self):
         sweep = sdfdem.load_sweep(SWEEP)
-        np.testing.assert_array_equal(sweep.shoe_speed, [0.1, 0.2, 0.4])
+        np.testing.assert_array_equal(sweep.shoe_speed, [0.1, 0.2, 0.4, 0.8])
         self.assertTrue(sweep.ok.all())
         for v, delta, mass in zip(sweep.shoe_speed, sweep.fill_ratio, sweep.die_mass_kg):
             with open(SWEEP / f"v_{v:g}" / "summary.json") as f:
@@ -34,7 +34,8 @@ class SweepTest(unittest.TestCase):
 
     def test_the_fit_reproduces_the_law_column(self):
         sweep = sdfdem.load_sweep(SWEEP)
-        # δ falls with speed in this die (about 0.88, 0.85, 0.60): the sweep has a fit.
+        # δ falls with speed in this die (about 0.88, 0.85, 0.60, 0.22): the sweep has a fit. Three
+        # speeds without the fastest gave a fit whose n was not significant.
         fit = sweep.fit()
         self.assertIsNotNone(fit, sweep.law_fill_ratio)
         vc, n = fit

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package (python/sdfdem) on results the solver writes here: a three-speed sweep of a
+# The Python package (python/sdfdem) on results the solver writes here: a four-speed sweep of a
 # small coarse-grained die fill (the coarse-grain validation's die at λ = 3, about a minute on
 # two cores), read by python_results_test.py, which checks the package's values against the
 # files' own and the runs' summaries. Skipped (77) without Debian's python3 with numpy, h5py
@@ -17,5 +17,5 @@ for part in die_cylinder_6mm shoe_24mm; do
 done
 sed -e "s|^coarse_grain = 1|coarse_grain = 3|" -e "s|GRIDS/|$tmp/|" \
   "$src/bench/coarse_grain/diefill.toml" > "$tmp/fill.toml"
-"$bin/sdfdem" sweep "$tmp/fill.toml" --shoe-speed 0.4,0.1,0.2 -q -o "$tmp/sweep" > "$tmp/sweep.log"
+"$bin/sdfdem" sweep "$tmp/fill.toml" --shoe-speed 0.4,0.1,0.2,0.8 -q -o "$tmp/sweep" > "$tmp/sweep.log"
 PYTHONPATH="$src/python" "$python" "$src/tests/python_results_test.py" "$tmp/sweep"

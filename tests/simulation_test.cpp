@@ -363,6 +363,73 @@ TEST(NonFiniteState, AnInfinitePositionIsNotALostParticle) {
     EXPECT_TRUE(sim.lost().empty());
 }
 
+/// A sphere moving straight down at 1 m/s without gravity, in the base domain with its floor
+/// at `floor`; steps until it is gone or `maxSteps`, and returns the step and the rebuilds.
+struct Fall {
+    std::uint64_t goneAtStep = 0, rebuildsWhenGone = 0;
+    std::vector<std::uint64_t> rebuildsAt;  ///< the rebuild count after each step
+    std::vector<LostParticle> lost;
+};
+Fall fallThrough(double floor, std::uint64_t maxSteps) {
+    Scenario s = baseScenario(1e-5, 1.0, 100.0);  // Δt = t_c/25
+    s.simulation.gravity = {0, 0, 0};
+    s.simulation.skin = 1e-4;
+    s.domain.min[2] = floor;
+    s.insertions = {listInsertion({{0, 0, 0}}, kD, {0, 0, -1.0})};  // 10 µm a step
+    Simulation sim(s);
+    sim.initialize();
+    Fall f;
+    f.rebuildsAt.push_back(sim.rebuildCount());
+    while (sim.stepCount() < maxSteps && sim.particles().size() == 1) {
+        sim.step();
+        f.rebuildsAt.push_back(sim.rebuildCount());
+    }
+    f.goneAtStep = sim.stepCount();
+    f.rebuildsWhenGone = sim.rebuildCount();
+    f.lost = sim.lost();
+    return f;
+}
+
+// A particle that leaves the domain is removed at the next neighbour-list rebuild that motion
+// calls for, not at once (which made a silo rebuild at every step): the rebuilds are those of
+// the same fall in a domain it does not leave, and it is removed no farther beyond the face
+// than half the skin and one step's move.
+TEST(Domain, AParticleThatLeavesIsRemovedAtTheNextRebuild) {
+    const double floor = -0.01003;  // crossed at step 1004, between two rebuilds (every 6 steps)
+    const Fall leaving = fallThrough(floor, 3000);
+    ASSERT_EQ(leaving.lost.size(), 1u);
+    ASSERT_LT(leaving.goneAtStep, 3000u);
+    const Fall staying = fallThrough(-0.03, leaving.goneAtStep);
+    ASSERT_EQ(staying.rebuildsAt.size(), leaving.goneAtStep + 1);
+    EXPECT_EQ(staying.rebuildsAt[leaving.goneAtStep], leaving.rebuildsWhenGone);
+    EXPECT_EQ(staying.rebuildsAt[leaving.goneAtStep - 1] + 1, leaving.rebuildsWhenGone)
+        << "the particle was removed at a step without a rebuild of its own";
+    const LostParticle& p = leaving.lost[0];
+    EXPECT_DOUBLE_EQ(p.time, static_cast<double>(leaving.goneAtStep) * 1e-5);
+    EXPECT_LT(p.position.z(), floor);
+    EXPECT_LE(floor - p.position.z(), 0.5e-4 + 1e-5 + 1e-12);
+    EXPECT_GT(leaving.goneAtStep, 1004u) << "removed at the step it left";
+}
+
+// One that creeps out, 1 nm a step against a skin of 0.1 mm, asks for no rebuild of its own
+// for 50,000 steps; it is removed once the lists are 100 steps old.
+TEST(Domain, AParticleThatCreepsOutIsRemovedWithinAHundredSteps) {
+    Scenario s = baseScenario(1e-5, 1.0, 100.0);
+    s.simulation.gravity = {0, 0, 0};
+    s.simulation.skin = 1e-4;
+    const double floor = s.domain.min[2];
+    s.insertions = {listInsertion({{0, 0, floor + 5.5e-9}}, kD, {0, 0, -1e-4})};
+    Simulation sim(s);
+    sim.initialize();
+    const std::uint64_t initialRebuilds = sim.rebuildCount();
+    while (sim.stepCount() < 1000 && sim.particles().size() == 1) sim.step();
+    ASSERT_EQ(sim.lost().size(), 1u);
+    // Outside from step 6 on; the lists were built at step 0, so they are 100 steps old then.
+    EXPECT_EQ(sim.stepCount(), 100u);
+    EXPECT_EQ(sim.rebuildCount(), initialRebuilds + 1);
+    EXPECT_LT(sim.lost()[0].position.z(), floor);
+}
+
 TEST(Reporting, OneParticleAtTheEndOfAStepIsWhatAllParticlesGive) {
     // particleAt() completes one particle's half-kick instead of all of them (a new largest
     // overlap can be reported every step); it must give the bits particles() gives.

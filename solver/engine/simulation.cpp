@@ -34,6 +34,10 @@ std::uint32_t blockCountOf(std::size_t n) {
     return static_cast<std::uint32_t>((n + kBlockSize - 1) / kBlockSize);
 }
 
+/// The most steps a particle that left the domain stays in the simulation when no rebuild
+/// comes sooner (Simulation::step).
+constexpr double kMaxStepsOutside = 100.0;
+
 /// True when x lies outside the box [lo, hi] (the domain: particles there are removed), or is
 /// not a point at all: written as "not inside", a NaN coordinate counts as outside, so the one
 /// test of the drift pass also finds a state that stopped being finite (removeLost).
@@ -753,17 +757,27 @@ Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     return {P.id[slot], P.position[slot], v};
 }
 
-void Simulation::removeLost() {
-    for (std::size_t k = 0; k < particles_.size(); ++k) {
-        const Vec3& x = particles_.position[k];
-        if (x.allFinite()) continue;
-        throw NonFiniteState(
-            fmt::format("step {} (t = {:.6g} s): particle {} has the non-finite position ({}, {}, "
-                        "{}); the run became unstable",
-                        step_, time_, particles_.id[k], x.x(), x.y(), x.z()),
-            "the time step is too large for the contacts, or a value of the scenario is not "
-            "physical: check time_step against the contact time, the stiffness and the materials");
+void Simulation::requireFinitePositions() const {
+    // Only a block whose drift found a particle outside can hold a non-finite one (outsideBox).
+    const std::size_t n = particles_.size();
+    for (std::size_t b = 0; b < drift_.size(); ++b) {
+        if (!drift_[b].anyOutside) continue;
+        const std::size_t last = std::min(n, (b + 1) * kBlockSize);
+        for (std::size_t k = b * kBlockSize; k < last; ++k) {
+            const Vec3& x = particles_.position[k];
+            if (x.allFinite()) continue;
+            throw NonFiniteState(
+                fmt::format("step {} (t = {:.6g} s): particle {} has the non-finite position "
+                            "({}, {}, {}); the run became unstable",
+                            step_, time_, particles_.id[k], x.x(), x.y(), x.z()),
+                "the time step is too large for the contacts, or a value of the scenario is "
+                "not physical: check time_step against the contact time, the stiffness and the "
+                "materials");
+        }
     }
+}
+
+void Simulation::removeLost() {
     takeHistory();
     std::vector<char> keep(particles_.size(), 1);
     for (std::size_t k = 0; k < particles_.size(); ++k) {
@@ -780,20 +794,24 @@ void Simulation::step() {
         ++step_;
         time_ = static_cast<double>(step_) * dt_;
         for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(time_);
-        bool mustRebuild = false;
-        if (anyOutside_) {
-            removeLost();
-            mustRebuild = true;
-        }
+        if (anyOutside_) requireFinitePositions();
+        // Two particles approach by at most twice the largest displacement; a particle and a
+        // wall by the particle's displacement plus the wall's.
+        bool mustRebuild = 2.0 * maxDisplacement_ > skin_ ||
+                           maxDisplacement_ + wallDisplacementSinceRebuild() > skin_;
         const std::size_t before = particles_.size();
         insertDue(time_ + 0.5 * dt_);
         if (particles_.size() != before) mustRebuild = true;
-        // Two particles approach by at most twice the largest displacement; a particle and a
-        // wall by the particle's displacement plus the wall's.
-        if (2.0 * maxDisplacement_ > skin_ ||
-            maxDisplacement_ + wallDisplacementSinceRebuild() > skin_)
+        // A particle that left the domain is removed at the next rebuild, not at once: it was
+        // inside at the last one and has moved no more than half the skin and one step since,
+        // so it is at most that far beyond the domain's face. Removing it at once forced a
+        // rebuild at every step a particle left (a silo or a heap loses some at nearly every
+        // step). One that creeps out slowly (or comes to rest outside, on a wall beyond the
+        // domain) is removed once the lists are kMaxStepsOutside old.
+        if (anyOutside_ && time_ - rebuildTime_ > (kMaxStepsOutside - 0.5) * dt_)
             mustRebuild = true;
         if (mustRebuild) {
+            if (anyOutside_) removeLost();
             const int every = std::max(1, scenario_.simulation.reorderEvery);
             rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
         }

@@ -209,6 +209,9 @@ class Simulation {
     template <typename Add>
     void forEachCrossForceOn(std::uint32_t b, const Add& add) const;
     void addCrossForces(std::uint32_t b) const;
+    /// Throws NonFiniteState when a particle's position stopped being finite.
+    void requireFinitePositions() const;
+    /// Records the particles outside the domain as lost and removes them (lists to rebuild).
     void removeLost();
     double wallDisplacementSinceRebuild() const;
 
