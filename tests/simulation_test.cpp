@@ -364,11 +364,11 @@ TEST(NonFiniteState, AnInfinitePositionIsNotALostParticle) {
 }
 
 /// A sphere moving straight down at 1 m/s without gravity, in the base domain with its floor
-/// at `floor`; steps until it is gone or `maxSteps`, and returns the step and the rebuilds.
+/// at `floor`; steps until it is gone or `maxSteps`, and returns the rebuilds and the losses.
 struct Fall {
-    std::uint64_t goneAtStep = 0, rebuildsWhenGone = 0;
-    std::vector<std::uint64_t> rebuildsAt;  ///< the rebuild count after each step
+    std::vector<std::uint64_t> rebuildsAt;  ///< the rebuild count after each step (0: initial)
     std::vector<LostParticle> lost;
+    std::uint64_t lastStep() const { return rebuildsAt.size() - 1; }
 };
 Fall fallThrough(double floor, std::uint64_t maxSteps) {
     Scenario s = baseScenario(1e-5, 1.0, 100.0);  // Δt = t_c/25
@@ -384,8 +384,6 @@ Fall fallThrough(double floor, std::uint64_t maxSteps) {
         sim.step();
         f.rebuildsAt.push_back(sim.rebuildCount());
     }
-    f.goneAtStep = sim.stepCount();
-    f.rebuildsWhenGone = sim.rebuildCount();
     f.lost = sim.lost();
     return f;
 }
@@ -398,17 +396,18 @@ TEST(Domain, AParticleThatLeavesIsRemovedAtTheNextRebuild) {
     const double floor = -0.01003;  // crossed at step 1004, between two rebuilds (every 6 steps)
     const Fall leaving = fallThrough(floor, 3000);
     ASSERT_EQ(leaving.lost.size(), 1u);
-    ASSERT_LT(leaving.goneAtStep, 3000u);
-    const Fall staying = fallThrough(-0.03, leaving.goneAtStep);
-    ASSERT_EQ(staying.rebuildsAt.size(), leaving.goneAtStep + 1);
-    EXPECT_EQ(staying.rebuildsAt[leaving.goneAtStep], leaving.rebuildsWhenGone);
-    EXPECT_EQ(staying.rebuildsAt[leaving.goneAtStep - 1] + 1, leaving.rebuildsWhenGone)
+    const std::uint64_t gone = leaving.lastStep();
+    ASSERT_LT(gone, 3000u);
+    const Fall staying = fallThrough(-0.03, gone);
+    ASSERT_EQ(staying.lastStep(), gone);
+    EXPECT_EQ(staying.rebuildsAt[gone], leaving.rebuildsAt[gone]);
+    EXPECT_EQ(staying.rebuildsAt[gone - 1] + 1, leaving.rebuildsAt[gone])
         << "the particle was removed at a step without a rebuild of its own";
     const LostParticle& p = leaving.lost[0];
-    EXPECT_DOUBLE_EQ(p.time, static_cast<double>(leaving.goneAtStep) * 1e-5);
+    EXPECT_DOUBLE_EQ(p.time, static_cast<double>(gone) * 1e-5);
     EXPECT_LT(p.position.z(), floor);
-    EXPECT_LE(floor - p.position.z(), 0.5e-4 + 1e-5 + 1e-12);
-    EXPECT_GT(leaving.goneAtStep, 1004u) << "removed at the step it left";
+    EXPECT_LE(floor - p.position.z(), 0.5e-4 + 1e-5 + 1e-12);  // half the skin + one step
+    EXPECT_GT(gone, 1004u) << "removed at the step it left";
 }
 
 // One that creeps out, 1 nm a step against a skin of 0.1 mm, asks for no rebuild of its own

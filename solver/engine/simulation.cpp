@@ -40,7 +40,7 @@ constexpr double kMaxStepsOutside = 100.0;
 
 /// True when x lies outside the box [lo, hi] (the domain: particles there are removed), or is
 /// not a point at all: written as "not inside", a NaN coordinate counts as outside, so the one
-/// test of the drift pass also finds a state that stopped being finite (removeLost).
+/// test of the drift pass also finds a state that stopped being finite (requireFinitePositions).
 bool outsideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
     return !((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all());
 }
