@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/build_info.h"
+#include "core/launcher_processes.h"
 #include "core/thread_count.h"
 
 namespace sdfdem::cli {
@@ -44,6 +45,7 @@ int ProgramFront::run(int argc, char** argv, const std::function<int()>& body) {
     return runWithExitCodes(
         program_,
         [&] {
+            refuseSeveralLauncherProcesses(program_);
             limitThreads();
             return body();
         },

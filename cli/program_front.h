@@ -44,7 +44,9 @@ class ProgramFront {
     void setStopNote(std::string note) { stopNote_ = std::move(note); }
 
     /// Parses the command line (--help and --version exit 0 here, a bad command line 2), then
-    /// runs `body` under runWithExitCodes and returns the exit code.
+    /// runs `body` under runWithExitCodes and returns the exit code. A program that an MPI
+    /// launcher started as one of several processes stops before the body, with exit 2
+    /// (launcher_processes.h).
     int run(int argc, char** argv, const std::function<int()>& body);
 
   private:

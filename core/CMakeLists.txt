@@ -1,11 +1,13 @@
 # sdfdem_core: what every sdfdem program shares and that needs no heavy library:
 # the error tiers, length quantities ("1.5mm", "4vox"), atomic output files, the check that no
 # output destroys an input (output_paths.h), memory sizes, progress and the stop signals it
-# polls, thread counts, and which build a program is (build_info.h).
+# polls, thread counts, whether an MPI launcher started several copies (launcher_processes.h),
+# and which build a program is (build_info.h).
 add_library(sdfdem_core STATIC
   atomic_file.cpp
   build_info.cpp
   error.cpp
+  launcher_processes.cpp
   length_spec.cpp
   memory_size.cpp
   output_paths.cpp

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <thread>
@@ -523,6 +524,46 @@ TEST(SdfdemCommandLine, VersionAndThreads) {
     const auto j = nlohmann::json::parse(slurp(dir / "huge" / "summary.json"));
     EXPECT_EQ(j["inputs"]["threads"].get<int>(), cores);
     EXPECT_EQ(j["final"]["step"].get<int>(), 1000);
+}
+
+// Started by an MPI launcher as one of several processes (mpirun -np 2, srun -n 2), each copy
+// would run the whole job and write the same files: every program stops before any work,
+// naming the count and the variable the launcher set. One process (-np 1) runs as usual.
+TEST(SdfdemCommandLine, SeveralProcessesOfAnMpiLauncherAreRefusedBeforeAnyWork) {
+    const auto dir = test::freshDirectory("sdfdem_launcher");
+    const auto scenario = writeFile(dir / "drop.toml", dropScenario(test::plateGrid()));
+    const auto box = test::makeBox(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
+    test::writeObj(dir / "box.obj", box);
+    struct Launch {
+        const char* variable;
+        const char* count;
+    };
+    for (const Launch& l : {Launch{"OMPI_COMM_WORLD_SIZE", "2"}, Launch{"PMI_SIZE", "3"}}) {
+        SCOPED_TRACE(l.variable);
+        ASSERT_EQ(::setenv(l.variable, l.count, 1), 0);
+        const std::string started =
+            fmt::format("started as one of {} processes by an MPI launcher ({}={})", l.count,
+                        l.variable, l.count);
+        const ToolRun run =
+            runTool("sdfdem", "run " + scenario.string() + " -q -o " + (dir / "run").string(), dir);
+        const ToolRun grid = runTool(
+            "mesh2sdf", (dir / "box.obj").string() + " -o " + (dir / "box.vdb").string(), dir);
+        const ToolRun check = runTool("sdfcheck", test::plateGrid().string(), dir);
+        ::unsetenv(l.variable);
+        for (const ToolRun* r : {&run, &grid, &check}) {
+            EXPECT_EQ(r->code, 2) << r->err;
+            EXPECT_NE(r->err.find(started), std::string::npos) << r->err;
+            EXPECT_NE(r->err.find("start it without mpirun or srun"), std::string::npos) << r->err;
+        }
+        EXPECT_FALSE(fs::exists(dir / "run"));
+        EXPECT_FALSE(fs::exists(dir / "box.vdb"));
+    }
+    ASSERT_EQ(::setenv("OMPI_COMM_WORLD_SIZE", "1", 1), 0);
+    const ToolRun one =
+        runTool("sdfdem", "run " + scenario.string() + " -q -o " + (dir / "one").string(), dir);
+    ::unsetenv("OMPI_COMM_WORLD_SIZE");
+    EXPECT_EQ(one.code, 0) << one.err;
+    EXPECT_TRUE(fs::exists(dir / "one" / "summary.json"));
 }
 
 // [output] contacts = true: every snapshot holds the contact dataset, with as many pairs and
