@@ -148,4 +148,83 @@ InsertionSpec listInsertion(const std::vector<Vec3Spec>& positions, double d,
     return ins;
 }
 
+const SmallDie& smallDie() {
+    static const SmallDie grids = [] {
+        const auto dir = test::freshDirectory("die_fill_grids_" + std::to_string(::getpid()));
+        test::writeObj(dir / "die.obj", test::makeBoxDie(30, 15, 6, 4, 3, 4));
+        TriangleMesh inner = test::makeBox({-6, -6, -1}, {6, 6, 9});
+        flipOrientation(inner);
+        // The shoe as outer box minus an inner box that pokes through top and bottom is not a
+        // closed solid: build its four walls as boxes instead.
+        TriangleMesh walls = test::makeBox({-7, -7, 0.2}, {-6, 7, 8});
+        walls = test::merged(walls, test::makeBox({6, -7, 0.2}, {7, 7, 8}));
+        walls = test::merged(walls, test::makeBox({-6, -7, 0.2}, {6, -6, 8}));
+        walls = test::merged(walls, test::makeBox({-6, 6, 0.2}, {6, 7, 8}));
+        test::writeObj(dir / "shoe.obj", walls);
+        for (const char* name : {"die", "shoe"}) {
+            const auto r =
+                test::runTool("mesh2sdf",
+                              (dir / (std::string(name) + ".obj")).string() + " -o " +
+                                  (dir / (std::string(name) + ".vdb")).string() +
+                                  " --unit mm --voxel 0.1mm --band 1mm --quiet --name " + name,
+                              dir);
+            EXPECT_EQ(r.code, 0) << r.err;
+        }
+        return SmallDie{dir / "die.vdb", dir / "shoe.vdb"};
+    }();
+    return grids;
+}
+
+std::string smallFillScenario() {
+    return R"([simulation]
+name = "small_fill"
+time_step = 1e-6
+end_time = 1.0
+seed = 3
+
+[domain]
+min = [-0.032, -0.017, -0.007]
+max = [0.032, 0.017, 0.02]
+
+[contact]
+normal_stiffness = 2000.0
+
+[[material]]
+name = "glass"
+density = 2500.0
+restitution = 0.6
+friction = 0.3
+
+[[wall]]
+name = "table"
+grid = ")" +
+           smallDie().die.string() + R"("
+material = "glass"
+
+[[wall]]
+name = "shoe"
+grid = ")" +
+           smallDie().shoe.string() + R"("
+material = "glass"
+position = [-0.012, 0.0, 0.0]
+
+[[insertion]]
+material = "glass"
+diameter = { distribution = "normal", mean = 1e-3, std = 5e-5, min = 0.9e-3, max = 1.1e-3 }
+region = { min = [-0.0175, -0.0055, 0.0006], max = [-0.0065, 0.0055, 0.0075] }
+volume_fraction = 0.25
+
+[die_fill]
+die = "table"
+shoe = "shoe"
+cavity = { min = [-0.005, -0.004, -0.0045], max = [0.005, 0.004, 0.0] }
+shoe_inner = { min = [-0.006, -0.006, 0.0], max = [0.006, 0.006, 0.008] }
+shoe_speed = 0.2
+stroke = 0.024
+min_settle_time = 0.02
+measure_interval = 0.005
+front_views = [0.75, 0.25]
+)";
+}
+
 }  // namespace sdfdem::test

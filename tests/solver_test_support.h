@@ -29,6 +29,18 @@ WallSpec planeWall(const std::string& name, const Vec3Spec& point, const Vec3Spe
 InsertionSpec listInsertion(const std::vector<Vec3Spec>& positions, double d,
                             const Vec3Spec& velocity = {0, 0, 0});
 
+/// A small die table: plate [−30, 30] × [−15, 15] × [−6, 0] mm with a box cavity 8 × 6 × 4 mm
+/// at the centre, and a shoe: an open box, interior [−6, 6]² mm, walls 1 mm, z from 0.2 to 8 mm.
+/// Made once per test run (mesh2sdf, voxel 0.1 mm).
+struct SmallDie {
+    std::filesystem::path die, shoe;
+};
+const SmallDie& smallDie();
+
+/// A whole die fill, small: ~400 spheres of 1 mm poured into the shoe left of the die,
+/// settled, carried across at 0.2 m/s (a scenario file's text, for the run and sweep tests).
+std::string smallFillScenario();
+
 /// What one head-on impact did: the normal speed after over before, how long the contact
 /// lasted, its largest overlap.
 struct Impact {
