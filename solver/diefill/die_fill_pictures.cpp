@@ -118,6 +118,8 @@ void writeFrontView(const DieFill& fill, const Simulation& sim, const std::strin
 
 void writeDieFillPlots(const DieFillRecord& record, const DieFill& fill, const std::string& name,
                        const std::filesystem::path& dir) {
+    // A restart into another folder that ends where its checkpoint did has no sample: no plot.
+    if (record.samples().empty()) return;
     std::vector<double> t, delta, area;
     for (const DieFillSample& s : record.samples()) {
         t.push_back(s.time);
