@@ -8,12 +8,14 @@ add_library(sdfdem_contact_law INTERFACE)
 target_link_libraries(sdfdem_contact_law INTERFACE sdfdem_core Eigen3::Eigen)
 
 set(SDFDEM_ENGINE_SOURCES
+  block_exchange.cpp
   block_scheduler.cpp
   contact_table.cpp
   crease_planes.cpp
   insertion.cpp
   neighbor_list.cpp
   particles.cpp
+  rank_group.cpp
   simulation.cpp
   spatial_order.cpp
   stream_insertion.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 #include "core/sha256.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
+#include "solver/engine/block_exchange.h"
 #include "solver/engine/insertion.h"
 #include "solver/engine/pair_force_batch.h"
 #include "solver/engine/spatial_order.h"
@@ -111,8 +113,9 @@ void requireTheOnlyGrid(const WallSpec& spec) {
 
 }  // namespace
 
-Simulation::Simulation(const Scenario& scenario, std::function<void(const std::string&)> warn)
-    : scenario_(scenario), warn_(std::move(warn)), table_(scenario) {
+Simulation::Simulation(const Scenario& scenario, std::function<void(const std::string&)> warn,
+                       const RankGroup& ranks)
+    : scenario_(scenario), warn_(std::move(warn)), ranks_(&ranks), table_(scenario) {
     const SimulationSpec& sim = scenario_.simulation;
     dt_ = sim.timeStep;
     recordContacts_ = scenario_.output.contacts;
@@ -317,6 +320,7 @@ void Simulation::checkJkrBreakWithinSkin(double rMax) const {
 
 void Simulation::takeHistory() {
     if (historyTaken_) return;
+    shareContacts();
     pendingPairHistory_ = pairs_.history(particles_.id);
     pendingWallHistory_ = wallContacts_.history(particles_.id);
     historyTaken_ = true;
@@ -345,6 +349,36 @@ void Simulation::rebuild(bool reorder, const std::vector<Vec3>* listPositions) {
         wallContactForce_.resize(wallContacts_.contacts.size());
     }
     blockStats_.resize(pairs_.blockCount());
+    contactsShared_ = true;  // every rank built the same lists from the same history
+    shareBlocks();
+}
+
+void Simulation::shareBlocks() {
+    // A block's force pass costs about one unit per particle (gravity, the kick), per pair
+    // candidate (the distance test; the touching ones more) and per wall contact candidate.
+    const std::uint32_t blocks = blockCountOf(particles_.size());
+    std::vector<std::uint64_t> weights(blocks);
+    for (std::uint32_t b = 0; b < blocks; ++b)
+        weights[b] = std::min<std::size_t>(kBlockSize, particles_.size() - b * kBlockSize) +
+                     (pairs_.withinStart[b + 1] - pairs_.withinStart[b]) +
+                     (pairs_.crossStart[b + 1] - pairs_.crossStart[b]) +
+                     (wallContacts_.blockStart[b + 1] - wallContacts_.blockStart[b]);
+    const int ranks = ranks_->size();
+    rankShares_ = rankShares(weights, ranks);
+    std::uint64_t total = 0, largest = 0;
+    for (const BlockRange& r : rankShares_) {
+        std::uint64_t w = 0;
+        for (std::uint32_t b = r.first; b < r.last; ++b) w += weights[b];
+        total += w;
+        largest = std::max(largest, w);
+    }
+    shareImbalance_ =
+        total == 0 ? 1.0 : static_cast<double>(largest) * ranks / static_cast<double>(total);
+}
+
+Simulation::RankLoad Simulation::rankLoad() const {
+    if (imbalanceCount_ == 0) return {};
+    return {imbalanceSum_ / static_cast<double>(imbalanceCount_), imbalanceMax_};
 }
 
 void Simulation::rebuildNow(bool reorder) {
@@ -365,13 +399,23 @@ void Simulation::computeForces() {
     const std::uint32_t blocks = blockCountOf(particles_.size());
     blockStats_.assign(blocks, BlockStats{});
     blockWallLoads_.assign(static_cast<std::size_t>(blocks) * walls_.size(), WallLoad{});
-    // Pass 1, per block: gravity, the block's own pairs (applied to both particles), its wall
-    // contacts, and the cross pairs it owns (into the buffer).
+    // Pass 1, per block of this rank's: gravity, the block's own pairs (applied to both
+    // particles), its wall contacts, and the cross pairs it owns (into the buffer).
+    SDFDEM_ASSERT(rankShares_.size() == static_cast<std::size_t>(ranks_->size()) &&
+                      rankShares_.back().last == blocks,
+                  "the ranks' shares are cut from the current lists");
+    const BlockRange own = rankShares_[static_cast<std::size_t>(ranks_->rank())];
+    const std::uint32_t first = own.first;
+    imbalanceSum_ += shareImbalance_;
+    imbalanceMax_ = std::max(imbalanceMax_, shareImbalance_);
+    ++imbalanceCount_;
     if (recordContacts_)
-        scheduler_.run(blocks, [&](std::uint32_t b) { blockForces<true>(b); });
+        scheduler_.run(own.last - first, [&](std::uint32_t b) { blockForces<true>(first + b); });
     else
-        scheduler_.run(blocks, [&](std::uint32_t b) { blockForces<false>(b); });
+        scheduler_.run(own.last - first, [&](std::uint32_t b) { blockForces<false>(first + b); });
     contactsRecorded_ = recordContacts_;
+    shareForces(blocks);
+    contactsShared_ = ranks_->size() == 1;
     // The cross pairs' second half, adding their forces to the other block, is left to the
     // next pass over the particles (addCrossForces).
     crossPending_ = true;
@@ -550,6 +594,61 @@ void Simulation::blockForces(std::uint32_t b) {
     blockStats_[b] = st;
 }
 
+void Simulation::shareForces(std::uint32_t blocks) {
+    if (ranks_->size() == 1 || blocks == 0) return;
+    const std::size_t n = particles_.size(), walls = walls_.size();
+    const auto particleSlice = [n](BlockRange r) {
+        return Span{std::size_t{r.first} * kBlockSize,
+                    std::min(n, std::size_t{r.last} * kBlockSize)};
+    };
+    const auto crossSlice = [this](BlockRange r) {
+        return Span{pairs_.crossStart[r.first], pairs_.crossStart[r.last]};
+    };
+    BlockExchange x;
+    x.add(particles_.force.data(), particleSlice);
+    x.add(particles_.torque.data(), particleSlice);
+    x.add(crossForces_.data(), crossSlice);
+    x.add(pairs_.crossTouching.data(), crossSlice);
+    x.add(blockStats_.data(), [](BlockRange r) { return Span{r.first, r.last}; });
+    x.add(blockWallLoads_.data(), [walls](BlockRange r) {
+        return Span{r.first * walls, r.last * walls};
+    });
+    x.run(*ranks_, rankShares_);
+}
+
+void Simulation::shareContacts() {
+    if (contactsShared_) return;
+    const std::uint32_t blocks = blockCountOf(particles_.size());
+    const auto withinSlice = [this](BlockRange r) {
+        return Span{pairs_.withinStart[r.first], pairs_.withinStart[r.last]};
+    };
+    const auto crossSlice = [this](BlockRange r) {
+        return Span{pairs_.crossStart[r.first], pairs_.crossStart[r.last]};
+    };
+    const auto wallSlice = [this](BlockRange r) {
+        return Span{wallContacts_.blockStart[r.first], wallContacts_.blockStart[r.last]};
+    };
+    BlockExchange x;
+    x.add(pairs_.withinSpring.data(), withinSlice);
+    x.add(pairs_.withinTouching.data(), withinSlice);
+    x.add(pairs_.crossSpring.data(), crossSlice);
+    x.add(wallContacts_.contacts.data(), wallSlice);
+    if (contactsRecorded_) {
+        x.add(withinForce_.data(), withinSlice);
+        x.add(wallContactForce_.data(), wallSlice);
+    }
+    if (blocks > 0) x.run(*ranks_, rankShares_);
+    contactsShared_ = true;
+}
+
+void Simulation::requireSharedContacts(const char* what) const {
+    if (!contactsShared_)
+        throw std::logic_error(
+            fmt::format("Simulation::{} needs the contacts of every rank: "
+                        "call shareContacts() on every rank first",
+                        what));
+}
+
 // The step's statistics from the blocks', in block order: the same sums and maxima whatever
 // the thread count.
 void Simulation::sumBlockStatistics() {
@@ -666,6 +765,7 @@ void Simulation::finishKick() const {
 }
 
 Simulation::ContactState Simulation::contactState() const {
+    requireSharedContacts("contactState");
     const Particles& P = particles();  // completes the forces of the cross pairs
     ContactState out;
     out.force.resize(P.size());
@@ -685,6 +785,7 @@ Simulation::ContactState Simulation::contactState() const {
 }
 
 std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_t w) const {
+    requireSharedContacts("wallContactLoads");
     const Particles& P = particles();
     std::vector<WallContactLoad> out;
     const WallKinematics& kin = wallNow_[w];
@@ -715,6 +816,7 @@ std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_
 
 std::optional<ContactList> Simulation::contacts() const {
     if (!contactsRecorded_) return std::nullopt;
+    requireSharedContacts("contacts");
     const Particles& P = particles();  // completes the cross pairs (their buffer is read below)
     ContactList out;
     auto addPairs = [&](const std::vector<PairContact>& list,
@@ -826,6 +928,7 @@ void Simulation::setWallMotion(std::size_t w, const MotionSpec& motion) {
 }
 
 SimulationState Simulation::state() const {
+    requireSharedContacts("state");
     finishKick();
     SimulationState s;
     s.time = time_;
@@ -875,6 +978,7 @@ void Simulation::restore(const SimulationState& s) {
 }
 
 std::string Simulation::stateHash() const {
+    requireSharedContacts("stateHash");
     finishKick();
     std::vector<std::uint32_t> order(particles_.size());
     for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;

@@ -28,6 +28,7 @@
 #include "solver/engine/contact_table.h"
 #include "solver/engine/neighbor_list.h"
 #include "solver/engine/particles.h"
+#include "solver/engine/rank_group.h"
 #include "solver/engine/stream_insertion.h"
 #include "solver/engine/wall.h"
 #include "solver/engine/wall_contact_list.h"
@@ -110,8 +111,10 @@ class Simulation {
   public:
     /// Loads the walls, checks the time step and the insertions. Throws UsageError naming the
     /// scenario's file/line/key on anything unusable. `warn` receives warnings (may be empty).
-    explicit Simulation(const Scenario& scenario,
-                        std::function<void(const std::string&)> warn = {});
+    /// `ranks`: the processes the run is shared between (rank_group.h); every rank must make
+    /// the same calls in the same order, as each step() and shareContacts() is a collective.
+    explicit Simulation(const Scenario& scenario, std::function<void(const std::string&)> warn = {},
+                        const RankGroup& ranks = singleProcess());
     ~Simulation();
 
     /// Inserts the particles due at t = 0, builds the lists and evaluates the first forces.
@@ -120,6 +123,22 @@ class Simulation {
     void restore(const SimulationState& state);
 
     void step();
+
+    /// Collective: gives every rank the contacts of every block as the last force evaluation
+    /// left them (springs, touching flags, recorded forces); each rank's force pass updated only
+    /// its own blocks'. Call it on every rank before state(), stateHash(), contacts(),
+    /// contactState() or wallContactLoads(), which refuse otherwise; a no-op in one process
+    /// and when nothing changed since the last call.
+    void shareContacts();
+    const RankGroup& ranks() const { return *ranks_; }
+    /// How evenly the force pass was shared between the ranks, over the force evaluations since
+    /// this process started: a rank's load is its blocks' weight (particles, pair and wall
+    /// contact candidates, rankShares), and the imbalance of an evaluation is the largest load
+    /// over the mean (1: even; P: one rank did it all). 1 in one process.
+    struct RankLoad {
+        double meanImbalance = 1.0, maxImbalance = 1.0;
+    };
+    RankLoad rankLoad() const;
 
     double time() const { return time_; }
     std::uint64_t stepCount() const { return step_; }
@@ -209,6 +228,11 @@ class Simulation {
     template <typename Add>
     void forEachCrossForceOn(std::uint32_t b, const Add& add) const;
     void addCrossForces(std::uint32_t b) const;
+    /// The other ranks' part of the force evaluation (rank_group.h): their particles' forces
+    /// and torques, their cross pairs' buffer entries and flags, their blocks' statistics.
+    void shareForces(std::uint32_t blocks);
+    /// Throws std::logic_error when the contacts are not shared (shareContacts) for `what`.
+    void requireSharedContacts(const char* what) const;
     /// Throws NonFiniteState when a particle's position stopped being finite.
     void requireFinitePositions() const;
     /// Records the particles outside the domain as lost and removes them (lists to rebuild).
@@ -217,6 +241,15 @@ class Simulation {
 
     Scenario scenario_;
     std::function<void(const std::string&)> warn_;
+    const RankGroup* ranks_;
+    bool contactsShared_ = true;  ///< every rank holds every block's contacts
+    /// Every rank's blocks, cut at the last rebuild (rankShares), and that cut's imbalance.
+    std::vector<BlockRange> rankShares_;
+    double shareImbalance_ = 1.0;
+    double imbalanceSum_ = 0.0, imbalanceMax_ = 1.0;
+    std::uint64_t imbalanceCount_ = 0;
+    /// Cuts the blocks between the ranks by their weight in the new lists.
+    void shareBlocks();
     ContactTable table_;
     std::vector<Wall> walls_;
     std::vector<WallKinematics> wallNow_, wallAtRebuild_;

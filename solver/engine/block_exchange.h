@@ -1,0 +1,55 @@
+// Shares what each rank computed for its own blocks with every other rank, in one collective.
+//
+// A field is an array with a known slice per block range (a block's particles, its pairs, its
+// wall contacts, its statistics). Every rank packs the slices of its own range, in the order
+// the fields were added; after the collective it unpacks every other rank's slices in the same
+// order, computing their ranges itself (rankBlocks), so no index travels.
+//
+// Example:
+//   BlockExchange x;
+//   x.add(force.data(), [&](BlockRange r) { return particleSpan(r); });
+//   x.add(stats.data(), [](BlockRange r) { return Span{r.first, r.last}; });
+//   x.run(ranks, shares);   // every rank now holds every block's forces and statistics
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "solver/engine/rank_group.h"
+
+namespace sdfdem {
+
+/// Elements [first, last) of an array.
+struct Span {
+    std::size_t first = 0, last = 0;
+};
+
+class BlockExchange {
+  public:
+    /// Adds an array whose elements are copied as bytes (numbers, Eigen vectors, plain structs).
+    /// @param data   the array, as long as run() uses it
+    /// @param slice  the elements that belong to a block range
+    template <typename T>
+    void add(T* data, std::function<Span(BlockRange)> slice) {
+        fields_.push_back({reinterpret_cast<char*>(data), sizeof(T), std::move(slice)});
+    }
+
+    /// Collective: packs this rank's slices of every field, gathers all ranks', and writes the
+    /// other ranks' slices into the arrays. Throws std::logic_error (an internal error, exit 3) if a rank sent another size
+    /// than its ranges imply (the ranks' states differ: a bug, never the user's input).
+    /// @param shares  every rank's blocks (rankShares), the same on every rank
+    void run(const RankGroup& ranks, const std::vector<BlockRange>& shares);
+
+  private:
+    struct Field {
+        char* data;
+        std::size_t elementSize;
+        std::function<Span(BlockRange)> slice;
+    };
+    std::vector<Field> fields_;
+    std::vector<char> mine_;
+};
+
+}  // namespace sdfdem

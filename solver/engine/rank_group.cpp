@@ -1,0 +1,52 @@
+#include "solver/engine/rank_group.h"
+
+namespace sdfdem {
+
+namespace {
+
+class SingleProcess final : public RankGroup {
+  public:
+    int rank() const override { return 0; }
+    int size() const override { return 1; }
+    std::vector<char> allGather(const std::vector<char>& mine,
+                                std::vector<std::size_t>& counts) const override {
+        counts.assign(1, mine.size());
+        return mine;
+    }
+    bool anyOf(bool mine) const override { return mine; }
+};
+
+}  // namespace
+
+const RankGroup& singleProcess() {
+    static const SingleProcess group;
+    return group;
+}
+
+std::vector<BlockRange> rankShares(const std::vector<std::uint64_t>& weights, int ranks) {
+    const std::size_t blocks = weights.size(), p = static_cast<std::size_t>(ranks);
+    std::vector<std::uint64_t> prefix(blocks + 1, 0);  // prefix[k]: the weight of blocks < k
+    for (std::size_t b = 0; b < blocks; ++b) prefix[b + 1] = prefix[b] + weights[b];
+    const long double total = static_cast<long double>(prefix[blocks]);
+    std::vector<BlockRange> shares(p);
+    std::size_t cut = 0;
+    for (std::size_t r = 0; r < p; ++r) {
+        shares[r].first = static_cast<std::uint32_t>(cut);
+        if (r + 1 == p) {
+            cut = blocks;
+        } else if (total == 0.0L) {
+            cut = (r + 1) * blocks / p;  // no weights: equal block counts
+        } else {
+            // The boundary whose running sum is nearest to (r + 1) W / P, not before the last.
+            const long double target = total * static_cast<long double>(r + 1) / p;
+            while (cut < blocks && static_cast<long double>(prefix[cut + 1]) <= target) ++cut;
+            if (cut < blocks && static_cast<long double>(prefix[cut + 1]) - target <
+                                    target - static_cast<long double>(prefix[cut]))
+                ++cut;
+        }
+        shares[r].last = static_cast<std::uint32_t>(cut);
+    }
+    return shares;
+}
+
+}  // namespace sdfdem

@@ -1,0 +1,64 @@
+// The processes one run is shared between (MPI ranks), as the engine sees them: which blocks
+// of particles are a rank's, and the two collective operations a step needs. The engine knows
+// no MPI: a run without it uses singleProcess(), a run under mpirun an MPI group
+// (solver/parallel/mpi_rank_group.h).
+//
+// How a run is shared today (replicated data, the "atom decomposition" of Plimpton 1995,
+// J. Comput. Phys. 117:1): every rank holds the whole state and makes the same rebuilds,
+// insertions and integration; each computes the pair and wall forces of its own contiguous
+// range of blocks (the force pass is most of a step; the ranges are cut anew at every rebuild,
+// by the blocks' contact counts) and receives every other rank's
+// (block_exchange.h). A block computes exactly what it computes in one process, so the result
+// is bit-identical for any number of ranks and threads. Memory is not shared out: every rank
+// holds every particle and every wall grid.
+//
+// Example:
+//   const RankGroup& ranks = singleProcess();
+//   BlockRange mine = rankShares(blockWeights, ranks.size())[ranks.rank()];
+//   for (std::uint32_t b = mine.first; b < mine.last; ++b) blockForces(b);
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace sdfdem {
+
+class RankGroup {
+  public:
+    virtual ~RankGroup() = default;
+    /// This process's rank, 0 … size() − 1; rank 0 writes the run's files.
+    virtual int rank() const = 0;
+    virtual int size() const = 0;
+    /// Collective: every rank passes its bytes; every rank gets all of them, rank 0's first.
+    /// @param mine    this rank's bytes
+    /// @param counts  filled with the number of bytes from each rank
+    virtual std::vector<char> allGather(const std::vector<char>& mine,
+                                        std::vector<std::size_t>& counts) const = 0;
+    /// Collective: true on every rank when `mine` is true on any of them.
+    virtual bool anyOf(bool mine) const = 0;
+};
+
+/// The group of one process alone: rank 0 of 1, whose collectives return its own data.
+const RankGroup& singleProcess();
+
+/// Blocks [first, last).
+struct BlockRange {
+    std::uint32_t first = 0, last = 0;
+};
+
+/// The blocks of each of `ranks` ranks: contiguous ranges in rank order that cover every
+/// block, cut where the running sum of `weights` comes nearest to r W / P (W their total), so
+/// that the ranks' sums differ from W / P by at most a block's weight. Contiguous ranges of the
+/// k-d tree order (spatial_order.h) are compact regions, as the threads' shares are.
+///
+/// @param weights  one per block: what its force pass costs, in any unit (Simulation uses its
+///                 particles, pair candidates and wall contact candidates)
+/// @param ranks    ≥ 1
+/// @return shares  shares[r] is rank r's range; empty ranges where there are fewer blocks
+///
+/// Example:
+///     rankShares({1, 1, 1, 1, 1, 1, 1}, 3)   // [0, 2), [2, 5), [5, 7)
+std::vector<BlockRange> rankShares(const std::vector<std::uint64_t>& weights, int ranks);
+
+}  // namespace sdfdem
