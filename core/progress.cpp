@@ -88,11 +88,12 @@ void Progress::setDetail(const std::string& text) {
 }
 
 void Progress::message(const std::string& text) {
-    if (mode_ == Mode::Quiet) return;
+    if (mode_ == Mode::Quiet || mode_ == Mode::Silent) return;
     warning(text);
 }
 
 void Progress::warning(const std::string& text) {
+    if (mode_ == Mode::Silent) return;
     std::lock_guard<std::mutex> lock(drawMutex_);
     if (mode_ == Mode::Bar && active_) std::fprintf(stderr, "\r\033[K");
     std::fprintf(stderr, "%s\n", text.c_str());

@@ -22,7 +22,9 @@ namespace sdfdem {
 
 class Progress {
   public:
-    enum class Mode { Auto, Bar, Lines, Quiet };
+    /// Silent: not even warnings, for the ranks of an MPI run but rank 0, whose output says
+    /// the same (errors are still printed by the program's front).
+    enum class Mode { Auto, Bar, Lines, Quiet, Silent };
 
     /// @param mode  Auto: a bar when stderr is a terminal, else lines
     /// @param program  the prefix shown before each stage
@@ -33,9 +35,10 @@ class Progress {
     void advance(std::uint64_t done = 1);
     void endStage();
 
-    /// Prints a message on its own line without breaking the bar (stderr); not when quiet.
+    /// Prints a message on its own line without breaking the bar (stderr); not when quiet or
+    /// silent.
     void message(const std::string& text);
-    /// As message(), also when quiet: --quiet silences progress, not warnings.
+    /// As message(), also when quiet: --quiet silences progress, not warnings (Silent does).
     void warning(const std::string& text);
 
     /// Extra text drawn after the bar, e.g. "t = 0.012 s  5400 steps/s  ETA 1m20s".

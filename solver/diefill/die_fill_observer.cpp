@@ -13,14 +13,15 @@ namespace sdfdem {
 
 DieFillObserver::DieFillObserver(const Scenario& scenario, Simulation& sim,
                                  std::filesystem::path outputDir, const DieFillState* restored,
-                                 double restoredTime)
+                                 double restoredTime, bool writes)
     : job_(scenario, sim),
       name_(scenario.simulation.name),
       dir_(std::move(outputDir)),
       images_(dir_ / "images"),
       strokeViews_(scenario.dieFill.frontViews),
       strokeDuration_(scenario.dieFill.stroke / scenario.dieFill.shoeSpeed),
-      measureInterval_(scenario.dieFill.measureInterval) {
+      measureInterval_(scenario.dieFill.measureInterval),
+      writes_(writes) {
     if (restored) {
         job_.restore(*restored, sim);
         record_ = DieFillRecord::read(dir_ / "diefill.h5", restoredTime);
@@ -65,10 +66,12 @@ std::string DieFillObserver::measure(const Simulation& sim) {
 }
 
 void DieFillObserver::saveRecord() const {
+    if (!writes_) return;
     record_.write(dir_ / "diefill.h5");
 }
 
 void DieFillObserver::finish(const Simulation& sim) {
+    if (!writes_) return;
     FillMaps maps = computeFillMaps(job_, sim, 0.5 * meanDiameter(sim.particles()));
     createOutputDirectory(images_, "-o");
     writeFillMapPictures(maps, name_, images_);
@@ -98,6 +101,7 @@ bool DieFillObserver::leaked(const Simulation& sim) const {
 }
 
 void DieFillObserver::frontView(const Simulation& sim, const std::string& label) const {
+    if (!writes_) return;
     createOutputDirectory(images_, "-o");
     writeFrontView(job_, sim, fmt::format("{}: {} (t = {:.3f} s)", name_, label, sim.time()),
                    images_ / fmt::format("front_{:.3f}s.png", sim.time()));

@@ -39,8 +39,10 @@ class DieFillObserver {
     /// @param outputDir     the run's directory: diefill.h5 and images/ go there
     /// @param restored      the checkpoint's die-fill state; null for a fresh run
     /// @param restoredTime  s, the checkpoint's time (used when `restored` is given)
+    /// @param writes        false on the ranks of an MPI run but rank 0: the phases advance,
+    ///                      but no picture or record is written
     DieFillObserver(const Scenario& scenario, Simulation& sim, std::filesystem::path outputDir,
-                    const DieFillState* restored, double restoredTime);
+                    const DieFillState* restored, double restoredTime, bool writes = true);
 
     /// After each step: the job's phases, and the front views that became due.
     void afterStep(Simulation& sim);
@@ -81,6 +83,7 @@ class DieFillObserver {
     std::size_t strokeViewsShown_ = 0;
     double strokeDuration_ = 0.0;
     double measureInterval_ = 0.0;
+    bool writes_ = true;
 };
 
 }  // namespace sdfdem

@@ -44,7 +44,7 @@ void startSimulation(Simulation& sim, const RunConfig& config, const RunOptions&
 
 /// The die fill's observer (with its cavity volume), when the scenario is a die fill.
 std::optional<DieFillObserver> startDieFill(const RunConfig& config, Simulation& sim,
-                                            Progress& progress) {
+                                            Progress& progress, bool writes) {
     std::optional<DieFillObserver> dieFill;
     if (!config.scenario.dieFill.enabled) return dieFill;
     checkParcelsPassDieOpening(config.scenario, sim, [&](const std::string& w) {
@@ -53,7 +53,7 @@ std::optional<DieFillObserver> startDieFill(const RunConfig& config, Simulation&
     progress.beginStage("cavity volume", 1);
     dieFill.emplace(config.scenario, sim, config.outputDir,
                     config.checkpoint ? &config.checkpoint->dieFill : nullptr,
-                    config.checkpoint ? config.checkpoint->state.time : 0.0);
+                    config.checkpoint ? config.checkpoint->state.time : 0.0, writes);
     progress.endStage();
     reportDieFillStart(progress, config.scenario, *dieFill);
     return dieFill;
@@ -110,11 +110,13 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     }
     checkRunDestination(config, options.restart);  // and the destination, before any work
     const Scenario& scenario = config.scenario;
-    Simulation sim(scenario,
-                   [&](const std::string& w) { progress.warning("sdfdem: warning: " + w); });
+    const RankGroup& ranks = *options.ranks;
+    const bool writes = ranks.rank() == 0;
+    Simulation sim(
+        scenario, [&](const std::string& w) { progress.warning("sdfdem: warning: " + w); }, ranks);
     checkRunMemory(scenario, options.maxMemory);  // before any particle is placed
     // The die fill first: a restart mid-stroke must rebuild its lists with the shoe moving.
-    std::optional<DieFillObserver> dieFill = startDieFill(config, sim, progress);
+    std::optional<DieFillObserver> dieFill = startDieFill(config, sim, progress, writes);
     startSimulation(sim, config, options, progress);
     DieFillObserver* const fill = dieFill ? &*dieFill : nullptr;
     reportRunStart(progress, scenario, sim);
@@ -122,7 +124,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     // 2. Outputs: the directory, and the t = 0 row and snapshot of a fresh run.
     const std::uint64_t endStep =
         static_cast<std::uint64_t>(std::llround(scenario.simulation.endTime / sim.timeStep()));
-    RunOutputs outputs(config, sim, endStep, fill);
+    RunOutputs outputs(config, sim, endStep, fill, writes);
 
     // 3. The step loop, until end_time, the die fill's end or Ctrl-C.
     // The largest overlap of the whole run (since this process started), against the ≤ 1 % of
@@ -141,7 +143,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
         if (fill) fill->afterStep(sim);
         outputs.afterStep(sim);
         loop.afterStep(sim, fill);
-        if (progress.wasInterrupted()) {
+        // Every rank stops at the same step, whichever got the signal (a collective).
+        if (ranks.anyOf(progress.wasInterrupted())) {
             facts.interrupted = true;
             break;
         }
@@ -160,8 +163,9 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     facts.snapshots = outputs.snapshotCost();
     facts.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-    writeRunSummary(config.outputDir / "summary.json",
-                    runSummary(scenario, sim, facts, overlaps, fill));
+    if (writes)
+        writeRunSummary(config.outputDir / "summary.json",
+                        runSummary(scenario, sim, facts, overlaps, fill));
     reportRunEnd(progress, sim, fill, overlaps);
 
     RunResult r;

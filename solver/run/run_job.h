@@ -8,7 +8,9 @@
 // they are due (output_cadence.h) and a die fill's front views (die_fill_observer.h), and at
 // the end a last snapshot, a die fill's pictures, checkpoint.h5 and summary.json (run_summary.h,
 // written atomically). Ctrl-C stops at the end of the current step, writes a checkpoint and the
-// summary (no pictures), and the program exits with 130.
+// summary (no pictures), and the program exits with 130. Under MPI every rank runs this, in
+// step with the others; rank 0 alone writes, and a stop signal on any rank stops all of them
+// at the end of the same step.
 //
 // Example:
 //   RunOptions o;
@@ -21,6 +23,7 @@
 #include <string>
 
 #include "core/progress.h"
+#include "solver/engine/rank_group.h"
 
 namespace sdfdem {
 
@@ -32,6 +35,8 @@ struct RunOptions {
     std::optional<double> endTime;    ///< overrides [simulation] end_time
     std::optional<double> shoeSpeed;  ///< overrides [die_fill] shoe_speed
     std::string maxMemory;            ///< --max-memory ("8GiB"); empty: 80% of the RAM
+    /// The ranks of an MPI run (rank_group.h): each makes the same run, rank 0 writes it.
+    const RankGroup* ranks = &singleProcess();
 };
 
 struct RunResult {

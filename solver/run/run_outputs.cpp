@@ -193,13 +193,21 @@ void checkRunDestination(const RunConfig& config, const std::filesystem::path& r
         for (const char* name : kRunFiles) checkDestinationIsFile(dir / name, "-o");
 }
 
-RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint64_t endStep,
-                       DieFillObserver* dieFill)
+RunOutputs::RunOutputs(const RunConfig& config, Simulation& sim, std::uint64_t endStep,
+                       DieFillObserver* dieFill, bool writes)
     : scenario_(config.scenario),
       dir_(config.outputDir),
       dieFill_(dieFill),
       cadence_(config.scenario, sim.timeStep(), endStep,
-               config.checkpoint ? config.checkpoint->counters : OutputCounters{}) {
+               config.checkpoint ? config.checkpoint->counters : OutputCounters{}),
+      writes_(writes) {
+    sim.shareContacts();  // for the t = 0 snapshot of a fresh run
+    if (!writes_) {       // the cadence as if the t = 0 row and snapshot had been written
+        if (config.checkpoint) return;
+        cadence_.snapshotWritten(sim.stepCount());
+        cadence_.startFresh();
+        return;
+    }
     createOutputDirectory(dir_, "-o");
     const NamedWallSurfaces surfaces = wallSurfaces(scenario_);
     // The job's columns, then the walls' loads.
@@ -221,26 +229,40 @@ RunOutputs::RunOutputs(const RunConfig& config, const Simulation& sim, std::uint
     cadence_.startFresh();
 }
 
-void RunOutputs::afterStep(const Simulation& sim) {
-    if (cadence_.seriesDue(sim.time(), sim.stepCount())) {
-        appendSeries(sim);
+void RunOutputs::afterStep(Simulation& sim) {
+    const bool series = cadence_.seriesDue(sim.time(), sim.stepCount());
+    const bool snapshot = cadence_.snapshotDue(sim.time());
+    const bool checkpoint = cadence_.checkpointDue(sim.time(), sim.stepCount());
+    if (series || snapshot || checkpoint) sim.shareContacts();
+    if (series) {
+        if (writes_) appendSeries(sim);
         cadence_.seriesWritten(sim.time());
     }
-    if (cadence_.snapshotDue(sim.time())) {
-        writeSnapshot(sim);
+    if (snapshot) {
+        if (writes_)
+            writeSnapshot(sim);
+        else
+            cadence_.snapshotWritten(sim.stepCount());
         cadence_.advanceSnapshots(sim.time());
     }
-    if (cadence_.checkpointDue(sim.time(), sim.stepCount())) {
+    if (checkpoint) {
         cadence_.advanceCheckpoints(sim.time());
         saveCheckpoint(sim);
     }
 }
 
-void RunOutputs::writeLastSnapshot(const Simulation& sim) {
-    if (!cadence_.hasSnapshotOf(sim.stepCount())) writeSnapshot(sim);
+void RunOutputs::writeLastSnapshot(Simulation& sim) {
+    if (cadence_.hasSnapshotOf(sim.stepCount())) return;
+    sim.shareContacts();
+    if (writes_)
+        writeSnapshot(sim);
+    else
+        cadence_.snapshotWritten(sim.stepCount());
 }
 
-void RunOutputs::saveCheckpoint(const Simulation& sim) {
+void RunOutputs::saveCheckpoint(Simulation& sim) {
+    sim.shareContacts();
+    if (!writes_) return;
     if (dieFill_) dieFill_->saveRecord();
     writeCheckpoint(dir_ / "checkpoint.h5",
                     {sim.state(), cadence_.counters(), scenario_.simulation.endTime,

@@ -45,16 +45,19 @@ class RunOutputs {
     /// @param sim      initialised or restored
     /// @param endStep  the run's last step (no interval checkpoint is taken there)
     /// @param dieFill  the die fill's observer, whose columns the series rows get; may be null
+    /// @param writes   false on the ranks of an MPI run but rank 0: they keep the cadence and
+    ///                 share their contacts when an output is due (Simulation::shareContacts, a
+    ///                 collective), and write nothing
     /// @throws UsageError when the directory cannot be written, InputError from the files
-    RunOutputs(const RunConfig& config, const Simulation& sim, std::uint64_t endStep,
-               DieFillObserver* dieFill);
+    RunOutputs(const RunConfig& config, Simulation& sim, std::uint64_t endStep,
+               DieFillObserver* dieFill, bool writes = true);
 
     /// After a step: the series row, snapshot and checkpoint that are due, in this order.
-    void afterStep(const Simulation& sim);
+    void afterStep(Simulation& sim);
     /// The state of the last step, unless it has its snapshot already.
-    void writeLastSnapshot(const Simulation& sim);
+    void writeLastSnapshot(Simulation& sim);
     /// checkpoint.h5 (and diefill.h5) of the state now.
-    void saveCheckpoint(const Simulation& sim);
+    void saveCheckpoint(Simulation& sim);
 
     const std::filesystem::path& directory() const { return dir_; }
     const SnapshotCost& snapshotCost() const { return snapshotCost_; }
@@ -70,6 +73,7 @@ class RunOutputs {
     std::optional<SnapshotWriter> snapshots_;
     std::optional<SeriesFile> series_;
     SnapshotCost snapshotCost_;
+    bool writes_;
 };
 
 }  // namespace sdfdem

@@ -8,6 +8,11 @@
 
 namespace sdfdem {
 
+int runExitCode(const RunResult& r) {
+    if (r.leak) return exit_code::kBadData;
+    return r.interrupted ? stopExitCode() : exit_code::kOk;
+}
+
 int reportRunEnd(const RunResult& r, bool quiet) {
     const std::string stopped = std::string("stopped by ") + stopSignalName(stopSignal());
     if (!quiet)

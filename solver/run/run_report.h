@@ -11,5 +11,8 @@ namespace sdfdem {
 /// code: exit_code::kBadData when the mass balance failed or particles entered a wall, 128 +
 /// the signal when a stop signal ended the run (its checkpoint continues it), else kOk.
 int reportRunEnd(const RunResult& result, bool quiet);
+/// The exit code reportRunEnd() returns, without printing anything (the ranks of an MPI run
+/// but rank 0, which reports for all).
+int runExitCode(const RunResult& result);
 
 }  // namespace sdfdem

@@ -28,6 +28,7 @@ nlohmann::json inputs(const Scenario& scenario, const Simulation& sim, const Run
             {"time_step_over_contact_time", dt / sim.contactTime()},
             {"skin", sim.skin()},
             {"threads", scenario.simulation.threads},
+            {"ranks", sim.ranks().size()},  // MPI processes; threads are per rank
             {"seed", scenario.simulation.seed},
             {"walls", sim.walls().size()},
             {"restarted_from", facts.restartedFrom.string()},
@@ -204,6 +205,11 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     summary["particle_steps_per_s"] =
         seconds > 0 ? steps * static_cast<double>(sim.particles().size()) / seconds : 0.0;
     summary["neighbour_rebuilds"] = sim.rebuildCount();
+    // How evenly the MPI ranks shared the force pass (1 in one process; docs/scaling.md).
+    const Simulation::RankLoad load = sim.rankLoad();
+    summary["rank_load"] = {{"ranks", sim.ranks().size()},
+                            {"mean_imbalance", load.meanImbalance},
+                            {"max_imbalance", load.maxImbalance}};
     summary["snapshots"] = snapshotsJson(scenario.output, facts.snapshots);
     summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
     summary["build"] = buildJson();
