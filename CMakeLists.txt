@@ -18,6 +18,7 @@ set(CMAKE_SKIP_INSTALL_RPATH ON)
 
 option(SDFDEM_WERROR "Treat warnings in sdfdem's own code as errors" OFF)
 option(SDFDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SDFDEM_MPI "Let MPI ranks share a run (mpirun -np P sdfdem run …), when MPI is found" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
@@ -39,6 +40,9 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
+if(SDFDEM_MPI)
+  find_package(MPI COMPONENTS C)  # optional: without it sdfdem runs as one process
+endif()
 
 add_subdirectory(core)
 add_subdirectory(cli)

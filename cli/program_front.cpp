@@ -1,6 +1,7 @@
 #include "cli/program_front.h"
 
 #include <algorithm>
+#include <string>
 
 #include "core/build_info.h"
 #include "core/launcher_processes.h"
@@ -9,7 +10,7 @@
 namespace sdfdem::cli {
 
 ProgramFront::ProgramFront(std::string program, CLI::App& app)
-    : program_(std::move(program)), app_(app) {
+    : program_(std::move(program)), speaker_(program_), app_(app) {
     app_.set_version_flag("--version", versionLine(program_));
 }
 
@@ -19,6 +20,13 @@ void ProgramFront::addThreadsFlag(CLI::App& where, const std::string& help) {
 
 void ProgramFront::addQuietFlag(CLI::App& where, const std::string& help) {
     where.add_flag("-q,--quiet", quiet_, help);
+}
+
+void ProgramFront::runAsRank(int rank, int ranks) {
+    isRank_ = true;
+    if (rank > 0)
+        speaker_ =
+            program_ + " (rank " + std::to_string(rank) + " of " + std::to_string(ranks) + ")";
 }
 
 bool ProgramFront::threadsGiven() const {
@@ -39,13 +47,15 @@ int ProgramFront::run(int argc, char** argv, const std::function<int()>& body) {
     try {
         app_.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        // CLI11 prints the help, the version or what is wrong with the command line.
-        return app_.exit(e) == 0 ? exit_code::kOk : exit_code::kBadUsage;
+        // CLI11 prints the help, the version or what is wrong with the command line; rank 0
+        // of an MPI run says it for every rank, as they all parsed the same line.
+        const int code = speaker_ == program_ ? app_.exit(e) : e.get_exit_code();
+        return code == 0 ? exit_code::kOk : exit_code::kBadUsage;
     }
     return runWithExitCodes(
-        program_,
+        speaker_,
         [&] {
-            refuseSeveralLauncherProcesses(program_);
+            if (!isRank_) refuseSeveralLauncherProcesses(program_);
             limitThreads();
             return body();
         },

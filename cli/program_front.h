@@ -40,19 +40,26 @@ class ProgramFront {
     int threads() const { return threads_; }
     bool quiet() const { return quiet_; }
 
+    /// This process is rank `rank` of an MPI run of `ranks` processes that share the work: the
+    /// launcher's processes are not refused, and the other ranks' messages say which they are
+    /// ("sdfdem (rank 2 of 4): error: …"), as every rank reports its own errors.
+    void runAsRank(int rank, int ranks);
+
     /// Said after "PROGRAM: stopped by SIGINT" when the body throws Interrupted.
     void setStopNote(std::string note) { stopNote_ = std::move(note); }
 
     /// Parses the command line (--help and --version exit 0 here, a bad command line 2), then
     /// runs `body` under runWithExitCodes and returns the exit code. A program that an MPI
     /// launcher started as one of several processes stops before the body, with exit 2
-    /// (launcher_processes.h).
+    /// (launcher_processes.h), unless it runs as their rank (runAsRank).
     int run(int argc, char** argv, const std::function<int()>& body);
 
   private:
     void limitThreads();
 
     std::string program_;
+    std::string speaker_;  ///< program_, or "program (rank r of P)" for the ranks but rank 0
+    bool isRank_ = false;
     CLI::App& app_;
     std::string stopNote_;
     std::vector<CLI::Option*> threadsOptions_;

@@ -32,4 +32,16 @@ void refuseSeveralLauncherProcesses(const std::string& program) {
         "the machine (--threads)");
 }
 
+void refuseLauncherWorldMismatch(const std::string& program, int worldSize) {
+    const LauncherProcesses p = launcherProcesses();
+    if (p.count == worldSize) return;
+    throw UsageError(
+        fmt::format("started as one of {} processes by an MPI launcher ({}={}), but MPI puts this "
+                    "process in a run of {}: the launcher is not of the MPI library {} was built "
+                    "with, and each process would do the whole job and write the same files",
+                    p.count, p.variable, p.count, worldSize, program),
+        fmt::format("start it with the mpirun of the MPI library it was built with (Debian's "
+                    "openmpi-bin), or start it without mpirun or srun"));
+}
+
 }  // namespace sdfdem

@@ -1,5 +1,6 @@
 // Whether a program was started as one of several processes by an MPI launcher (mpirun,
-// mpiexec, srun), which it cannot yet share the work with.
+// mpiexec, srun). mesh2sdf and sdfcheck cannot share their work between processes, nor can
+// sdfdem built without MPI; sdfdem with MPI can, if the launcher is its MPI library's.
 //
 // Launched so, each process would run the whole job on its own and write the same output
 // files at the same time. The launchers tell their processes how many they started, in the
@@ -26,5 +27,11 @@ LauncherProcesses launcherProcesses();
 /// Throws UsageError when the launcher started more than one process: what they would do,
 /// and to start one instead (the threads of one process use every core).
 void refuseSeveralLauncherProcesses(const std::string& program);
+
+/// For a program that shares its work between MPI ranks: throws UsageError when the launcher
+/// started another number of processes than the `worldSize` MPI gives this one (the launcher
+/// of another MPI library, whose processes each see a world of one), as the processes would
+/// then each do the whole job.
+void refuseLauncherWorldMismatch(const std::string& program, int worldSize);
 
 }  // namespace sdfdem

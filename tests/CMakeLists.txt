@@ -81,12 +81,18 @@ add_executable(solver_tests
   output_cadence_test.cpp
   run_memory_test.cpp
   checkpoint_test.cpp
+  rank_group_test.cpp
+  mpi_ranks_test.cpp
   sdfdem_cli_test.cpp)
 target_link_libraries(solver_tests PRIVATE sdfdem_run sdfdem_diefill sdfdem_mesh2sdf OpenVDB::openvdb GTest::gtest_main sdfdem_warnings)
 target_compile_definitions(solver_tests PRIVATE
   SDFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SDFDEM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(solver_tests mesh2sdf sdfdem)
+if(TARGET sdfdem_parallel AND MPIEXEC_EXECUTABLE)
+  # The MPI tests run sdfdem under this mpirun; without MPI they are skipped.
+  target_compile_definitions(solver_tests PRIVATE SDFDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 
 # The pair batches once more at the x86-64 baseline (SSE2), whatever SDFDEM_SIMD chose for the

@@ -1,0 +1,236 @@
+// sdfdem on MPI ranks (solver/engine/rank_group.h): a run shared between P ranks of T threads
+// each ends in the state of the plain single process, bit for bit, writes the same files, and
+// continues from a checkpoint of P ranks on Q. Run as users run it, with the mpirun of the MPI
+// library sdfdem was built with (oversubscribed: the test machine may have fewer cores).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "solver/output/hdf5_file.h"
+#include "tests/solver_test_support.h"
+#include "tests/test_meshes.h"
+#include "tests/tool_run.h"
+
+namespace sdfdem {
+namespace {
+
+namespace fs = std::filesystem;
+using test::slurp;
+using test::ToolRun;
+
+#ifdef SDFDEM_MPIEXEC
+constexpr const char* kMpiexec = SDFDEM_MPIEXEC;
+#else
+constexpr const char* kMpiexec = "";
+#endif
+
+/// A die fill with a moving shoe, small enough to run many times: 3,564 spheres of 0.6 mm (seven
+/// blocks, so that every rank count up to four has blocks of its own) in a lattice in the shoe,
+/// falling for 2 ms, then carried 3 mm towards the die at 0.5 m/s.
+std::string ranksFillScenario() {
+    std::string text = test::smallFillScenario();
+    const auto replace = [&](const std::string& from, const std::string& to) {
+        const std::size_t at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    };
+    replace("name = \"small_fill\"", "name = \"ranks_fill\"");
+    replace("end_time = 1.0", "end_time = 0.008");
+    replace("diameter = { distribution = \"normal\", mean = 1e-3, std = 5e-5, min = 0.9e-3, "
+            "max = 1.1e-3 }",
+            "pattern = \"lattice\"\ndiameter = 0.6e-3\nspacing = 0.62e-3\n"
+            "velocity = [0.0, 0.0, -0.1]");
+    replace("volume_fraction = 0.25\n", "");
+    replace("shoe_speed = 0.2", "shoe_speed = 0.5");
+    replace("min_settle_time = 0.02", "min_settle_time = 0.002\nsettled_kinetic_energy = 1.0");
+    replace("measure_interval = 0.005", "measure_interval = 0.002");
+    return text;
+}
+
+/// `sdfdem ARGS` under `mpirun -np P` with T threads a rank (T = 0: no --threads), as root
+/// where the tests run so.
+ToolRun runOnRanks(int ranks, int threads, const std::string& args, const fs::path& dir) {
+    const std::string command =
+        fmt::format("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 {} --oversubscribe "
+                    "-np {} {}/sdfdem {}{} >{} 2>{}",
+                    kMpiexec, ranks, SDFDEM_BIN_DIR, args,
+                    threads > 0 ? fmt::format(" --threads {}", threads) : std::string(),
+                    (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
+    const int status = std::system(command.c_str());
+    return {WEXITSTATUS(status), slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
+}
+
+nlohmann::json summaryOf(const fs::path& out) {
+    return nlohmann::json::parse(slurp(out / "summary.json"));
+}
+
+/// Every value of the run's files that does not depend on how it was run: the series, the last
+/// snapshot's particles, the die fill's record.
+void expectSameOutputs(const fs::path& a, const fs::path& b) {
+    EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+    const Hdf5File sa = Hdf5File::openReadOnly(a / "snapshots" / "000001.h5");
+    const Hdf5File sb = Hdf5File::openReadOnly(b / "snapshots" / "000001.h5");
+    for (const char* d : {"position", "velocity", "angular_velocity", "contact_force"})
+        EXPECT_EQ(sa.readDoubles(d), sb.readDoubles(d)) << d;
+    EXPECT_EQ(sa.readUInt64s("id"), sb.readUInt64s("id"));
+    const Hdf5File fa = Hdf5File::openReadOnly(a / "diefill.h5");
+    const Hdf5File fb = Hdf5File::openReadOnly(b / "diefill.h5");
+    for (const char* d : {"series/fill_ratio", "series/die_mass", "series/shoe_x"})
+        EXPECT_EQ(fa.readDoubles(d), fb.readDoubles(d)) << d;
+}
+
+class MpiRanks : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        if (std::string(kMpiexec).empty()) GTEST_SKIP() << "sdfdem was built without MPI";
+        dir_ = test::freshDirectory(
+            std::string("mpi_ranks_") +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        scenario_ = dir_ / "fill.toml";
+        std::ofstream(scenario_) << ranksFillScenario();
+    }
+    /// The plain process (no mpirun), one thread: the state every P × T must end in.
+    fs::path plainRun() {
+        const fs::path out = dir_ / "plain";
+        const ToolRun r = test::runTool(
+            "sdfdem", fmt::format("run {} -q -o {} --threads 1", scenario_.string(), out.string()),
+            dir_);
+        EXPECT_EQ(r.code, 0) << r.err;
+        return out;
+    }
+    fs::path dir_, scenario_;
+};
+
+// The state hash of the die fill is the plain process's for every P × T of the table, and so
+// is every value the run writes; summary.json says how many ranks ran it. The shoe moved
+// (the stroke started), and powder went into the die: the walls' contacts crossed the ranks.
+TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) {
+    const fs::path plain = plainRun();
+    const nlohmann::json base = summaryOf(plain);
+    const std::string hash = base["final"]["state_sha256"];
+    ASSERT_EQ(base["final"]["particles"].get<int>(), 3564);
+    EXPECT_GT(base["die_fill"]["stroke_start"].get<double>(), 0.0);
+    struct Split {
+        int ranks, threads;
+    };
+    for (const Split s : {Split{1, 1}, Split{1, 2}, Split{2, 1}, Split{3, 1}, Split{4, 1},
+                          Split{2, 2}}) {
+        SCOPED_TRACE(fmt::format("{} ranks × {} threads", s.ranks, s.threads));
+        const fs::path out = dir_ / fmt::format("p{}t{}", s.ranks, s.threads);
+        const ToolRun r = runOnRanks(
+            s.ranks, s.threads, fmt::format("run {} -q -o {}", scenario_.string(), out.string()),
+            dir_);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const nlohmann::json j = summaryOf(out);
+        EXPECT_EQ(j["final"]["state_sha256"], hash);
+        EXPECT_EQ(j["inputs"]["ranks"].get<int>(), s.ranks);
+        expectSameOutputs(plain, out);
+    }
+}
+
+// A checkpoint written by two ranks continues on three, and on the plain process, to the state
+// of the run that never stopped.
+TEST_F(MpiRanks, ACheckpointOfTwoRanksContinuesOnThreeAsIfItHadNotStopped) {
+    const std::string hash = summaryOf(plainRun())["final"]["state_sha256"];
+    const fs::path out = dir_ / "restart";
+    ToolRun r = runOnRanks(
+        2, 1, fmt::format("run {} -q -o {} --end-time 0.004", scenario_.string(), out.string()),
+        dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    fs::copy_file(out / "checkpoint.h5", dir_ / "half.h5");
+    r = runOnRanks(3, 1,
+                   fmt::format("run --restart {} -q --end-time 0.008",
+                               (out / "checkpoint.h5").string()),
+                   dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], hash);
+    const fs::path alone = dir_ / "alone";
+    r = test::runTool("sdfdem",
+                      fmt::format("run --restart {} -q -o {} --end-time 0.008",
+                                  (dir_ / "half.h5").string(), alone.string()),
+                      dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(summaryOf(alone)["final"]["state_sha256"], hash);
+    // Into a folder of its own that has no diefill.h5, and with nothing left to run (its end
+    // is the checkpoint's): no samples to plot, the state unchanged.
+    const fs::path none = dir_ / "nothing_left";
+    r = test::runTool("sdfdem",
+                      fmt::format("run --restart {} -q -o {}", (dir_ / "half.h5").string(),
+                                  none.string()),
+                      dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(summaryOf(none)["final"]["step"].get<int>(), 4000);
+}
+
+// Ctrl-C on mpirun reaches every rank as SIGTERM, each at its own moment: they all stop at the
+// end of the same step, rank 0 writes the checkpoint, and it continues to the plain process's
+// state of the same end.
+TEST_F(MpiRanks, AStopSignalStopsEveryRankAtTheSameStepWithACheckpoint) {
+    const fs::path out = dir_ / "stopped";
+    const std::string command = fmt::format(
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 exec {} --oversubscribe -np 2 "
+        "{}/sdfdem run {} -q -o {} --threads 1 --end-time 1 >{} 2>{}",
+        kMpiexec, SDFDEM_BIN_DIR, scenario_.string(), out.string(), (dir_ / "stdout.txt").string(),
+        (dir_ / "stderr.txt").string());
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    // Stop it once it is well into the step loop: its series has rows past t = 0.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline &&
+           std::count(std::istreambuf_iterator<char>(std::ifstream(out / "series.csv").rdbuf()),
+                      std::istreambuf_iterator<char>(), '\n') < 3)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const nlohmann::json j = summaryOf(out);
+    ASSERT_TRUE(j["interrupted"].get<bool>()) << slurp(dir_ / "stderr.txt");
+    const std::uint64_t step = j["final"]["step"];
+    EXPECT_NE(slurp(dir_ / "stderr.txt").find("stopped by SIGTERM"), std::string::npos);
+    // Both ranks stopped there, or the exchange of the step after would have hung or failed.
+    const double end = static_cast<double>(step + 500) * 1e-6;
+    ToolRun r = test::runTool("sdfdem",
+                              fmt::format("run --restart {} -q --end-time {:.17g}",
+                                          (out / "checkpoint.h5").string(), end),
+                              dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const fs::path plain = dir_ / "plain_to_end";
+    r = test::runTool("sdfdem",
+                      fmt::format("run {} -q -o {} --threads 1 --end-time {:.17g}",
+                                  scenario_.string(), plain.string(), end),
+                      dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], summaryOf(plain)["final"]["state_sha256"]);
+}
+
+// A sweep runs its speeds as processes of its own: under mpirun it is refused, on rank 0 and
+// the others, with the way to run each speed on the ranks instead; nothing is written.
+TEST_F(MpiRanks, ASweepOnSeveralRanksIsRefused) {
+    const fs::path out = dir_ / "sweep";
+    const ToolRun r = runOnRanks(
+        2, 0,
+        fmt::format("sweep {} --shoe-speed 0.1,0.2 -q -o {}", scenario_.string(), out.string()),
+        dir_);
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("sdfdem sweep was started as 2 MPI ranks"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("mpirun -np P sdfdem run SCENARIO --shoe-speed V"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace sdfdem
