@@ -1,10 +1,10 @@
 // How a run's blocks are dealt to MPI ranks (rank_group.h) and their results shared between them
 // (block_exchange.h), with the ranks played by threads of one process.
-#include <condition_variable>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
-#include <string>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -94,18 +94,17 @@ class ThreadRanks {
         Rank(ThreadRanks& all, int rank) : all_(all), rank_(rank) {}
         int rank() const override { return rank_; }
         int size() const override { return static_cast<int>(all_.parts_.size()); }
-        std::vector<char> allGather(const std::vector<char>& mine,
-                                    std::vector<std::size_t>& counts) const override {
+        void allGather(const std::vector<char>& mine, std::vector<char>& out,
+                       std::vector<std::size_t>& counts) const override {
             all_.parts_[static_cast<std::size_t>(rank_)] = mine;
             all_.arriveAndWait();
-            std::vector<char> out;
+            out.clear();
             counts.clear();
             for (const std::vector<char>& p : all_.parts_) {
                 out.insert(out.end(), p.begin(), p.end());
                 counts.push_back(p.size());
             }
             all_.arriveAndWait();  // nobody overwrites a part another still reads
-            return out;
         }
         bool anyOf(bool) const override { return false; }
 
@@ -130,7 +129,8 @@ TEST(BlockExchange, GivesEveryRankTheSlicesEachRankFilledForItsBlocks) {
     const auto perBlock = [](BlockRange r) { return Span{r.first * 3u, r.last * 3u}; };
     const auto uneven = [](BlockRange r) { return Span{r.first * r.first, r.last * r.last}; };
     ThreadRanks group(kRanks);
-    const std::vector<BlockRange> shares = rankShares(std::vector<std::uint64_t>(kBlocks, 1), kRanks);
+    const std::vector<BlockRange> shares =
+        rankShares(std::vector<std::uint64_t>(kBlocks, 1), kRanks);
     std::vector<std::vector<double>> a(kRanks, std::vector<double>(kBlocks * 3, -1.0));
     std::vector<std::vector<std::uint8_t>> b(kRanks, std::vector<std::uint8_t>(kBlocks * kBlocks));
     std::vector<std::thread> threads;

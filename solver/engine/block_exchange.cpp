@@ -18,7 +18,8 @@ void BlockExchange::run(const RankGroup& ranks, const std::vector<BlockRange>& s
                      f.data + s.last * f.elementSize);
     }
     std::vector<std::size_t> counts;
-    const std::vector<char> all = ranks.allGather(mine_, counts);
+    ranks.allGather(mine_, all_, counts);
+    const std::vector<char>& all = all_;
     std::size_t at = 0;
     for (int r = 0; r < size; ++r) {
         const BlockRange theirs = shares[static_cast<std::size_t>(r)];
@@ -28,10 +29,10 @@ void BlockExchange::run(const RankGroup& ranks, const std::vector<BlockRange>& s
             expected += (s.last - s.first) * f.elementSize;
         }
         if (expected != counts[static_cast<std::size_t>(r)])
-            throw std::logic_error(fmt::format("rank {} sent {} bytes for blocks [{}, {}), {} expected: "
-                                            "the ranks' states differ",
-                                            r, counts[static_cast<std::size_t>(r)], theirs.first,
-                                            theirs.last, expected));
+            throw std::logic_error(fmt::format(
+                "rank {} sent {} bytes for blocks [{}, {}), {} expected: "
+                "the ranks' states differ",
+                r, counts[static_cast<std::size_t>(r)], theirs.first, theirs.last, expected));
         if (r == me) {
             at += expected;
             continue;

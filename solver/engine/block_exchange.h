@@ -36,9 +36,14 @@ class BlockExchange {
         fields_.push_back({reinterpret_cast<char*>(data), sizeof(T), std::move(slice)});
     }
 
+    /// Forgets the fields (their arrays may have moved); keeps the buffers' memory for the next
+    /// exchange.
+    void clearFields() { fields_.clear(); }
+
     /// Collective: packs this rank's slices of every field, gathers all ranks', and writes the
-    /// other ranks' slices into the arrays. Throws std::logic_error (an internal error, exit 3) if a rank sent another size
-    /// than its ranges imply (the ranks' states differ: a bug, never the user's input).
+    /// other ranks' slices into the arrays. Throws std::logic_error (an internal error, exit 3) if
+    /// a rank sent another size than its ranges imply (the ranks' states differ: a bug, never the
+    /// user's input).
     /// @param shares  every rank's blocks (rankShares), the same on every rank
     void run(const RankGroup& ranks, const std::vector<BlockRange>& shares);
 
@@ -49,7 +54,7 @@ class BlockExchange {
         std::function<Span(BlockRange)> slice;
     };
     std::vector<Field> fields_;
-    std::vector<char> mine_;
+    std::vector<char> mine_, all_;
 };
 
 }  // namespace sdfdem

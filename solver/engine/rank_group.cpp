@@ -8,10 +8,10 @@ class SingleProcess final : public RankGroup {
   public:
     int rank() const override { return 0; }
     int size() const override { return 1; }
-    std::vector<char> allGather(const std::vector<char>& mine,
-                                std::vector<std::size_t>& counts) const override {
+    void allGather(const std::vector<char>& mine, std::vector<char>& all,
+                   std::vector<std::size_t>& counts) const override {
         counts.assign(1, mine.size());
-        return mine;
+        all = mine;
     }
     bool anyOf(bool mine) const override { return mine; }
 };

@@ -32,9 +32,10 @@ class RankGroup {
     virtual int size() const = 0;
     /// Collective: every rank passes its bytes; every rank gets all of them, rank 0's first.
     /// @param mine    this rank's bytes
+    /// @param all     resized to the total and filled (kept between calls: its memory is reused)
     /// @param counts  filled with the number of bytes from each rank
-    virtual std::vector<char> allGather(const std::vector<char>& mine,
-                                        std::vector<std::size_t>& counts) const = 0;
+    virtual void allGather(const std::vector<char>& mine, std::vector<char>& all,
+                           std::vector<std::size_t>& counts) const = 0;
     /// Collective: true on every rank when `mine` is true on any of them.
     virtual bool anyOf(bool mine) const = 0;
 };

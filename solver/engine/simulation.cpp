@@ -11,7 +11,6 @@
 #include "core/sha256.h"
 #include "sdfgrid/grid_io.h"
 #include "sdfgrid/grid_validation.h"
-#include "solver/engine/block_exchange.h"
 #include "solver/engine/insertion.h"
 #include "solver/engine/pair_force_batch.h"
 #include "solver/engine/spatial_order.h"
@@ -374,6 +373,19 @@ void Simulation::shareBlocks() {
     }
     shareImbalance_ =
         total == 0 ? 1.0 : static_cast<double>(largest) * ranks / static_cast<double>(total);
+    // The cross pairs each rank owns that touch another rank's blocks: their entries travel.
+    interRankCross_.assign(static_cast<std::size_t>(ranks), {});
+    if (ranks == 1) return;
+    for (std::size_t r = 0; r < rankShares_.size(); ++r) {
+        const BlockRange s = rankShares_[r];
+        const auto outside = [&](std::uint32_t slot) {
+            const std::uint32_t b = slot / kBlockSize;
+            return b < s.first || b >= s.last;
+        };
+        for (std::uint32_t p = pairs_.crossStart[s.first]; p < pairs_.crossStart[s.last]; ++p)
+            if (outside(pairs_.cross[p].i) || outside(pairs_.cross[p].j))
+                interRankCross_[r].push_back(p);
+    }
 }
 
 Simulation::RankLoad Simulation::rankLoad() const {
@@ -414,11 +426,18 @@ void Simulation::computeForces() {
     else
         scheduler_.run(own.last - first, [&](std::uint32_t b) { blockForces<false>(first + b); });
     contactsRecorded_ = recordContacts_;
-    shareForces(blocks);
-    contactsShared_ = ranks_->size() == 1;
-    // The cross pairs' second half, adding their forces to the other block, is left to the
-    // next pass over the particles (addCrossForces).
-    crossPending_ = true;
+    if (ranks_->size() == 1) {
+        // The cross pairs' second half, adding their forces to the other block, is left to the
+        // next pass over the particles (addCrossForces).
+        crossPending_ = true;
+    } else {
+        // On ranks the second half comes now, for this rank's blocks, with the entries of the
+        // cross pairs other ranks own; then the complete forces are shared.
+        shareInterRankCrossForces();
+        scheduler_.run(own.last - first, [&](std::uint32_t b) { addCrossForces(first + b); });
+        shareForces(blocks);
+        contactsShared_ = false;
+    }
     sumBlockStatistics();
 }
 
@@ -601,19 +620,53 @@ void Simulation::shareForces(std::uint32_t blocks) {
         return Span{std::size_t{r.first} * kBlockSize,
                     std::min(n, std::size_t{r.last} * kBlockSize)};
     };
-    const auto crossSlice = [this](BlockRange r) {
-        return Span{pairs_.crossStart[r.first], pairs_.crossStart[r.last]};
-    };
-    BlockExchange x;
+    BlockExchange& x = exchange_;
+    x.clearFields();
     x.add(particles_.force.data(), particleSlice);
     x.add(particles_.torque.data(), particleSlice);
-    x.add(crossForces_.data(), crossSlice);
-    x.add(pairs_.crossTouching.data(), crossSlice);
     x.add(blockStats_.data(), [](BlockRange r) { return Span{r.first, r.last}; });
     x.add(blockWallLoads_.data(), [walls](BlockRange r) {
         return Span{r.first * walls, r.last * walls};
     });
     x.run(*ranks_, rankShares_);
+}
+
+void Simulation::shareInterRankCrossForces() {
+    // Packed in each rank's list order, unpacked by the same lists: no index travels.
+    struct Entry {
+        CrossForce force;
+        std::uint8_t touching;
+    };
+    const std::size_t me = static_cast<std::size_t>(ranks_->rank());
+    interRankOut_.resize(interRankCross_[me].size() * sizeof(Entry));
+    char* out = interRankOut_.data();
+    for (const std::uint32_t p : interRankCross_[me]) {
+        const Entry e{crossForces_[p], pairs_.crossTouching[p]};
+        std::memcpy(out, &e, sizeof e);
+        out += sizeof e;
+    }
+    std::vector<std::size_t> counts;
+    ranks_->allGather(interRankOut_, interRankIn_, counts);
+    const char* in = interRankIn_.data();
+    for (std::size_t r = 0; r < interRankCross_.size(); ++r) {
+        const std::vector<std::uint32_t>& list = interRankCross_[r];
+        if (counts[r] != list.size() * sizeof(Entry))
+            throw std::logic_error(
+                fmt::format("rank {} sent {} bytes of cross pairs, {} expected: "
+                            "the ranks' states differ",
+                            r, counts[r], list.size() * sizeof(Entry)));
+        if (r == me) {
+            in += counts[r];
+            continue;
+        }
+        for (const std::uint32_t p : list) {
+            Entry e;
+            std::memcpy(static_cast<void*>(&e), in, sizeof e);  // Eigen vectors copy as bytes
+            in += sizeof e;
+            crossForces_[p] = e.force;
+            pairs_.crossTouching[p] = e.touching;
+        }
+    }
 }
 
 void Simulation::shareContacts() {
@@ -628,12 +681,15 @@ void Simulation::shareContacts() {
     const auto wallSlice = [this](BlockRange r) {
         return Span{wallContacts_.blockStart[r.first], wallContacts_.blockStart[r.last]};
     };
-    BlockExchange x;
+    BlockExchange& x = exchange_;
+    x.clearFields();
     x.add(pairs_.withinSpring.data(), withinSlice);
     x.add(pairs_.withinTouching.data(), withinSlice);
     x.add(pairs_.crossSpring.data(), crossSlice);
+    x.add(pairs_.crossTouching.data(), crossSlice);
     x.add(wallContacts_.contacts.data(), wallSlice);
     if (contactsRecorded_) {
+        x.add(crossForces_.data(), crossSlice);
         x.add(withinForce_.data(), withinSlice);
         x.add(wallContactForce_.data(), wallSlice);
     }

@@ -23,6 +23,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/error.h"
+#include "solver/engine/block_exchange.h"
 #include "solver/engine/block_scheduler.h"
 #include "solver/engine/contact_record.h"
 #include "solver/engine/contact_table.h"
@@ -228,8 +229,8 @@ class Simulation {
     template <typename Add>
     void forEachCrossForceOn(std::uint32_t b, const Add& add) const;
     void addCrossForces(std::uint32_t b) const;
-    /// The other ranks' part of the force evaluation (rank_group.h): their particles' forces
-    /// and torques, their cross pairs' buffer entries and flags, their blocks' statistics.
+    /// The other ranks' part of the force evaluation (rank_group.h): their particles' complete
+    /// forces and torques, their blocks' statistics and wall loads.
     void shareForces(std::uint32_t blocks);
     /// Throws std::logic_error when the contacts are not shared (shareContacts) for `what`.
     void requireSharedContacts(const char* what) const;
@@ -245,11 +246,19 @@ class Simulation {
     bool contactsShared_ = true;  ///< every rank holds every block's contacts
     /// Every rank's blocks, cut at the last rebuild (rankShares), and that cut's imbalance.
     std::vector<BlockRange> rankShares_;
+    BlockExchange exchange_;  ///< its buffers are reused from step to step
     double shareImbalance_ = 1.0;
     double imbalanceSum_ = 0.0, imbalanceMax_ = 1.0;
     std::uint64_t imbalanceCount_ = 0;
     /// Cuts the blocks between the ranks by their weight in the new lists.
     void shareBlocks();
+    /// interRankCross_[r]: the cross pairs rank r's blocks own whose other particle is in
+    /// another rank's blocks, in pair order.
+    std::vector<std::vector<std::uint32_t>> interRankCross_;
+    std::vector<char> interRankOut_, interRankIn_;
+    /// Gives every rank the buffer entries and touching flags of the other ranks' cross pairs
+    /// (interRankCross_): what its blocks' second half of the cross pairs needs.
+    void shareInterRankCrossForces();
     ContactTable table_;
     std::vector<Wall> walls_;
     std::vector<WallKinematics> wallNow_, wallAtRebuild_;

@@ -33,14 +33,15 @@ class MpiRankGroup final : public RankGroup {
     int rank() const override { return rank_; }
     int size() const override { return size_; }
 
-    std::vector<char> allGather(const std::vector<char>& mine,
-                                std::vector<std::size_t>& counts) const override {
+    void allGather(const std::vector<char>& mine, std::vector<char>& all,
+                   std::vector<std::size_t>& counts) const override {
         // MPI counts bytes in int: a rank's share of one exchange stays far below 2 GiB (it is
         // its blocks' forces or contacts, tens of bytes a particle).
         if (mine.size() > static_cast<std::size_t>(INT32_MAX))
-            throw std::runtime_error(fmt::format("rank {} would send {} bytes at once, more than "
-                                                 "MPI's int counts hold",
-                                                 rank_, mine.size()));
+            throw std::runtime_error(
+                fmt::format("rank {} would send {} bytes at once, more than "
+                            "MPI's int counts hold",
+                            rank_, mine.size()));
         const int count = static_cast<int>(mine.size());
         std::vector<int> each(static_cast<std::size_t>(size_)), offset(each.size());
         check(MPI_Allgather(&count, 1, MPI_INT, each.data(), 1, MPI_INT, MPI_COMM_WORLD),
@@ -54,11 +55,11 @@ class MpiRankGroup final : public RankGroup {
             counts[r] = static_cast<std::size_t>(each[r]);
             total += counts[r];
         }
-        std::vector<char> all(total);
+        // resize(), not a new vector: the same size as the last step's zeroes nothing.
+        all.resize(total);
         check(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), each.data(), offset.data(),
                              MPI_BYTE, MPI_COMM_WORLD),
               "MPI_Allgatherv");
-        return all;
     }
 
     bool anyOf(bool mine) const override {
