@@ -3,7 +3,7 @@
 // A field is an array with a known slice per block range (a block's particles, its pairs, its
 // wall contacts, its statistics). Every rank packs the slices of its own range, in the order
 // the fields were added; after the collective it unpacks every other rank's slices in the same
-// order, computing their ranges itself (rankBlocks), so no index travels.
+// order, from the ranks' ranges every rank holds (rankShares), so no index travels.
 //
 // Example:
 //   BlockExchange x;

@@ -7,10 +7,10 @@
 // J. Comput. Phys. 117:1): every rank holds the whole state and makes the same rebuilds,
 // insertions and integration; each computes the pair and wall forces of its own contiguous
 // range of blocks (the force pass is most of a step; the ranges are cut anew at every rebuild,
-// by the blocks' contact counts) and receives every other rank's
-// (block_exchange.h). A block computes exactly what it computes in one process, so the result
-// is bit-identical for any number of ranks and threads. Memory is not shared out: every rank
-// holds every particle and every wall grid.
+// by the blocks' contact counts), completes them with the cross pairs other ranks own, and
+// receives every other rank's complete forces (block_exchange.h). A block computes exactly
+// what it computes in one process, so the result is bit-identical for any number of ranks and
+// threads. Memory is not shared out: every rank holds every particle and every wall grid.
 //
 // Example:
 //   const RankGroup& ranks = singleProcess();
