@@ -47,10 +47,11 @@ std::string ranksFillScenario() {
     };
     replace("name = \"small_fill\"", "name = \"ranks_fill\"");
     replace("end_time = 1.0", "end_time = 0.008");
-    replace("diameter = { distribution = \"normal\", mean = 1e-3, std = 5e-5, min = 0.9e-3, "
-            "max = 1.1e-3 }",
-            "pattern = \"lattice\"\ndiameter = 0.6e-3\nspacing = 0.62e-3\n"
-            "velocity = [0.0, 0.0, -0.1]");
+    replace(
+        "diameter = { distribution = \"normal\", mean = 1e-3, std = 5e-5, min = 0.9e-3, "
+        "max = 1.1e-3 }",
+        "pattern = \"lattice\"\ndiameter = 0.6e-3\nspacing = 0.62e-3\n"
+        "velocity = [0.0, 0.0, -0.1]");
     replace("volume_fraction = 0.25\n", "");
     replace("shoe_speed = 0.2", "shoe_speed = 0.5");
     replace("min_settle_time = 0.02", "min_settle_time = 0.002\nsettled_kinetic_energy = 1.0");
@@ -61,12 +62,12 @@ std::string ranksFillScenario() {
 /// `sdfdem ARGS` under `mpirun -np P` with T threads a rank (T = 0: no --threads), as root
 /// where the tests run so.
 ToolRun runOnRanks(int ranks, int threads, const std::string& args, const fs::path& dir) {
-    const std::string command =
-        fmt::format("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 {} --oversubscribe "
-                    "-np {} {}/sdfdem {}{} >{} 2>{}",
-                    kMpiexec, ranks, SDFDEM_BIN_DIR, args,
-                    threads > 0 ? fmt::format(" --threads {}", threads) : std::string(),
-                    (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
+    const std::string command = fmt::format(
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 {} --oversubscribe "
+        "-np {} {}/sdfdem {}{} >{} 2>{}",
+        kMpiexec, ranks, SDFDEM_BIN_DIR, args,
+        threads > 0 ? fmt::format(" --threads {}", threads) : std::string(),
+        (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
     const int status = std::system(command.c_str());
     return {WEXITSTATUS(status), slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
 }
@@ -94,9 +95,9 @@ class MpiRanks : public ::testing::Test {
   protected:
     void SetUp() override {
         if (std::string(kMpiexec).empty()) GTEST_SKIP() << "sdfdem was built without MPI";
-        dir_ = test::freshDirectory(
-            std::string("mpi_ranks_") +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        dir_ =
+            test::freshDirectory(std::string("mpi_ranks_") +
+                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
         scenario_ = dir_ / "fill.toml";
         std::ofstream(scenario_) << ranksFillScenario();
     }
@@ -124,18 +125,72 @@ TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) 
     struct Split {
         int ranks, threads;
     };
-    for (const Split s : {Split{1, 1}, Split{1, 2}, Split{2, 1}, Split{3, 1}, Split{4, 1},
-                          Split{2, 2}}) {
+    for (const Split s :
+         {Split{1, 1}, Split{1, 2}, Split{2, 1}, Split{3, 1}, Split{4, 1}, Split{2, 2}}) {
         SCOPED_TRACE(fmt::format("{} ranks × {} threads", s.ranks, s.threads));
         const fs::path out = dir_ / fmt::format("p{}t{}", s.ranks, s.threads);
-        const ToolRun r = runOnRanks(
-            s.ranks, s.threads, fmt::format("run {} -q -o {}", scenario_.string(), out.string()),
-            dir_);
+        const ToolRun r =
+            runOnRanks(s.ranks, s.threads,
+                       fmt::format("run {} -q -o {}", scenario_.string(), out.string()), dir_);
         ASSERT_EQ(r.code, 0) << r.err;
         const nlohmann::json j = summaryOf(out);
         EXPECT_EQ(j["final"]["state_sha256"], hash);
         EXPECT_EQ(j["inputs"]["ranks"].get<int>(), s.ranks);
         expectSameOutputs(plain, out);
+    }
+}
+
+/// The determinism scenario's box of planes and pusher with another filling: `insertion` (a
+/// [[insertion]] table's keys) replaces its 300 randomly placed spheres.
+std::string boxScenario(const std::string& insertion) {
+    std::string text = slurp(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
+    const std::size_t from = text.find("[[insertion]]"), to = text.find("[output]");
+    text.replace(from, to - from, "[[insertion]]\n" + insertion + "\n");
+    const auto replace = [&](const std::string& a, const std::string& b) {
+        const std::size_t at = text.find(a);
+        EXPECT_NE(at, std::string::npos) << a;
+        if (at != std::string::npos) text.replace(at, a.size(), b);
+    };
+    replace("time_step = 3e-6", "time_step = 1.5e-6");
+    replace("end_time = 0.06", "end_time = 0.03");
+    replace("start = 0.04, stop = 0.06", "start = 0.02, stop = 0.03");
+    return text;
+}
+
+// A drop that pours as it runs: a stream of 0.5 mm spheres (2,000, four blocks when it ends)
+// poured into the box while the pusher moves. At first there are fewer blocks than
+// ranks, so some ranks have none; every batch is inserted by every rank, and particles move
+// between the ranks' shares at every rebuild. And a lattice settling in the same box. At 2 and
+// 3 ranks both end in the plain process's state.
+TEST_F(MpiRanks, APourAndALatticeEndInThePlainProcesssStateOnTwoAndThreeRanks) {
+    const std::string material = "name = \"fill\"\nmaterial = \"glass\"\n";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"pour", material + "diameter = { distribution = \"normal\", mean = 0.5e-3, std = 0.05e-3, "
+                            "min = 0.4e-3, max = 0.6e-3 }\npattern = \"stream\"\n"
+                            "region = { min = [-0.0035, -0.0035, 0.006], max = [0.0035, 0.0035, "
+                            "0.018] }\nrate = 100000.0\nstop = 0.02\nvelocity = [0.0, 0.0, -0.3]"},
+        {"lattice", material + "diameter = 0.6e-3\npattern = \"lattice\"\nspacing = 0.62e-3\n"
+                               "region = { min = [-0.0035, -0.0035, 0.0005], max = [0.0035, "
+                               "0.0035, 0.01] }"}};
+    for (const auto& [name, insertion] : cases) {
+        SCOPED_TRACE(name);
+        const fs::path scenario = dir_ / (name + ".toml");
+        std::ofstream(scenario) << boxScenario(insertion);
+        const fs::path plain = dir_ / (name + "_plain");
+        const ToolRun r = test::runTool(
+            "sdfdem", fmt::format("run {} -q -o {}", scenario.string(), plain.string()), dir_);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const nlohmann::json base = summaryOf(plain);
+        EXPECT_GT(base["final"]["particles"].get<int>(), 1536) << "more than three blocks";
+        for (int ranks : {2, 3}) {
+            const fs::path out = dir_ / fmt::format("{}_p{}", name, ranks);
+            const ToolRun m = runOnRanks(
+                ranks, 1, fmt::format("run {} -q -o {}", scenario.string(), out.string()), dir_);
+            ASSERT_EQ(m.code, 0) << m.err;
+            EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], base["final"]["state_sha256"])
+                << ranks << " ranks";
+            EXPECT_EQ(slurp(out / "series.csv"), slurp(plain / "series.csv")) << ranks << " ranks";
+        }
     }
 }
 
@@ -149,10 +204,9 @@ TEST_F(MpiRanks, ACheckpointOfTwoRanksContinuesOnThreeAsIfItHadNotStopped) {
         dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     fs::copy_file(out / "checkpoint.h5", dir_ / "half.h5");
-    r = runOnRanks(3, 1,
-                   fmt::format("run --restart {} -q --end-time 0.008",
-                               (out / "checkpoint.h5").string()),
-                   dir_);
+    r = runOnRanks(
+        3, 1, fmt::format("run --restart {} -q --end-time 0.008", (out / "checkpoint.h5").string()),
+        dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], hash);
     const fs::path alone = dir_ / "alone";
@@ -165,10 +219,9 @@ TEST_F(MpiRanks, ACheckpointOfTwoRanksContinuesOnThreeAsIfItHadNotStopped) {
     // Into a folder of its own that has no diefill.h5, and with nothing left to run (its end
     // is the checkpoint's): no samples to plot, the state unchanged.
     const fs::path none = dir_ / "nothing_left";
-    r = test::runTool("sdfdem",
-                      fmt::format("run --restart {} -q -o {}", (dir_ / "half.h5").string(),
-                                  none.string()),
-                      dir_);
+    r = test::runTool(
+        "sdfdem",
+        fmt::format("run --restart {} -q -o {}", (dir_ / "half.h5").string(), none.string()), dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(summaryOf(none)["final"]["step"].get<int>(), 4000);
 }
