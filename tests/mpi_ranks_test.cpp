@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -268,6 +269,35 @@ TEST_F(MpiRanks, AStopSignalStopsEveryRankAtTheSameStepWithACheckpoint) {
                       dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], summaryOf(plain)["final"]["state_sha256"]);
+}
+
+// --max-memory is the machine's limit: each rank holds the whole run, so a limit one process
+// fits under is refused for two ranks on the machine, before anything is written.
+TEST_F(MpiRanks, TheMemoryLimitIsTheMachinesForAllItsRanks) {
+    // The estimate, from the refusal of a limit nothing fits under.
+    ToolRun r = test::runTool(
+        "sdfdem",
+        fmt::format("run {} -q -o {} --max-memory 1KiB", scenario_.string(), (dir_ / "x").string()),
+        dir_);
+    ASSERT_EQ(r.code, 2) << r.err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("would need about ([0-9.]+) MiB"))) << r.err;
+    const double mib = std::stod(m[1]);
+    const std::string limit = fmt::format("{:.0f}KiB", 1.5 * mib * 1024.0);
+    const fs::path one = dir_ / "one", two = dir_ / "two";
+    r = test::runTool("sdfdem",
+                      fmt::format("run {} -q -o {} --end-time 0.0001 --max-memory {}",
+                                  scenario_.string(), one.string(), limit),
+                      dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = runOnRanks(2, 1,
+                   fmt::format("run {} -q -o {} --end-time 0.0001 --max-memory {}",
+                               scenario_.string(), two.string(), limit),
+                   dir_);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("on each of the 2 MPI ranks on this machine"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("start fewer ranks on each machine"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(two));
 }
 
 // A sweep runs its speeds as processes of its own: under mpirun it is refused, on rank 0 and

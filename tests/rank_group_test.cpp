@@ -94,6 +94,7 @@ class ThreadRanks {
         Rank(ThreadRanks& all, int rank) : all_(all), rank_(rank) {}
         int rank() const override { return rank_; }
         int size() const override { return static_cast<int>(all_.parts_.size()); }
+        int ranksOnThisNode() const override { return size(); }
         void allGather(const std::vector<char>& mine, std::vector<char>& out,
                        std::vector<std::size_t>& counts) const override {
             all_.parts_[static_cast<std::size_t>(rank_)] = mine;

@@ -8,6 +8,7 @@ class SingleProcess final : public RankGroup {
   public:
     int rank() const override { return 0; }
     int size() const override { return 1; }
+    int ranksOnThisNode() const override { return 1; }
     void allGather(const std::vector<char>& mine, std::vector<char>& all,
                    std::vector<std::size_t>& counts) const override {
         counts.assign(1, mine.size());

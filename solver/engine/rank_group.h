@@ -30,6 +30,9 @@ class RankGroup {
     /// This process's rank, 0 … size() − 1; rank 0 writes the run's files.
     virtual int rank() const = 0;
     virtual int size() const = 0;
+    /// The ranks on this machine (this one included): they share its memory, and each holds
+    /// the whole run.
+    virtual int ranksOnThisNode() const = 0;
     /// Collective: every rank passes its bytes; every rank gets all of them, rank 0's first.
     /// @param mine    this rank's bytes
     /// @param all     resized to the total and filled (kept between calls: its memory is reused)

@@ -29,7 +29,15 @@ class MpiRankGroup final : public RankGroup {
     MpiRankGroup() {
         check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
         check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
+        // The ranks that share this one's memory: a communicator of the node, for its size.
+        MPI_Comm node;
+        check(
+            MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node),
+            "MPI_Comm_split_type");
+        check(MPI_Comm_size(node, &onNode_), "MPI_Comm_size");
+        MPI_Comm_free(&node);
     }
+    int ranksOnThisNode() const override { return onNode_; }
     int rank() const override { return rank_; }
     int size() const override { return size_; }
 
@@ -69,7 +77,7 @@ class MpiRankGroup final : public RankGroup {
     }
 
   private:
-    int rank_ = 0, size_ = 1;
+    int rank_ = 0, size_ = 1, onNode_ = 1;
 };
 
 std::optional<MpiSession> MpiSession::startIfLaunched(int& argc, char**& argv) {

@@ -76,18 +76,28 @@ void stepOrSayWhereToGoBack(Simulation& sim, const std::filesystem::path& dir) {
 }
 
 /// Refuses, before any particle is placed, a run whose estimated memory is above the limit.
-void checkRunMemory(const Scenario& scenario, const std::string& maxMemory) {
+/// The limit is the machine's: the `ranksOnNode` ranks of an MPI run on it each hold the whole
+/// run.
+void checkRunMemory(const Scenario& scenario, const std::string& maxMemory, int ranksOnNode) {
     const std::size_t limit =
         maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(maxMemory, "--max-memory");
     const RunMemory need = estimateRunMemory(scenario);
-    if (!(need.bytes > static_cast<double>(limit))) return;
+    const double onNode = need.bytes * ranksOnNode;
+    if (!(onNode > static_cast<double>(limit))) return;
+    const std::string ranks =
+        ranksOnNode == 1 ? std::string()
+                         : fmt::format(" on each of the {} MPI ranks on this machine, {} in all,",
+                                       ranksOnNode, formatBytes(onNode));
     throw UsageError(
-        fmt::format("{}: the run would need about {} for its {:.3g} particles and walls, more "
+        fmt::format("{}: the run would need about {} for its {:.3g} particles and walls{} more "
                     "than the limit of {}",
                     scenario.file.string(), formatBytes(need.bytes), need.particles,
-                    formatBytes(static_cast<double>(limit))),
-        "insert fewer or larger particles (a coarse grain), or raise --max-memory (default: 80% "
-        "of the RAM)");
+                    ranks.empty() ? "," : ranks, formatBytes(static_cast<double>(limit))),
+        ranksOnNode == 1 ? "insert fewer or larger particles (a coarse grain), or raise "
+                           "--max-memory (default: 80% of the RAM)"
+                         : "start fewer ranks on each machine (more threads each: --threads), "
+                           "insert fewer or larger particles, or raise --max-memory (default: "
+                           "80% of the RAM, for all the ranks on a machine)");
 }
 
 std::vector<std::string> wallNames(const Scenario& scenario) {
@@ -114,7 +124,7 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     const bool writes = ranks.rank() == 0;
     Simulation sim(
         scenario, [&](const std::string& w) { progress.warning("sdfdem: warning: " + w); }, ranks);
-    checkRunMemory(scenario, options.maxMemory);  // before any particle is placed
+    checkRunMemory(scenario, options.maxMemory, ranks.ranksOnThisNode());  // before any particle
     // The die fill first: a restart mid-stroke must rebuild its lists with the shoe moving.
     std::optional<DieFillObserver> dieFill = startDieFill(config, sim, progress, writes);
     startSimulation(sim, config, options, progress);
