@@ -201,10 +201,9 @@ RunOutputs::RunOutputs(const RunConfig& config, Simulation& sim, std::uint64_t e
       cadence_(config.scenario, sim.timeStep(), endStep,
                config.checkpoint ? config.checkpoint->counters : OutputCounters{}),
       writes_(writes) {
-    sim.shareContacts();  // for the t = 0 snapshot of a fresh run
-    if (!writes_) {       // the cadence as if the t = 0 row and snapshot had been written
+    if (!writes_) {  // the cadence as if the t = 0 row and snapshot had been written
         if (config.checkpoint) return;
-        cadence_.snapshotWritten(sim.stepCount());
+        writeSnapshot(sim);
         cadence_.startFresh();
         return;
     }
@@ -230,34 +229,22 @@ RunOutputs::RunOutputs(const RunConfig& config, Simulation& sim, std::uint64_t e
 }
 
 void RunOutputs::afterStep(Simulation& sim) {
-    const bool series = cadence_.seriesDue(sim.time(), sim.stepCount());
-    const bool snapshot = cadence_.snapshotDue(sim.time());
-    const bool checkpoint = cadence_.checkpointDue(sim.time(), sim.stepCount());
-    if (series || snapshot || checkpoint) sim.shareContacts();
-    if (series) {
-        if (writes_) appendSeries(sim);
+    if (cadence_.seriesDue(sim.time(), sim.stepCount())) {
+        appendSeries(sim);
         cadence_.seriesWritten(sim.time());
     }
-    if (snapshot) {
-        if (writes_)
-            writeSnapshot(sim);
-        else
-            cadence_.snapshotWritten(sim.stepCount());
+    if (cadence_.snapshotDue(sim.time())) {
+        writeSnapshot(sim);
         cadence_.advanceSnapshots(sim.time());
     }
-    if (checkpoint) {
+    if (cadence_.checkpointDue(sim.time(), sim.stepCount())) {
         cadence_.advanceCheckpoints(sim.time());
         saveCheckpoint(sim);
     }
 }
 
 void RunOutputs::writeLastSnapshot(Simulation& sim) {
-    if (cadence_.hasSnapshotOf(sim.stepCount())) return;
-    sim.shareContacts();
-    if (writes_)
-        writeSnapshot(sim);
-    else
-        cadence_.snapshotWritten(sim.stepCount());
+    if (!cadence_.hasSnapshotOf(sim.stepCount())) writeSnapshot(sim);
 }
 
 void RunOutputs::saveCheckpoint(Simulation& sim) {
@@ -270,12 +257,21 @@ void RunOutputs::saveCheckpoint(Simulation& sim) {
                      std::filesystem::absolute(scenario_.file), scenario_.text, thisBuild()});
 }
 
-void RunOutputs::appendSeries(const Simulation& sim) {
+// Every rank calls the three writers at the same steps: each first shares the contacts (a
+// collective), and only the rank that writes goes on.
+void RunOutputs::appendSeries(Simulation& sim) {
+    sim.shareContacts();
+    if (!writes_) return;
     series_->append(
         sim, joinColumns(dieFill_ ? dieFill_->measure(sim) : std::string(), wallLoadValues(sim)));
 }
 
-void RunOutputs::writeSnapshot(const Simulation& sim) {
+void RunOutputs::writeSnapshot(Simulation& sim) {
+    sim.shareContacts();
+    if (!writes_) {
+        cadence_.snapshotWritten(sim.stepCount());
+        return;
+    }
     const auto start = std::chrono::steady_clock::now();
     snapshots_->write(makeFrame(sim));
     snapshotCost_.seconds +=

@@ -63,8 +63,8 @@ class RunOutputs {
     const SnapshotCost& snapshotCost() const { return snapshotCost_; }
 
   private:
-    void appendSeries(const Simulation& sim);
-    void writeSnapshot(const Simulation& sim);
+    void appendSeries(Simulation& sim);
+    void writeSnapshot(Simulation& sim);
 
     const Scenario& scenario_;
     std::filesystem::path dir_;
