@@ -92,6 +92,11 @@ add_dependencies(solver_tests mesh2sdf sdfdem)
 if(TARGET sdfdem_parallel AND MPIEXEC_EXECUTABLE)
   # The MPI tests run sdfdem under this mpirun; without MPI they are skipped.
   target_compile_definitions(solver_tests PRIVATE SDFDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  # A probe of the one copy per machine the ranks share (MpiRanks.TheRanksOfAMachine…).
+  add_executable(machine_copy_probe machine_copy_probe.cpp)
+  target_link_libraries(machine_copy_probe PRIVATE sdfdem_parallel sdfdem_core fmt::fmt
+                                           sdfdem_warnings)
+  add_dependencies(solver_tests machine_copy_probe)
 endif()
 gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60)
 

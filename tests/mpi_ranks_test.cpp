@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <regex>
@@ -298,6 +299,62 @@ TEST_F(MpiRanks, TheMemoryLimitIsTheMachinesForAllItsRanks) {
     EXPECT_NE(r.err.find("on each of the 2 MPI ranks on this machine"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("start fewer ranks on each machine"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(two));
+}
+
+// The ranks of a machine share one copy of what oneCopyPerMachine gives them: only its first
+// rank makes it, every rank reads the same bytes and facts, from memory shared between the
+// processes (not a copy of their own). When making it fails, every rank throws the same error.
+TEST_F(MpiRanks, TheRanksOfAMachineShareOneCopyOfWhatItsFirstRankMade) {
+    const auto probe = [&](const std::string& mode) {
+        const std::string command = fmt::format(
+            "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 {} --oversubscribe -np 3 "
+            "{}/machine_copy_probe {} >{} 2>{}",
+            kMpiexec, SDFDEM_BIN_DIR, mode, (dir_ / "stdout.txt").string(),
+            (dir_ / "stderr.txt").string());
+        const int status = std::system(command.c_str());
+        return ToolRun{WEXITSTATUS(status), slurp(dir_ / "stdout.txt"), slurp(dir_ / "stderr.txt")};
+    };
+    ToolRun r = probe("share");
+    ASSERT_EQ(r.code, 0) << r.err;
+    // The sum the pattern's bytes give, computed here independently.
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < (1u << 20); ++i)
+        sum = sum * 31 + static_cast<unsigned char>(static_cast<char>(i * 7 + 13));
+    for (int rank = 0; rank < 3; ++rank)
+        EXPECT_NE(
+            r.out.find(fmt::format("rank {} made {} bytes 1048576 sum {} facts facts shared 1",
+                                   rank, rank == 0 ? 1 : 0, sum)),
+            std::string::npos)
+            << r.out << r.err;
+
+    r = probe("fail");
+    EXPECT_EQ(r.code, 2) << r.err;
+    for (int rank = 0; rank < 3; ++rank)
+        EXPECT_NE(r.out.find(fmt::format("rank {} made {} usage error: the probe's grid is broken "
+                                         "(mend the probe)",
+                                         rank, rank == 0 ? 1 : 0)),
+                  std::string::npos)
+            << r.out;
+}
+
+// A wall grid that cannot be read stops every rank with the first rank's error, exit 2, and
+// writes nothing: the others do not wait for a grid that will not come.
+TEST_F(MpiRanks, ABrokenGridStopsEveryRankWithItsErrorAndNoHang) {
+    std::string text = slurp(scenario_);
+    const std::size_t at = text.find(".vdb\"");
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t quote = text.rfind('"', at);
+    const fs::path broken = dir_ / "broken.vdb";
+    std::ofstream(broken) << "not a grid";
+    text.replace(quote + 1, at + 4 - quote - 1, broken.string());
+    std::ofstream(dir_ / "broken.toml") << text;
+    const fs::path out = dir_ / "out";
+    const ToolRun r = runOnRanks(
+        3, 1, fmt::format("run {} -q -o {}", (dir_ / "broken.toml").string(), out.string()), dir_);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("sdfdem: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(broken.filename().string()), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
 }
 
 // A sweep runs its speeds as processes of its own: under mpirun it is refused, on rank 0 and

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -108,6 +109,9 @@ class ThreadRanks {
             all_.arriveAndWait();  // nobody overwrites a part another still reads
         }
         bool anyOf(bool) const override { return false; }
+        MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>&) const override {
+            throw std::logic_error("the block exchange shares nothing per machine");
+        }
 
       private:
         ThreadRanks& all_;

@@ -15,6 +15,9 @@ class SingleProcess final : public RankGroup {
         all = mine;
     }
     bool anyOf(bool mine) const override { return mine; }
+    MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>& make) const override {
+        return make();  // the only rank: its own copy is the machine's
+    }
 };
 
 }  // namespace

@@ -10,7 +10,8 @@
 // by the blocks' contact counts), completes them with the cross pairs other ranks own, and
 // receives every other rank's complete forces (block_exchange.h). A block computes exactly
 // what it computes in one process, so the result is bit-identical for any number of ranks and
-// threads. Memory is not shared out: every rank holds every particle and every wall grid.
+// threads. Every rank holds every particle; the wall grids, the largest part of a die fill's
+// memory, are held once per machine (oneCopyPerMachine).
 //
 // Example:
 //   const RankGroup& ranks = singleProcess();
@@ -20,9 +21,20 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <vector>
 
 namespace sdfdem {
+
+/// Bytes that the ranks of one machine read from one copy in its memory (a wall's NanoVDB
+/// grid), with a few facts about them that each rank keeps a copy of.
+struct MachineCopy {
+    std::vector<char> facts;           ///< small; every rank gets its own copy
+    const void* data = nullptr;        ///< the bulk: one copy per machine, read-only
+    std::size_t size = 0;              ///< bytes at `data`
+    std::shared_ptr<const void> keep;  ///< holds `data` alive while any copy of this exists
+};
 
 class RankGroup {
   public:
@@ -41,6 +53,15 @@ class RankGroup {
                            std::vector<std::size_t>& counts) const = 0;
     /// Collective: true on every rank when `mine` is true on any of them.
     virtual bool anyOf(bool mine) const = 0;
+    /// Collective among the ranks of this machine: its first rank calls `make`; the bytes it
+    /// returns are copied once into memory that every rank of the machine maps, and make's
+    /// own copy is released. Every rank gets the same facts and bytes, 64-byte aligned or
+    /// better. When `make` throws, every rank of the machine throws an error of the same
+    /// class (core/error.h) with the same message and hint.
+    ///
+    /// Example:
+    ///     MachineCopy grid = ranks.oneCopyPerMachine([&] { return packWallGrid(load()); });
+    virtual MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>& make) const = 0;
 };
 
 /// The group of one process alone: rank 0 of 1, whose collectives return its own data.

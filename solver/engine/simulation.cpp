@@ -174,11 +174,14 @@ Simulation::Simulation(const Scenario& scenario, std::function<void(const std::s
             need.purpose = fmt::format("particles of radius {:.4g} mm plus the skin {:.4g} mm",
                                        0.5 * dMax * 1e3, skin_ * 1e3);
             try {
-                requireTheOnlyGrid(spec);
-                WallGrid grid = loadWallGrid(spec.gridFile, spec.gridName, need);
-                for (const std::string& w : grid.warnings)
-                    if (warn_) warn_(fmt::format("wall '{}': {}", spec.name, w));
-                wall.shape = WallShape::fromGrid(grid);
+                // One copy of the grid per machine: its first rank reads and checks the file.
+                wall.shape = WallShape::fromPackedGrid(ranks.oneCopyPerMachine([&] {
+                    requireTheOnlyGrid(spec);
+                    WallGrid grid = loadWallGrid(spec.gridFile, spec.gridName, need);
+                    for (const std::string& w : grid.warnings)
+                        if (warn_) warn_(fmt::format("wall '{}': {}", spec.name, w));
+                    return packWallGrid(grid);
+                }));
             } catch (const InputError& e) {
                 throw UsageError(fmt::format("{}: {}", spec.whereGrid, e.what()), e.hint());
             }

@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -17,7 +19,7 @@
 namespace sdfdem {
 
 struct WallShape::Grid {
-    nanovdb::GridHandle<nanovdb::HostBuffer> handle;
+    MachineCopy bytes;  ///< the NanoVDB grid, in this process or shared by the machine's ranks
     const nanovdb::NanoGrid<float>* grid = nullptr;
     /// Unique for the process's lifetime, unlike the address (a freed grid's memory can hold
     /// the next one), so per-thread accessor caches can tell grids apart.
@@ -25,27 +27,25 @@ struct WallShape::Grid {
 };
 
 namespace {
+
 std::atomic<std::uint64_t> gNextGridSerial{1};
-}
 
-WallShape WallShape::plane(const Vec3& point, const Vec3& normal) {
-    WallShape s;
-    s.isPlane_ = true;
-    s.planePoint_ = point;
-    s.planeNormal_ = normal.normalized();
-    const double inf = std::numeric_limits<double>::infinity();
-    s.boundsMin_ = Vec3::Constant(-inf);
-    s.boundsMax_ = Vec3::Constant(inf);
-    return s;
-}
+/// What a WallShape needs besides the NanoVDB grid: plain values, copied byte for byte to the
+/// other ranks of a machine (MachineCopy::facts).
+struct GridFacts {
+    double voxel = 0.0, exteriorBand = 0.0;
+    double origin[3] = {}, boundsMin[3] = {}, boundsMax[3] = {};
+    bool hasOpening = false;
+    double openingSearch = 0.0, openingWidth = 0.0, openingAt[3] = {};
+};
 
-WallShape WallShape::fromGrid(const WallGrid& wall) {
-    const openvdb::FloatGrid& g = *wall.grid;
-    const openvdb::math::Transform& xf = g.transform();
+/// Throws unless the grid's index space is its world frame, scaled and shifted: the sampler
+/// maps wall-frame points to index space by (x − origin)/h.
+void requireAxisAlignedVoxels(const WallGrid& wall) {
+    const openvdb::math::Transform& xf = wall.grid->transform();
     const openvdb::Vec3d o = xf.indexToWorld(openvdb::Vec3d(0, 0, 0));
     const double h = wall.voxelM;
-    // The sampler maps wall-frame points to index space by (x − origin)/h, so the grid must
-    // have an axis-aligned uniform transform; sdfgrid has checked the voxels are uniform.
+    // sdfgrid has checked the voxels are uniform.
     for (int axis = 0; axis < 3; ++axis) {
         openvdb::Vec3d e(0, 0, 0);
         e[axis] = 1.0;
@@ -61,26 +61,83 @@ WallShape WallShape::fromGrid(const WallGrid& wall) {
                     "rotation key instead");
         }
     }
+}
+
+}  // namespace
+
+WallShape WallShape::plane(const Vec3& point, const Vec3& normal) {
+    WallShape s;
+    s.isPlane_ = true;
+    s.planePoint_ = point;
+    s.planeNormal_ = normal.normalized();
+    const double inf = std::numeric_limits<double>::infinity();
+    s.boundsMin_ = Vec3::Constant(-inf);
+    s.boundsMax_ = Vec3::Constant(inf);
+    return s;
+}
+
+MachineCopy packWallGrid(const WallGrid& wall) {
+    requireAxisAlignedVoxels(wall);
+    const openvdb::FloatGrid& g = *wall.grid;
+    const openvdb::Vec3d o = g.transform().indexToWorld(openvdb::Vec3d(0, 0, 0));
+    const double h = wall.voxelM;
+    GridFacts f;
+    f.voxel = h;
+    f.exteriorBand = wall.exteriorBandM;
+    const openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
+    for (int c = 0; c < 3; ++c) {
+        f.origin[c] = o[c];
+        // One voxel of margin: trilinear stencils at the box's edge still see active values.
+        f.boundsMin[c] = o[c] + h * (box.min()[c] - 1);
+        f.boundsMax[c] = o[c] + h * (box.max()[c] + 1);
+    }
+    if (wall.opening) {
+        f.hasOpening = true;
+        f.openingSearch = wall.opening->searchM;
+        f.openingWidth = wall.opening->narrowestM;
+        for (int c = 0; c < 3; ++c) f.openingAt[c] = wall.opening->atM[c];
+    }
+    auto handle =
+        std::make_shared<nanovdb::GridHandle<nanovdb::HostBuffer>>(nanovdb::openToNanoVDB(g));
+    MachineCopy copy;
+    copy.facts.resize(sizeof f);
+    std::memcpy(copy.facts.data(), &f, sizeof f);
+    copy.data = handle->data();
+    copy.size = handle->size();
+    copy.keep = std::move(handle);
+    return copy;
+}
+
+WallShape WallShape::fromGrid(const WallGrid& grid) {
+    return fromPackedGrid(packWallGrid(grid));
+}
+
+WallShape WallShape::fromPackedGrid(MachineCopy bytes) {
+    GridFacts f;
+    SDFDEM_ASSERT(bytes.facts.size() == sizeof f, "the facts packWallGrid wrote");
+    std::memcpy(&f, bytes.facts.data(), sizeof f);
     auto data = std::make_shared<Grid>();
-    data->handle = nanovdb::openToNanoVDB(g);
-    data->grid = data->handle.grid<float>();
+    // NanoVDB grids are read in place: the buffer must keep NanoVDB's alignment.
+    SDFDEM_ASSERT(reinterpret_cast<std::uintptr_t>(bytes.data) % NANOVDB_DATA_ALIGNMENT == 0,
+                  "a NanoVDB buffer is aligned");
+    data->grid = reinterpret_cast<const nanovdb::NanoGrid<float>*>(bytes.data);
+    SDFDEM_ASSERT(bytes.size >= sizeof(nanovdb::GridData) &&
+                      data->grid->gridType() == nanovdb::GridType::Float,
+                  "openToNanoVDB of a FloatGrid gives a float grid");
+    data->bytes = std::move(bytes);
     data->serial = gNextGridSerial++;
-    SDFDEM_ASSERT(data->grid != nullptr, "openToNanoVDB of a FloatGrid gives a float grid");
 
     WallShape s;
     s.isPlane_ = false;
-    s.voxel_ = h;
-    s.invVoxel_ = 1.0 / h;
-    s.exteriorBand_ = wall.exteriorBandM;
-    if (wall.opening)
-        s.opening_ =
-            WallOpening{wall.opening->searchM, wall.opening->narrowestM,
-                        Vec3(wall.opening->atM.x(), wall.opening->atM.y(), wall.opening->atM.z())};
-    s.origin_ = Vec3(o[0], o[1], o[2]);
-    const openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
-    // One voxel of margin: trilinear stencils at the box's edge still see active values.
-    s.boundsMin_ = s.origin_ + h * Vec3(box.min().x() - 1, box.min().y() - 1, box.min().z() - 1);
-    s.boundsMax_ = s.origin_ + h * Vec3(box.max().x() + 1, box.max().y() + 1, box.max().z() + 1);
+    s.voxel_ = f.voxel;
+    s.invVoxel_ = 1.0 / f.voxel;
+    s.exteriorBand_ = f.exteriorBand;
+    if (f.hasOpening)
+        s.opening_ = WallOpening{f.openingSearch, f.openingWidth,
+                                 Vec3(f.openingAt[0], f.openingAt[1], f.openingAt[2])};
+    s.origin_ = Vec3(f.origin[0], f.origin[1], f.origin[2]);
+    s.boundsMin_ = Vec3(f.boundsMin[0], f.boundsMin[1], f.boundsMin[2]);
+    s.boundsMax_ = Vec3(f.boundsMax[0], f.boundsMax[1], f.boundsMax[2]);
     s.grid_ = std::move(data);
     return s;
 }

@@ -16,6 +16,9 @@
 //
 // Example:
 //   WallShape shape = WallShape::fromGrid(loadWallGrid("plate.vdb", "plate", need));
+//   // or, on MPI ranks, one copy of the grid per machine:
+//   WallShape shared = WallShape::fromPackedGrid(ranks.oneCopyPerMachine(
+//       [&] { return packWallGrid(loadWallGrid("plate.vdb", "plate", need)); }));
 //   WallSample s;
 //   if (shape.sample(pointInWallFrame, s) && s.phi < radius) { ... }
 #pragma once
@@ -27,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "solver/engine/crease_planes.h"
+#include "solver/engine/rank_group.h"
 #include "solver/engine/vec3.h"
 
 namespace sdfdem {
@@ -58,10 +62,18 @@ struct WallOpening {
     bool found() const { return widthM < searchM; }
 };
 
+/// A grid wall as bytes one copy of which the ranks of a machine can share: its read-only
+/// NanoVDB grid, and the facts of it WallShape needs. Throws UsageError when its voxels are not
+/// axis-aligned.
+MachineCopy packWallGrid(const WallGrid& grid);
+
 class WallShape {
   public:
     static WallShape plane(const Vec3& point, const Vec3& normal);
     static WallShape fromGrid(const WallGrid& grid);
+    /// The shape of a grid packWallGrid made, in this process or shared by the ranks of a
+    /// machine (RankGroup::oneCopyPerMachine).
+    static WallShape fromPackedGrid(MachineCopy grid);
 
     /// φ and ∇φ at a wall-frame point. Returns false when the point is outside the grid's
     /// bounding box, where φ ≥ the exterior band (no contact is possible there).
