@@ -170,7 +170,12 @@ std::vector<GridListing> listGrids(const fs::path& path) {
     try {
         openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
         for (const auto& g : *grids) {
-            result.push_back({g->getName(), g->valueType(), className(g->getGridClass())});
+            GridListing listing{g->getName(), g->valueType(), className(g->getGridClass())};
+            if (const auto bytes =
+                    g->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_MEM_BYTES))
+                listing.memoryBytes =
+                    static_cast<std::uint64_t>(std::max<std::int64_t>(0, bytes->value()));
+            result.push_back(listing);
         }
     } catch (const std::exception& e) {
         throw FileError(

@@ -7,6 +7,7 @@
 //   openvdb::GridBase::Ptr g = readGridFile("die.vdb", "die");
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct GridListing {
     std::string name;
     std::string valueType;  ///< "float", "vec3s", ...
     std::string gridClass;  ///< "level set", "fog volume", ...
+    /// Bytes the grid took in memory when OpenVDB wrote it (its file_mem_bytes metadata), far
+    /// more than its compressed file; 0 when the writer did not record it.
+    std::uint64_t memoryBytes = 0;
 };
 std::vector<GridListing> listGrids(const std::filesystem::path& path);
 

@@ -272,19 +272,45 @@ TEST_F(MpiRanks, AStopSignalStopsEveryRankAtTheSameStepWithACheckpoint) {
     EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], summaryOf(plain)["final"]["state_sha256"]);
 }
 
-// --max-memory is the machine's limit: each rank holds the whole run, so a limit one process
-// fits under is refused for two ranks on the machine, before anything is written.
+// --max-memory is the machine's limit: each rank holds the particles, and the machine one copy
+// of the wall grids, so a limit one process fits under is refused for two ranks on the
+// machine, before anything is written.
 TEST_F(MpiRanks, TheMemoryLimitIsTheMachinesForAllItsRanks) {
-    // The estimate, from the refusal of a limit nothing fits under.
+    // The estimates, from the refusals of a limit nothing fits under: one process's, and the
+    // machine's for 2 ranks, which each hold the particles and share the wall grids.
+    const std::string number = "([0-9.]+) (KiB|MiB|GiB)";
+    const auto bytes = [](const std::ssub_match& value, const std::ssub_match& unit) {
+        const double scale = unit == "GiB" ? 1073741824.0 : unit == "MiB" ? 1048576.0 : 1024.0;
+        return std::stod(value) * scale;
+    };
     ToolRun r = test::runTool(
         "sdfdem",
         fmt::format("run {} -q -o {} --max-memory 1KiB", scenario_.string(), (dir_ / "x").string()),
         dir_);
     ASSERT_EQ(r.code, 2) << r.err;
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("would need about ([0-9.]+) MiB"))) << r.err;
-    const double mib = std::stod(m[1]);
-    const std::string limit = fmt::format("{:.0f}KiB", 1.5 * mib * 1024.0);
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("would need about " + number))) << r.err;
+    const double single = bytes(m[1], m[2]);
+    r = runOnRanks(
+        2, 1,
+        fmt::format("run {} -q -o {} --max-memory 1KiB", scenario_.string(), (dir_ / "x").string()),
+        dir_);
+    ASSERT_EQ(r.code, 2) << r.err;
+    ASSERT_TRUE(std::regex_search(
+        r.err, m,
+        std::regex("would need about " + number + " on this machine: " + number +
+                   " for the [0-9.e+]+ particles on each of its 2 MPI ranks, and " + number +
+                   " for the wall grids they share")))
+        << r.err;
+    const double machine = bytes(m[1], m[2]), particles = bytes(m[3], m[4]),
+                 grids = bytes(m[5], m[6]);
+    EXPECT_GT(grids, 0.0);  // the die and the shoe
+    const double rounding = 0.06 * 1048576.0;
+    EXPECT_NEAR(machine, 2.0 * particles + grids, 3 * rounding);  // the grids once, not twice
+    EXPECT_NEAR(single, particles + grids, 2 * rounding);
+
+    // A limit between the two: one process runs, two ranks on this machine are refused.
+    const std::string limit = fmt::format("{:.0f}KiB", 0.5 * (single + machine) / 1024.0);
     const fs::path one = dir_ / "one", two = dir_ / "two";
     r = test::runTool("sdfdem",
                       fmt::format("run {} -q -o {} --end-time 0.0001 --max-memory {}",
@@ -296,7 +322,7 @@ TEST_F(MpiRanks, TheMemoryLimitIsTheMachinesForAllItsRanks) {
                                scenario_.string(), two.string(), limit),
                    dir_);
     EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_NE(r.err.find("on each of the 2 MPI ranks on this machine"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("on each of its 2 MPI ranks"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("start fewer ranks on each machine"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(two));
 }

@@ -1,10 +1,15 @@
 // The particle counts a run's memory estimate is made of, against each insertion pattern's
-// own count worked out by hand.
+// own count worked out by hand; and a wall grid's part, against OpenVDB's own measure of it.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetSphere.h>
 
 #include "solver/run/run_memory.h"
+#include "tests/test_meshes.h"
 
 namespace sdfdem {
 namespace {
@@ -61,7 +66,31 @@ TEST(RunMemory, ScenarioSumsItsInsertionsAtTheBytesOfAParticle) {
     const RunMemory m = estimateRunMemory(s);
     const double expected = 1000.0 + 1e-3 / (2500.0 * M_PI / 6.0 * 1e-9);
     EXPECT_NEAR(m.particles, expected, 1e-9);
-    EXPECT_NEAR(m.bytes, expected * kBytesPerParticle, 1e-6);
+    EXPECT_NEAR(m.particleBytes, expected * kBytesPerParticle, 1e-6);
+    EXPECT_EQ(m.gridBytes, 0.0);  // planes only
+    EXPECT_NEAR(m.onMachine(3), 3.0 * m.bytes(), 1e-6);
+}
+
+// A grid takes in memory what OpenVDB measured of it when it wrote the file, several times the
+// compressed file; the estimate counts that, once, in gridBytes.
+TEST(RunMemory, AGridCountsItsSizeInMemoryNotItsCompressedFile) {
+    openvdb::initialize();
+    const openvdb::FloatGrid::Ptr sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(
+        0.01f, openvdb::Vec3f(0.0f), 1e-4f, 3.0f);
+    sphere->setName("ball");
+    const std::filesystem::path file = test::freshDirectory("run_memory_grid") / "ball.vdb";
+    openvdb::io::File out(file.string());
+    out.write({sphere});
+    out.close();
+    Scenario s;
+    WallSpec wall;
+    wall.kind = WallSpec::Kind::Grid;
+    wall.gridFile = file;
+    s.walls.push_back(wall);
+    const RunMemory m = estimateRunMemory(s);
+    EXPECT_EQ(m.gridBytes, static_cast<double>(sphere->memUsage()));
+    EXPECT_GT(m.gridBytes, 2.0 * static_cast<double>(std::filesystem::file_size(file)));
+    EXPECT_EQ(m.onMachine(4), m.gridBytes);  // no particles: four ranks, one copy of the grid
 }
 
 }  // namespace

@@ -76,23 +76,26 @@ void stepOrSayWhereToGoBack(Simulation& sim, const std::filesystem::path& dir) {
 }
 
 /// Refuses, before any particle is placed, a run whose estimated memory is above the limit.
-/// The limit is the machine's: the `ranksOnNode` ranks of an MPI run on it each hold the whole
-/// run.
+/// The limit is the machine's: the `ranksOnNode` ranks of an MPI run on it each hold every
+/// particle, and share one copy of the wall grids.
 void checkRunMemory(const Scenario& scenario, const std::string& maxMemory, int ranksOnNode) {
     const std::size_t limit =
         maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(maxMemory, "--max-memory");
     const RunMemory need = estimateRunMemory(scenario);
-    const double onNode = need.bytes * ranksOnNode;
+    const double onNode = need.onMachine(ranksOnNode);
     if (!(onNode > static_cast<double>(limit))) return;
-    const std::string ranks =
-        ranksOnNode == 1 ? std::string()
-                         : fmt::format(" on each of the {} MPI ranks on this machine, {} in all,",
-                                       ranksOnNode, formatBytes(onNode));
+    const std::string what =
+        ranksOnNode == 1
+            ? fmt::format("about {} for its {:.3g} particles and walls", formatBytes(onNode),
+                          need.particles)
+            : fmt::format(
+                  "about {} on this machine: {} for the {:.3g} particles on each of its "
+                  "{} MPI ranks, and {} for the wall grids they share",
+                  formatBytes(onNode), formatBytes(need.particleBytes), need.particles, ranksOnNode,
+                  formatBytes(need.gridBytes));
     throw UsageError(
-        fmt::format("{}: the run would need about {} for its {:.3g} particles and walls{} more "
-                    "than the limit of {}",
-                    scenario.file.string(), formatBytes(need.bytes), need.particles,
-                    ranks.empty() ? "," : ranks, formatBytes(static_cast<double>(limit))),
+        fmt::format("{}: the run would need {}, more than the limit of {}", scenario.file.string(),
+                    what, formatBytes(static_cast<double>(limit))),
         ranksOnNode == 1 ? "insert fewer or larger particles (a coarse grain), or raise "
                            "--max-memory (default: 80% of the RAM)"
                          : "start fewer ranks on each machine (more threads each: --threads), "

@@ -1,9 +1,12 @@
 #include "solver/run/run_memory.h"
 
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <system_error>
+
+#include "sdfgrid/grid_io.h"
 
 namespace sdfdem {
 
@@ -56,6 +59,26 @@ double expectedParticleCount(const InsertionSpec& spec, double density) {
     return spec.volumeFraction * region / sphere;
 }
 
+namespace {
+
+/// What a wall's grid takes in memory: the size OpenVDB recorded when it wrote it (the tree's
+/// values and nodes, which NanoVDB's layout of the same tree matches within a few %), or, for a
+/// grid without that record or a file that cannot be listed, the file's size.
+double gridMemoryBytes(const WallSpec& wall) {
+    try {
+        for (const GridListing& g : listGrids(wall.gridFile))
+            if ((wall.gridName.empty() || g.name == wall.gridName) && g.memoryBytes > 0)
+                return static_cast<double>(g.memoryBytes);
+    } catch (const std::exception&) {
+        // the run reports what is wrong with the file when it loads it
+    }
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(wall.gridFile, ec);
+    return ec ? 0.0 : static_cast<double>(size);
+}
+
+}  // namespace
+
 RunMemory estimateRunMemory(const Scenario& scenario) {
     RunMemory m;
     for (const InsertionSpec& ins : scenario.insertions) {
@@ -64,13 +87,9 @@ RunMemory estimateRunMemory(const Scenario& scenario) {
             if (mat.name == ins.material) density = mat.density;
         m.particles += expectedParticleCount(ins, density);
     }
-    m.bytes = m.particles * kBytesPerParticle;
-    for (const WallSpec& w : scenario.walls) {
-        std::error_code ec;
-        const auto size =
-            w.kind == WallSpec::Kind::Grid ? std::filesystem::file_size(w.gridFile, ec) : 0;
-        if (!ec) m.bytes += static_cast<double>(size);
-    }
+    m.particleBytes = m.particles * kBytesPerParticle;
+    for (const WallSpec& w : scenario.walls)
+        if (w.kind == WallSpec::Kind::Grid) m.gridBytes += gridMemoryBytes(w);
     return m;
 }
 

@@ -4,7 +4,7 @@
 //
 // Example:
 //   const RunMemory need = estimateRunMemory(scenario);
-//   if (need.bytes > limit) ...  // "about 1.2e7 particles, 23.4 GiB"
+//   if (need.onMachine(ranksOnNode) > limit) ...  // "about 1.2e7 particles, 23.4 GiB"
 #pragma once
 
 #include "solver/scenario/scenario.h"
@@ -25,12 +25,16 @@ constexpr double kBytesPerParticle = 2048.0;
 double expectedParticleCount(const InsertionSpec& spec, double density);
 
 struct RunMemory {
-    double particles = 0.0;  ///< all insertions together
-    double bytes = 0.0;      ///< the particles and the wall grids
+    double particles = 0.0;      ///< all insertions together
+    double particleBytes = 0.0;  ///< what they take: each MPI rank holds all of them
+    double gridBytes = 0.0;      ///< the wall grids: one copy per machine, its ranks share it
+    double bytes() const { return particleBytes + gridBytes; }
+    /// The machine's share when `ranks` ranks of an MPI run are on it.
+    double onMachine(int ranks) const { return particleBytes * ranks + gridBytes; }
 };
 
-/// The particles of every insertion times kBytesPerParticle, plus each grid file's size (an
-/// OpenVDB grid takes about its file's size in memory).
+/// The particles of every insertion times kBytesPerParticle, plus each wall grid's size in
+/// memory (what OpenVDB recorded when it wrote the grid; else its file's size).
 RunMemory estimateRunMemory(const Scenario& scenario);
 
 }  // namespace sdfdem
