@@ -138,6 +138,20 @@ TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) 
         const nlohmann::json j = summaryOf(out);
         EXPECT_EQ(j["final"]["state_sha256"], hash);
         EXPECT_EQ(j["inputs"]["ranks"].get<int>(), s.ranks);
+        // What the ranks exchanged: nothing in one rank; on more, each step's collectives and
+        // the other ranks' particles next to a rank's own (its ghosts, in every cut).
+        const nlohmann::json& load = j["rank_load"];
+        if (s.ranks == 1) {
+            EXPECT_EQ(load["bytes_received_per_step"].get<double>(), 0.0);
+            EXPECT_EQ(load["max_ghosts_per_rank"].get<double>(), 0.0);
+        } else {
+            EXPECT_GE(load["collectives_per_step"].get<double>(), 5.0);  // 2 allgathers, anyOf
+            EXPECT_GT(load["bytes_received_per_step"].get<double>(), 0.0);
+            EXPECT_GT(load["mean_ghosts_per_rank"].get<double>(), 0.0);
+            EXPECT_LE(load["mean_ghosts_per_rank"].get<double>(),
+                      load["max_ghosts_per_rank"].get<double>());
+            EXPECT_LT(load["max_ghosts_per_rank"].get<double>(), 3564.0);
+        }
         expectSameOutputs(plain, out);
     }
 }

@@ -36,6 +36,15 @@ struct MachineCopy {
     std::shared_ptr<const void> keep;  ///< holds `data` alive while any copy of this exists
 };
 
+/// What one rank's step collectives (allGather, anyOf) have done since the group began.
+struct RankTraffic {
+    std::uint64_t collectives = 0;    ///< calls
+    std::uint64_t bytesSent = 0;      ///< this rank's own bytes, given to every other rank
+    std::uint64_t bytesReceived = 0;  ///< the other ranks' bytes it received
+    /// Seconds inside them: moving the bytes, and waiting for the slowest rank to arrive.
+    double seconds = 0.0;
+};
+
 class RankGroup {
   public:
     virtual ~RankGroup() = default;
@@ -62,6 +71,8 @@ class RankGroup {
     /// Example:
     ///     MachineCopy grid = ranks.oneCopyPerMachine([&] { return packWallGrid(load()); });
     virtual MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>& make) const = 0;
+    /// This rank's traffic so far; none in one process.
+    virtual RankTraffic traffic() const { return {}; }
 };
 
 /// The group of one process alone: rank 0 of 1, whose collectives return its own data.

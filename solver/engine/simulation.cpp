@@ -378,6 +378,7 @@ void Simulation::shareBlocks() {
         total == 0 ? 1.0 : static_cast<double>(largest) * ranks / static_cast<double>(total);
     // The cross pairs each rank owns that touch another rank's blocks: their entries travel.
     interRankCross_.assign(static_cast<std::size_t>(ranks), {});
+    shareGhostsMean_ = shareGhostsMax_ = 0.0;
     if (ranks == 1) return;
     for (std::size_t r = 0; r < rankShares_.size(); ++r) {
         const BlockRange s = rankShares_[r];
@@ -389,11 +390,42 @@ void Simulation::shareBlocks() {
             if (outside(pairs_.cross[p].i) || outside(pairs_.cross[p].j))
                 interRankCross_[r].push_back(p);
     }
+    countGhosts();
+}
+
+void Simulation::countGhosts() {
+    // A rank's ghosts: the particles of other ranks that some pair candidate of its own
+    // particles reaches (the lists hold the pairs within cutoff + skin). A decomposition that
+    // gave each rank only its own particles would copy these into its halo every step.
+    const std::size_t ranks = rankShares_.size();
+    std::vector<std::uint32_t> rankOfBlock(blockCountOf(particles_.size()));
+    for (std::size_t r = 0; r < ranks; ++r)
+        for (std::uint32_t b = rankShares_[r].first; b < rankShares_[r].last; ++b)
+            rankOfBlock[b] = static_cast<std::uint32_t>(r);
+    std::vector<std::vector<std::uint32_t>> ghosts(ranks);
+    for (const std::vector<std::uint32_t>& owned : interRankCross_)
+        for (const std::uint32_t p : owned) {
+            const std::uint32_t i = pairs_.cross[p].i, j = pairs_.cross[p].j;
+            const std::uint32_t ri = rankOfBlock[i / kBlockSize], rj = rankOfBlock[j / kBlockSize];
+            if (ri == rj) continue;
+            ghosts[ri].push_back(j);
+            ghosts[rj].push_back(i);
+        }
+    double sum = 0.0, largest = 0.0;
+    for (std::vector<std::uint32_t>& g : ghosts) {
+        std::sort(g.begin(), g.end());
+        const double distinct = static_cast<double>(std::unique(g.begin(), g.end()) - g.begin());
+        sum += distinct;
+        largest = std::max(largest, distinct);
+    }
+    shareGhostsMean_ = sum / static_cast<double>(ranks);
+    shareGhostsMax_ = largest;
 }
 
 Simulation::RankLoad Simulation::rankLoad() const {
     if (imbalanceCount_ == 0) return {};
-    return {imbalanceSum_ / static_cast<double>(imbalanceCount_), imbalanceMax_};
+    const double evaluations = static_cast<double>(imbalanceCount_);
+    return {imbalanceSum_ / evaluations, imbalanceMax_, ghostsSum_ / evaluations, ghostsMax_};
 }
 
 void Simulation::rebuildNow(bool reorder) {
@@ -423,6 +455,8 @@ void Simulation::computeForces() {
     const std::uint32_t first = own.first;
     imbalanceSum_ += shareImbalance_;
     imbalanceMax_ = std::max(imbalanceMax_, shareImbalance_);
+    ghostsSum_ += shareGhostsMean_;
+    ghostsMax_ = std::max(ghostsMax_, shareGhostsMax_);
     ++imbalanceCount_;
     if (recordContacts_)
         scheduler_.run(own.last - first, [&](std::uint32_t b) { blockForces<true>(first + b); });

@@ -136,8 +136,12 @@ class Simulation {
     /// this process started: a rank's load is its blocks' weight (particles, pair and wall
     /// contact candidates, rankShares), and the imbalance of an evaluation is the largest load
     /// over the mean (1: even; P: one rank did it all). 1 in one process.
+    /// And the ghosts: a rank's are the other ranks' particles its own particles' pair
+    /// candidates reach — what a spatial decomposition would copy into its halo each step; the
+    /// mean over the ranks and evaluations, and the largest of any rank (0 in one process).
     struct RankLoad {
         double meanImbalance = 1.0, maxImbalance = 1.0;
+        double meanGhosts = 0.0, maxGhosts = 0.0;
     };
     RankLoad rankLoad() const;
 
@@ -250,8 +254,12 @@ class Simulation {
     double shareImbalance_ = 1.0;
     double imbalanceSum_ = 0.0, imbalanceMax_ = 1.0;
     std::uint64_t imbalanceCount_ = 0;
+    double shareGhostsMean_ = 0.0, shareGhostsMax_ = 0.0;  ///< of the current cut
+    double ghostsSum_ = 0.0, ghostsMax_ = 0.0;
     /// Cuts the blocks between the ranks by their weight in the new lists.
     void shareBlocks();
+    /// The current cut's ghosts per rank (RankLoad).
+    void countGhosts();
     /// interRankCross_[r]: the cross pairs rank r's blocks own whose other particle is in
     /// another rank's blocks, in pair order.
     std::vector<std::vector<std::uint32_t>> interRankCross_;

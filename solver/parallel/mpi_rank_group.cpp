@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -106,6 +107,7 @@ class MpiRankGroup final : public RankGroup {
 
     void allGather(const std::vector<char>& mine, std::vector<char>& all,
                    std::vector<std::size_t>& counts) const override {
+        const Clock::time_point start = Clock::now();
         // MPI counts bytes in int: a rank's share of one exchange stays far below 2 GiB (it is
         // its blocks' forces or contacts, tens of bytes a particle).
         if (mine.size() > static_cast<std::size_t>(INT32_MAX))
@@ -131,13 +133,24 @@ class MpiRankGroup final : public RankGroup {
         check(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), each.data(), offset.data(),
                              MPI_BYTE, MPI_COMM_WORLD),
               "MPI_Allgatherv");
+        traffic_.collectives += 2;  // the counts, then the bytes
+        traffic_.bytesSent += size_ > 1 ? mine.size() : 0;
+        traffic_.bytesReceived += total - mine.size();
+        traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
     }
 
     bool anyOf(bool mine) const override {
+        const Clock::time_point start = Clock::now();
         int in = mine ? 1 : 0, out = 0;
         check(MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD), "MPI_Allreduce");
+        traffic_.collectives += 1;
+        traffic_.bytesSent += size_ > 1 ? sizeof in : 0;
+        traffic_.bytesReceived += sizeof in * static_cast<std::uint64_t>(size_ - 1);
+        traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
         return out != 0;
     }
+
+    RankTraffic traffic() const override { return traffic_; }
 
     MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>& make) const override {
         if (onNode_ == 1) return make();  // alone on the machine: its copy is the machine's
@@ -203,6 +216,8 @@ class MpiRankGroup final : public RankGroup {
     }
 
   private:
+    using Clock = std::chrono::steady_clock;
+    mutable RankTraffic traffic_;    ///< a record kept by the const collectives
     MPI_Comm node_ = MPI_COMM_NULL;  ///< the ranks of this machine, in world rank order
     int rank_ = 0, size_ = 1, onNode_ = 1, rankOnNode_ = 0;
 };

@@ -207,9 +207,20 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     summary["neighbour_rebuilds"] = sim.rebuildCount();
     // How evenly the MPI ranks shared the force pass (1 in one process; docs/scaling.md).
     const Simulation::RankLoad load = sim.rankLoad();
-    summary["rank_load"] = {{"ranks", sim.ranks().size()},
-                            {"mean_imbalance", load.meanImbalance},
-                            {"max_imbalance", load.maxImbalance}};
+    // And what rank 0's collectives moved and how long it spent in them (waiting included).
+    const RankTraffic traffic = sim.ranks().traffic();
+    const double perStep = steps > 0 ? 1.0 / steps : 0.0;
+    summary["rank_load"] = {
+        {"ranks", sim.ranks().size()},
+        {"mean_imbalance", load.meanImbalance},
+        {"max_imbalance", load.maxImbalance},
+        {"mean_ghosts_per_rank", load.meanGhosts},
+        {"max_ghosts_per_rank", load.maxGhosts},
+        {"collectives_per_step", static_cast<double>(traffic.collectives) * perStep},
+        {"bytes_sent_per_step", static_cast<double>(traffic.bytesSent) * perStep},
+        {"bytes_received_per_step", static_cast<double>(traffic.bytesReceived) * perStep},
+        {"seconds_in_collectives", traffic.seconds},
+        {"share_in_collectives", seconds > 0 ? traffic.seconds / seconds : 0.0}};
     summary["snapshots"] = snapshotsJson(scenario.output, facts.snapshots);
     summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
     summary["build"] = buildJson();
