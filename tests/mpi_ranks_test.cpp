@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/output/hdf5_file.h"
+#include "solver/run/checkpoint.h"
 #include "tests/solver_test_support.h"
 #include "tests/test_meshes.h"
 #include "tests/tool_run.h"
@@ -284,6 +285,77 @@ TEST_F(MpiRanks, AStopSignalStopsEveryRankAtTheSameStepWithACheckpoint) {
                       dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(summaryOf(out)["final"]["state_sha256"], summaryOf(plain)["final"]["state_sha256"]);
+}
+
+/// The pid of the sdfdem process of MPI rank `rank` among the descendants of `launcher`, from
+/// the rank Open MPI puts in each process's environment; 0 while there is none.
+pid_t rankProcess(pid_t launcher, int rank) {
+    const std::string want = fmt::format("OMPI_COMM_WORLD_RANK={}", rank);
+    std::vector<pid_t> todo{launcher};
+    while (!todo.empty()) {
+        const pid_t p = todo.back();
+        todo.pop_back();
+        std::ifstream children(fmt::format("/proc/{}/task/{}/children", p, p));
+        for (pid_t c; children >> c;) {
+            todo.push_back(c);
+            if (slurp(fmt::format("/proc/{}/comm", c)) != "sdfdem\n") continue;
+            const std::string environment = slurp(fmt::format("/proc/{}/environ", c));
+            std::size_t at = 0;
+            for (std::size_t end; (end = environment.find('\0', at)) != std::string::npos;
+                 at = end + 1)
+                if (environment.compare(at, end - at, want) == 0) return c;
+        }
+    }
+    return 0;
+}
+
+// A rank killed outright (SIGKILL: no handler runs) ends the run: mpirun stops the other
+// ranks and fails, nobody waits in a collective for ever, and the last checkpoint is whole:
+// the run continues from it.
+TEST_F(MpiRanks, ARankThatDiesEndsTheRunWithoutAHangAndKeepsTheLastCheckpoint) {
+    std::ofstream(scenario_, std::ios::app) << "\n[output]\ncheckpoint_interval = 0.001\n";
+    const fs::path out = dir_ / "killed";
+    const std::string command = fmt::format(
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 exec {} --oversubscribe -np 2 "
+        "{}/sdfdem run {} -q -o {} --threads 1 --end-time 1 >{} 2>{}",
+        kMpiexec, SDFDEM_BIN_DIR, scenario_.string(), out.string(), (dir_ / "stdout.txt").string(),
+        (dir_ / "stderr.txt").string());
+    const pid_t launcher = ::fork();
+    if (launcher == 0) {
+        ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    // Once a checkpoint is there, rank 1 dies.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    pid_t victim = 0;
+    while (std::chrono::steady_clock::now() < deadline &&
+           !(fs::exists(out / "checkpoint.h5") && (victim = rankProcess(launcher, 1)) != 0))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_NE(victim, 0) << "no checkpoint, or no rank 1: " << slurp(dir_ / "stderr.txt");
+    ::kill(victim, SIGKILL);
+    // mpirun ends the job: within a minute, not never.
+    int status = 0;
+    pid_t done = 0;
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while ((done = ::waitpid(launcher, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() < limit)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (done == 0) {
+        ::kill(launcher, SIGKILL);
+        ::waitpid(launcher, &status, 0);
+        FAIL() << "mpirun still ran a minute after a rank died";
+    }
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << status;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));  // the run did not end
+    // The checkpoint is whole: the plain process continues from it.
+    const std::uint64_t step = readCheckpoint(out / "checkpoint.h5").state.step;
+    const ToolRun r = test::runTool(
+        "sdfdem",
+        fmt::format("run --restart {} -q -o {} --end-time {}", (out / "checkpoint.h5").string(),
+                    (dir_ / "continued").string(), static_cast<double>(step + 300) * 1e-6),
+        dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(summaryOf(dir_ / "continued")["final"]["step"].get<std::uint64_t>(), step + 300);
 }
 
 // --max-memory is the machine's limit: each rank holds the particles, and the machine one copy
