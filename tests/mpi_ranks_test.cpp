@@ -62,17 +62,41 @@ std::string ranksFillScenario() {
     return text;
 }
 
-/// `sdfdem ARGS` under `mpirun -np P` with T threads a rank (T = 0: no --threads), as root
-/// where the tests run so.
-ToolRun runOnRanks(int ranks, int threads, const std::string& args, const fs::path& dir) {
-    const std::string command = fmt::format(
-        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 {} --oversubscribe "
-        "-np {} {}/sdfdem {}{} >{} 2>{}",
-        kMpiexec, ranks, SDFDEM_BIN_DIR, args,
-        threads > 0 ? fmt::format(" --threads {}", threads) : std::string(),
-        (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
-    const int status = std::system(command.c_str());
+/// The shell command that runs the built `program ARGS` under `mpirun -np P`, as root where the
+/// tests run so, its output into dir's stdout.txt and stderr.txt.
+std::string onRanksCommand(int ranks, const std::string& program, const std::string& args,
+                           const fs::path& dir) {
+    return fmt::format(
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 exec {} --oversubscribe "
+        "-np {} {}/{} {} >{} 2>{}",
+        kMpiexec, ranks, SDFDEM_BIN_DIR, program, args, (dir / "stdout.txt").string(),
+        (dir / "stderr.txt").string());
+}
+
+/// `program ARGS` on P ranks, to its end.
+ToolRun runProgramOnRanks(int ranks, const std::string& program, const std::string& args,
+                          const fs::path& dir) {
+    const int status = std::system(onRanksCommand(ranks, program, args, dir).c_str());
     return {WEXITSTATUS(status), slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
+}
+
+/// `sdfdem ARGS` on P ranks with T threads a rank (T = 0: no --threads), to its end.
+ToolRun runOnRanks(int ranks, int threads, const std::string& args, const fs::path& dir) {
+    return runProgramOnRanks(
+        ranks, "sdfdem",
+        args + (threads > 0 ? fmt::format(" --threads {}", threads) : std::string()), dir);
+}
+
+/// `sdfdem ARGS` on P ranks, started in the background: the pid of its mpirun, for the test to
+/// signal and wait for.
+pid_t startOnRanks(int ranks, const std::string& args, const fs::path& dir) {
+    const std::string command = onRanksCommand(ranks, "sdfdem", args, dir);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    return pid;
 }
 
 nlohmann::json summaryOf(const fs::path& out) {
@@ -248,16 +272,10 @@ TEST_F(MpiRanks, ACheckpointOfTwoRanksContinuesOnThreeAsIfItHadNotStopped) {
 // state of the same end.
 TEST_F(MpiRanks, AStopSignalStopsEveryRankAtTheSameStepWithACheckpoint) {
     const fs::path out = dir_ / "stopped";
-    const std::string command = fmt::format(
-        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 exec {} --oversubscribe -np 2 "
-        "{}/sdfdem run {} -q -o {} --threads 1 --end-time 1 >{} 2>{}",
-        kMpiexec, SDFDEM_BIN_DIR, scenario_.string(), out.string(), (dir_ / "stdout.txt").string(),
-        (dir_ / "stderr.txt").string());
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-        ::_exit(127);
-    }
+    const pid_t pid = startOnRanks(
+        2,
+        fmt::format("run {} -q -o {} --threads 1 --end-time 1", scenario_.string(), out.string()),
+        dir_);
     // Stop it once it is well into the step loop: its series has rows past t = 0.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (std::chrono::steady_clock::now() < deadline &&
@@ -315,16 +333,10 @@ pid_t rankProcess(pid_t launcher, int rank) {
 TEST_F(MpiRanks, ARankThatDiesEndsTheRunWithoutAHangAndKeepsTheLastCheckpoint) {
     std::ofstream(scenario_, std::ios::app) << "\n[output]\ncheckpoint_interval = 0.001\n";
     const fs::path out = dir_ / "killed";
-    const std::string command = fmt::format(
-        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 exec {} --oversubscribe -np 2 "
-        "{}/sdfdem run {} -q -o {} --threads 1 --end-time 1 >{} 2>{}",
-        kMpiexec, SDFDEM_BIN_DIR, scenario_.string(), out.string(), (dir_ / "stdout.txt").string(),
-        (dir_ / "stderr.txt").string());
-    const pid_t launcher = ::fork();
-    if (launcher == 0) {
-        ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-        ::_exit(127);
-    }
+    const pid_t launcher = startOnRanks(
+        2,
+        fmt::format("run {} -q -o {} --threads 1 --end-time 1", scenario_.string(), out.string()),
+        dir_);
     // Once a checkpoint is there, rank 1 dies.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     pid_t victim = 0;
@@ -418,13 +430,7 @@ TEST_F(MpiRanks, TheMemoryLimitIsTheMachinesForAllItsRanks) {
 // processes (not a copy of their own). When making it fails, every rank throws the same error.
 TEST_F(MpiRanks, TheRanksOfAMachineShareOneCopyOfWhatItsFirstRankMade) {
     const auto probe = [&](const std::string& mode) {
-        const std::string command = fmt::format(
-            "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 {} --oversubscribe -np 3 "
-            "{}/machine_copy_probe {} >{} 2>{}",
-            kMpiexec, SDFDEM_BIN_DIR, mode, (dir_ / "stdout.txt").string(),
-            (dir_ / "stderr.txt").string());
-        const int status = std::system(command.c_str());
-        return ToolRun{WEXITSTATUS(status), slurp(dir_ / "stdout.txt"), slurp(dir_ / "stderr.txt")};
+        return runProgramOnRanks(3, "machine_copy_probe", mode, dir_);
     };
     ToolRun r = probe("share");
     ASSERT_EQ(r.code, 0) << r.err;
