@@ -1,10 +1,7 @@
 // How a run's blocks are dealt to MPI ranks (rank_group.h) and their results shared between them
 // (block_exchange.h), with the ranks played by threads of one process.
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
-#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -13,6 +10,7 @@
 
 #include "solver/engine/block_exchange.h"
 #include "solver/engine/rank_group.h"
+#include "tests/thread_ranks.h"
 
 namespace sdfdem {
 namespace {
@@ -71,60 +69,6 @@ TEST(RankShares, EachRanksWeightIsWithinABlockOfTheMean) {
     const std::vector<BlockRange> two = rankShares(weights, 2);
     EXPECT_LT(two[0].last, 10u);
 }
-
-/// Ranks as threads: allGather waits until every rank has given its bytes.
-class ThreadRanks {
-  public:
-    explicit ThreadRanks(int size) : parts_(static_cast<std::size_t>(size)) {}
-
-    /// Returns once every rank has called it (as often as the others).
-    void arriveAndWait() {
-        std::unique_lock<std::mutex> lock(mutex_);
-        const std::uint64_t generation = generation_;
-        if (++arrived_ == parts_.size()) {
-            arrived_ = 0;
-            ++generation_;
-            wake_.notify_all();
-            return;
-        }
-        wake_.wait(lock, [&] { return generation_ != generation; });
-    }
-
-    class Rank final : public RankGroup {
-      public:
-        Rank(ThreadRanks& all, int rank) : all_(all), rank_(rank) {}
-        int rank() const override { return rank_; }
-        int size() const override { return static_cast<int>(all_.parts_.size()); }
-        int ranksOnThisNode() const override { return size(); }
-        void allGather(const std::vector<char>& mine, std::vector<char>& out,
-                       std::vector<std::size_t>& counts) const override {
-            all_.parts_[static_cast<std::size_t>(rank_)] = mine;
-            all_.arriveAndWait();
-            out.clear();
-            counts.clear();
-            for (const std::vector<char>& p : all_.parts_) {
-                out.insert(out.end(), p.begin(), p.end());
-                counts.push_back(p.size());
-            }
-            all_.arriveAndWait();  // nobody overwrites a part another still reads
-        }
-        bool anyOf(bool) const override { return false; }
-        MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>&) const override {
-            throw std::logic_error("the block exchange shares nothing per machine");
-        }
-
-      private:
-        ThreadRanks& all_;
-        int rank_;
-    };
-
-  private:
-    std::vector<std::vector<char>> parts_;
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    std::size_t arrived_ = 0;
-    std::uint64_t generation_ = 0;
-};
 
 // Each rank fills only its own blocks' slices of two arrays of different element types and
 // slicings; after the exchange every rank holds every slice, as if it had filled them all.

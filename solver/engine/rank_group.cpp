@@ -1,5 +1,7 @@
 #include "solver/engine/rank_group.h"
 
+#include "core/error.h"
+
 namespace sdfdem {
 
 namespace {
@@ -14,7 +16,11 @@ class SingleProcess final : public RankGroup {
         counts.assign(1, mine.size());
         all = mine;
     }
-    bool anyOf(bool mine) const override { return mine; }
+    std::uint32_t bitwiseOr(std::uint32_t mine) const override { return mine; }
+    void exchangeWithPeers(const std::vector<PeerBytes>& out,
+                           std::vector<PeerBytes>& in) const override {
+        SDFDEM_ASSERT(out.empty() && in.empty(), "one process has no other rank to send to");
+    }
     MachineCopy oneCopyPerMachine(const std::function<MachineCopy()>& make) const override {
         return make();  // the only rank: its own copy is the machine's
     }

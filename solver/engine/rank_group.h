@@ -1,17 +1,19 @@
 // The processes one run is shared between (MPI ranks), as the engine sees them: which blocks
-// of particles are a rank's, and the two collective operations a step needs. The engine knows
+// of particles are a rank's, and the collective operations a step needs. The engine knows
 // no MPI: a run without it uses singleProcess(), a run under mpirun an MPI group
 // (solver/parallel/mpi_rank_group.h).
 //
-// How a run is shared today (replicated data, the "atom decomposition" of Plimpton 1995,
-// J. Comput. Phys. 117:1): every rank holds the whole state and makes the same rebuilds,
-// insertions and integration; each computes the pair and wall forces of its own contiguous
-// range of blocks (the force pass is most of a step; the ranges are cut anew at every rebuild,
-// by the blocks' contact counts), completes them with the cross pairs other ranks own, and
-// receives every other rank's complete forces (block_exchange.h). A block computes exactly
-// what it computes in one process, so the result is bit-identical for any number of ranks and
-// threads. Every rank holds every particle; the wall grids, the largest part of a die fill's
-// memory, are held once per machine (oneCopyPerMachine).
+// How a run is shared: every rank holds the whole state and makes the same rebuilds, insertions
+// and cuts; between two rebuilds each rank advances only its own contiguous range of blocks
+// (the ranges are cut anew at every rebuild, by the blocks' contact counts). Its force pass
+// reads its ghosts, the other ranks' particles at the far end of its cross pairs, which their
+// ranks send it after every drift, and it sends back the cross pairs' forces on their particles
+// (halo_exchange.h, point to point between the ranks whose blocks touch); only the blocks'
+// statistics go to every rank. The whole state is gathered (block_exchange.h) at a rebuild and
+// whenever something looks at all of it (an output, a die-fill check): Simulation::shareState.
+// A block computes exactly what it computes in one process, so the result is bit-identical for
+// any number of ranks and threads. Every rank holds every particle; the wall grids, the largest
+// part of a die fill's memory, are held once per machine (oneCopyPerMachine).
 //
 // Example:
 //   const RankGroup& ranks = singleProcess();
@@ -36,10 +38,17 @@ struct MachineCopy {
     std::shared_ptr<const void> keep;  ///< holds `data` alive while any copy of this exists
 };
 
-/// What one rank's step collectives (allGather, anyOf) have done since the group began.
+/// Bytes to or from one other rank (RankGroup::exchangeWithPeers).
+struct PeerBytes {
+    int rank = 0;
+    std::vector<char> bytes;
+};
+
+/// What one rank's step collectives (allGather, bitwiseOr, exchangeWithPeers) have done since
+/// the group began.
 struct RankTraffic {
     std::uint64_t collectives = 0;    ///< calls
-    std::uint64_t bytesSent = 0;      ///< this rank's own bytes, given to every other rank
+    std::uint64_t bytesSent = 0;      ///< this rank's own bytes, counted once per call
     std::uint64_t bytesReceived = 0;  ///< the other ranks' bytes it received
     /// Seconds inside them: moving the bytes, and waiting for the slowest rank to arrive.
     double seconds = 0.0;
@@ -60,8 +69,19 @@ class RankGroup {
     /// @param counts  filled with the number of bytes from each rank
     virtual void allGather(const std::vector<char>& mine, std::vector<char>& all,
                            std::vector<std::size_t>& counts) const = 0;
+    /// Collective: the bitwise "or" of every rank's `mine`, on every rank (several yes/no
+    /// questions a step must agree on, in one collective).
+    virtual std::uint32_t bitwiseOr(std::uint32_t mine) const = 0;
     /// Collective: true on every rank when `mine` is true on any of them.
-    virtual bool anyOf(bool mine) const = 0;
+    bool anyOf(bool mine) const { return bitwiseOr(mine ? 1u : 0u) != 0; }
+    /// Collective among the ranks that send each other bytes: each message of `out` goes to its
+    /// rank, and each message of `in` is filled from its rank. Both sides know every size in
+    /// advance (they derive them from the same lists), so only the bytes travel; a rank that
+    /// has no message to or from another does not wait for it. In one process both are empty.
+    /// @param out  this rank's messages, at most one per other rank
+    /// @param in   the messages it expects, each `bytes` already of the size its sender sends
+    virtual void exchangeWithPeers(const std::vector<PeerBytes>& out,
+                                   std::vector<PeerBytes>& in) const = 0;
     /// Collective among the ranks of this machine: its first rank calls `make`; the bytes it
     /// returns are copied once into memory that every rank of the machine maps, and make's
     /// own copy is released. Every rank gets the same facts and bytes, 64-byte aligned or

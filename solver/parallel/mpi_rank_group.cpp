@@ -9,6 +9,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -26,6 +27,16 @@ void check(int code, const char* call) {
     int length = 0;
     MPI_Error_string(code, text, &length);
     throw std::runtime_error(fmt::format("{} failed: {}", call, std::string(text, length)));
+}
+
+/// A message's size as MPI's int count; a halo of more than 2 GiB is an internal error.
+int messageCount(std::size_t bytes) {
+    if (bytes > static_cast<std::size_t>(INT32_MAX))
+        throw std::runtime_error(
+            fmt::format("a message of {} bytes between two ranks, more than MPI's int counts "
+                        "hold",
+                        bytes));
+    return static_cast<int>(bytes);
 }
 
 /// Which class of error the first rank of a machine met in oneCopyPerMachine's `make`, so that
@@ -139,15 +150,44 @@ class MpiRankGroup final : public RankGroup {
         traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
     }
 
-    bool anyOf(bool mine) const override {
+    std::uint32_t bitwiseOr(std::uint32_t mine) const override {
         const Clock::time_point start = Clock::now();
-        int in = mine ? 1 : 0, out = 0;
-        check(MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD), "MPI_Allreduce");
+        std::uint32_t out = 0;
+        check(MPI_Allreduce(&mine, &out, 1, MPI_UINT32_T, MPI_BOR, MPI_COMM_WORLD),
+              "MPI_Allreduce");
         traffic_.collectives += 1;
-        traffic_.bytesSent += size_ > 1 ? sizeof in : 0;
-        traffic_.bytesReceived += sizeof in * static_cast<std::uint64_t>(size_ - 1);
+        traffic_.bytesSent += size_ > 1 ? sizeof mine : 0;
+        traffic_.bytesReceived += sizeof mine * static_cast<std::uint64_t>(size_ - 1);
         traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-        return out != 0;
+        return out;
+    }
+
+    void exchangeWithPeers(const std::vector<PeerBytes>& out,
+                           std::vector<PeerBytes>& in) const override {
+        const Clock::time_point start = Clock::now();
+        // Every receive is posted before any send, so no pair of ranks waits on the other;
+        // each message is one MPI message of a size both sides know (no probe, no count).
+        std::vector<MPI_Request> requests;
+        requests.reserve(out.size() + in.size());
+        constexpr int kTag = 17;
+        for (PeerBytes& m : in) {
+            requests.emplace_back();
+            check(MPI_Irecv(m.bytes.data(), messageCount(m.bytes.size()), MPI_BYTE, m.rank, kTag,
+                            MPI_COMM_WORLD, &requests.back()),
+                  "MPI_Irecv");
+            traffic_.bytesReceived += m.bytes.size();
+        }
+        for (const PeerBytes& m : out) {
+            requests.emplace_back();
+            check(MPI_Isend(m.bytes.data(), messageCount(m.bytes.size()), MPI_BYTE, m.rank, kTag,
+                            MPI_COMM_WORLD, &requests.back()),
+                  "MPI_Isend");
+            traffic_.bytesSent += m.bytes.size();
+        }
+        check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+              "MPI_Waitall");
+        traffic_.collectives += 1;
+        traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
     }
 
     RankTraffic traffic() const override { return traffic_; }
