@@ -10,10 +10,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "solver/engine/simulation.h"
 #include "solver/scenario/scenario.h"
+#include "tests/thread_ranks.h"
 
 namespace sdfdem {
 namespace {
@@ -70,6 +76,91 @@ TEST(Determinism, OneAndThreeThreadsEndInTheSameStateHash) {
             std::llround(scenario.simulation.endTime / scenario.simulation.timeStep));
         while (sim.stepCount() < steps) sim.step();
         EXPECT_EQ(sim.stateHash(), kFinalStateHash) << threads << " threads";
+    }
+}
+
+/// The box of tests/data/determinism.toml with a stream of 0.5 mm spheres poured into it while
+/// the pusher moves: 2,000 of them, four blocks when it ends (fewer than ranks at first).
+Scenario pourIntoTheBox() {
+    std::ifstream in(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    std::string text = buffer.str();
+    const std::size_t from = text.find("[[insertion]]"), to = text.find("[output]");
+    text.replace(from, to - from,
+                 "[[insertion]]\nname = \"fill\"\nmaterial = \"glass\"\n"
+                 "diameter = { distribution = \"normal\", mean = 0.5e-3, std = 0.05e-3, "
+                 "min = 0.4e-3, max = 0.6e-3 }\npattern = \"stream\"\n"
+                 "region = { min = [-0.0035, -0.0035, 0.006], max = [0.0035, 0.0035, 0.018] }\n"
+                 "rate = 100000.0\nstop = 0.02\nvelocity = [0.0, 0.0, -0.3]\n");
+    for (const auto& [a, b] :
+         {std::pair<std::string, std::string>{"time_step = 3e-6", "time_step = 1.5e-6"},
+          {"end_time = 0.06", "end_time = 0.024"},
+          {"start = 0.04, stop = 0.06", "start = 0.02, stop = 0.024"},
+          {"threads = 2", "threads = 1"}})
+        text.replace(text.find(a), a.size(), b);
+    return parseScenario(text, "pour_into_the_box.toml");
+}
+
+// The same run shared between 3 ranks (played by threads: the engine sees only its
+// RankGroup) ends in the plain process's state, and matches it wherever it is looked at
+// between: each rank advances its own blocks and the halo of the others', and shareState()
+// gives every rank the whole state. Unshared, the particles are refused, not stale.
+TEST(Determinism, RanksPlayedByThreadsEndInThePlainProcesssStateHash) {
+    const Scenario scenario = pourIntoTheBox();
+    const auto steps = static_cast<std::uint64_t>(
+        std::llround(scenario.simulation.endTime / scenario.simulation.timeStep));
+    constexpr std::uint64_t kLookEvery = 997;
+    std::vector<double> energy;  // the plain run's kinetic energy at every look
+    Simulation plain(scenario);
+    plain.initialize();
+    energy.push_back(plain.particles().kineticEnergy());
+    while (plain.stepCount() < steps) {
+        plain.step();
+        if (plain.stepCount() % kLookEvery == 0)
+            energy.push_back(plain.particles().kineticEnergy());
+    }
+    ASSERT_GT(plain.particles().size(), 3u * 512u) << "more than three blocks";
+    const std::string expected = plain.stateHash();
+    for (const int size : {3}) {  // two ranks are tested under mpirun (mpi_ranks_test.cpp)
+        ThreadRanks group(size);
+        std::vector<std::string> hashes(static_cast<std::size_t>(size));
+        std::vector<int> energiesMatched(static_cast<std::size_t>(size), 0);
+        std::vector<int> refused(static_cast<std::size_t>(size), 0);
+        std::vector<std::thread> threads;
+        for (int r = 0; r < size; ++r)
+            threads.emplace_back([&, r] {
+                ThreadRanks::Rank me(group, r);
+                Simulation sim(scenario, {}, me);
+                sim.initialize();
+                std::size_t look = 0;
+                const auto lookAtAll = [&] {
+                    try {
+                        (void)sim.particles();
+                    } catch (const std::logic_error&) {
+                        ++refused[static_cast<std::size_t>(r)];
+                    }
+                    sim.shareState();
+                    if (sim.particles().kineticEnergy() == energy[look++])
+                        ++energiesMatched[static_cast<std::size_t>(r)];
+                };
+                lookAtAll();  // before the first step: the forces of initialize()
+                while (sim.stepCount() < steps) {
+                    sim.step();
+                    if (sim.stepCount() % kLookEvery == 0) lookAtAll();
+                }
+                sim.shareState();
+                hashes[static_cast<std::size_t>(r)] = sim.stateHash();
+            });
+        for (std::thread& t : threads) t.join();
+        for (int r = 0; r < size; ++r) {
+            SCOPED_TRACE(std::to_string(size) + " ranks, rank " + std::to_string(r));
+            EXPECT_EQ(hashes[static_cast<std::size_t>(r)], expected);
+            EXPECT_EQ(energiesMatched[static_cast<std::size_t>(r)],
+                      static_cast<int>(energy.size()));
+            // Looked at on a step without a rebuild, a rank's copy of the others is stale.
+            EXPECT_GT(refused[static_cast<std::size_t>(r)], 0);
+        }
     }
 }
 

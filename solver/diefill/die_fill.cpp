@@ -237,6 +237,7 @@ void DieFill::afterStep(Simulation& sim) {
             if (!check || sim.insertionsPending() ||
                 t < sim.lastInsertionTime() + spec_.minSettleTime)
                 break;
+            sim.shareState();  // on every rank, at the same steps
             const double ke = reducedKineticEnergy(sim, [](const Vec3&) { return true; });
             if (ke < spec_.settledKineticEnergy) {
                 state_.settledTime = t;
@@ -253,6 +254,7 @@ void DieFill::afterStep(Simulation& sim) {
             break;
         case DieFillPhase::Rest: {
             if (!check) break;
+            sim.shareState();
             const double ke = reducedKineticEnergy(sim, [&](const Vec3& x) { return inDie(x); });
             if (ke < spec_.restKineticEnergy) {
                 state_.restTime = t;

@@ -70,7 +70,8 @@ void DieFillObserver::saveRecord() const {
     record_.write(dir_ / "diefill.h5");
 }
 
-void DieFillObserver::finish(const Simulation& sim) {
+void DieFillObserver::finish(Simulation& sim) {
+    sim.shareState();
     if (!writes_) return;
     FillMaps maps = computeFillMaps(job_, sim, 0.5 * meanDiameter(sim.particles()));
     createOutputDirectory(images_, "-o");
@@ -100,7 +101,8 @@ bool DieFillObserver::leaked(const Simulation& sim) const {
     return !job_.massBalance(sim).exact() || sim.statistics().insideWalls > 0;
 }
 
-void DieFillObserver::frontView(const Simulation& sim, const std::string& label) const {
+void DieFillObserver::frontView(Simulation& sim, const std::string& label) const {
+    sim.shareState();
     if (!writes_) return;
     createOutputDirectory(images_, "-o");
     writeFrontView(job_, sim, fmt::format("{}: {} (t = {:.3f} s)", name_, label, sim.time()),

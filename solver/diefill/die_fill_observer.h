@@ -60,8 +60,9 @@ class DieFillObserver {
 
     /// The end of a run that was not interrupted: the fill maps (into the record, which
     /// saveRecord() then writes), their pictures, fill_ratio.png, projected_area.png, the velocity
-    /// field nearest mid-stroke (piv_midstroke.png) and the last front view.
-    void finish(const Simulation& sim);
+    /// field nearest mid-stroke (piv_midstroke.png) and the last front view. On every rank: it
+    /// shares the state (a collective) and only the rank that writes goes on.
+    void finish(Simulation& sim);
 
     const DieFill& job() const { return job_; }
     /// How long the shoe moves: stroke / shoe speed, s.
@@ -73,7 +74,8 @@ class DieFillObserver {
     bool leaked(const Simulation& sim) const;
 
   private:
-    void frontView(const Simulation& sim, const std::string& label) const;
+    /// Draws a front view; on every rank, which share the state for it (a collective).
+    void frontView(Simulation& sim, const std::string& label) const;
 
     DieFill job_;
     DieFillRecord record_;

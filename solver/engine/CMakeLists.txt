@@ -12,6 +12,7 @@ set(SDFDEM_ENGINE_SOURCES
   block_scheduler.cpp
   contact_table.cpp
   crease_planes.cpp
+  halo_exchange.cpp
   insertion.cpp
   neighbor_list.cpp
   particles.cpp

@@ -260,6 +260,19 @@ void Simulation::insertDue(double upToTime) {
     }
 }
 
+bool Simulation::insertionDueBy(double upToTime) const {
+    // As insertDue() decides: the same test, without inserting.
+    for (std::size_t k = 0; k < scenario_.insertions.size(); ++k) {
+        const InsertionSpec& ins = scenario_.insertions[k];
+        if (insertionDone_[k] || ins.time > upToTime) continue;
+        if (ins.pattern != InsertionSpec::Pattern::Stream) return true;
+        const StreamState& st = streams_[k];
+        if (!st.done && streamBatchTime(ins, batchInterval_[k], st.batches) <= upToTime)
+            return true;
+    }
+    return false;
+}
+
 bool Simulation::insertionsPending() const {
     return std::any_of(insertionDone_.begin(), insertionDone_.end(), [](char d) { return !d; });
 }
@@ -376,50 +389,15 @@ void Simulation::shareBlocks() {
     }
     shareImbalance_ =
         total == 0 ? 1.0 : static_cast<double>(largest) * ranks / static_cast<double>(total);
-    // The cross pairs each rank owns that touch another rank's blocks: their entries travel.
-    interRankCross_.assign(static_cast<std::size_t>(ranks), {});
     shareGhostsMean_ = shareGhostsMax_ = 0.0;
     if (ranks == 1) return;
-    for (std::size_t r = 0; r < rankShares_.size(); ++r) {
-        const BlockRange s = rankShares_[r];
-        const auto outside = [&](std::uint32_t slot) {
-            const std::uint32_t b = slot / kBlockSize;
-            return b < s.first || b >= s.last;
-        };
-        for (std::uint32_t p = pairs_.crossStart[s.first]; p < pairs_.crossStart[s.last]; ++p)
-            if (outside(pairs_.cross[p].i) || outside(pairs_.cross[p].j))
-                interRankCross_[r].push_back(p);
+    halo_.build(pairs_, rankShares_, ranks_->rank());
+    double sum = 0.0;
+    for (const std::size_t g : halo_.ghostsPerRank()) {
+        sum += static_cast<double>(g);
+        shareGhostsMax_ = std::max(shareGhostsMax_, static_cast<double>(g));
     }
-    countGhosts();
-}
-
-void Simulation::countGhosts() {
-    // A rank's ghosts: the particles of other ranks that some pair candidate of its own
-    // particles reaches (the lists hold the pairs within cutoff + skin). A decomposition that
-    // gave each rank only its own particles would copy these into its halo every step.
-    const std::size_t ranks = rankShares_.size();
-    std::vector<std::uint32_t> rankOfBlock(blockCountOf(particles_.size()));
-    for (std::size_t r = 0; r < ranks; ++r)
-        for (std::uint32_t b = rankShares_[r].first; b < rankShares_[r].last; ++b)
-            rankOfBlock[b] = static_cast<std::uint32_t>(r);
-    std::vector<std::vector<std::uint32_t>> ghosts(ranks);
-    for (const std::vector<std::uint32_t>& owned : interRankCross_)
-        for (const std::uint32_t p : owned) {
-            const std::uint32_t i = pairs_.cross[p].i, j = pairs_.cross[p].j;
-            const std::uint32_t ri = rankOfBlock[i / kBlockSize], rj = rankOfBlock[j / kBlockSize];
-            if (ri == rj) continue;
-            ghosts[ri].push_back(j);
-            ghosts[rj].push_back(i);
-        }
-    double sum = 0.0, largest = 0.0;
-    for (std::vector<std::uint32_t>& g : ghosts) {
-        std::sort(g.begin(), g.end());
-        const double distinct = static_cast<double>(std::unique(g.begin(), g.end()) - g.begin());
-        sum += distinct;
-        largest = std::max(largest, distinct);
-    }
-    shareGhostsMean_ = sum / static_cast<double>(ranks);
-    shareGhostsMax_ = largest;
+    shareGhostsMean_ = sum / ranks;
 }
 
 Simulation::RankLoad Simulation::rankLoad() const {
@@ -469,11 +447,13 @@ void Simulation::computeForces() {
         crossPending_ = true;
     } else {
         // On ranks the second half comes now, for this rank's blocks, with the entries of the
-        // cross pairs other ranks own; then the complete forces are shared.
-        shareInterRankCrossForces();
+        // cross pairs other ranks own; each rank integrates its own particles, and only the
+        // statistics go to all.
+        halo_.shareCrossForces(*ranks_, crossForces_.data(), pairs_.crossTouching.data());
         scheduler_.run(own.last - first, [&](std::uint32_t b) { addCrossForces(first + b); });
-        shareForces(blocks);
+        shareStatistics(blocks);
         contactsShared_ = false;
+        particlesShared_ = false;  // the other ranks' particles' new forces are theirs
     }
     sumBlockStatistics();
 }
@@ -650,17 +630,11 @@ void Simulation::blockForces(std::uint32_t b) {
     blockStats_[b] = st;
 }
 
-void Simulation::shareForces(std::uint32_t blocks) {
+void Simulation::shareStatistics(std::uint32_t blocks) {
     if (ranks_->size() == 1 || blocks == 0) return;
-    const std::size_t n = particles_.size(), walls = walls_.size();
-    const auto particleSlice = [n](BlockRange r) {
-        return Span{std::size_t{r.first} * kBlockSize,
-                    std::min(n, std::size_t{r.last} * kBlockSize)};
-    };
+    const std::size_t walls = walls_.size();
     BlockExchange& x = exchange_;
     x.clearFields();
-    x.add(particles_.force.data(), particleSlice);
-    x.add(particles_.torque.data(), particleSlice);
     x.add(blockStats_.data(), [](BlockRange r) { return Span{r.first, r.last}; });
     x.add(blockWallLoads_.data(), [walls](BlockRange r) {
         return Span{r.first * walls, r.last * walls};
@@ -668,42 +642,33 @@ void Simulation::shareForces(std::uint32_t blocks) {
     x.run(*ranks_, rankShares_);
 }
 
-void Simulation::shareInterRankCrossForces() {
-    // Packed in each rank's list order, unpacked by the same lists: no index travels.
-    struct Entry {
-        CrossForce force;
-        std::uint8_t touching;
+void Simulation::shareState() {
+    shareContacts();
+    shareParticles();
+}
+
+void Simulation::shareParticles() {
+    if (particlesShared_) return;
+    const std::uint32_t blocks = blockCountOf(particles_.size());
+    const std::size_t n = particles_.size();
+    const auto particleSlice = [n](BlockRange r) {
+        return Span{std::size_t{r.first} * kBlockSize,
+                    std::min(n, std::size_t{r.last} * kBlockSize)};
     };
-    const std::size_t me = static_cast<std::size_t>(ranks_->rank());
-    interRankOut_.resize(interRankCross_[me].size() * sizeof(Entry));
-    char* out = interRankOut_.data();
-    for (const std::uint32_t p : interRankCross_[me]) {
-        const Entry e{crossForces_[p], pairs_.crossTouching[p]};
-        std::memcpy(out, &e, sizeof e);
-        out += sizeof e;
-    }
-    std::vector<std::size_t> counts;
-    ranks_->allGather(interRankOut_, interRankIn_, counts);
-    const char* in = interRankIn_.data();
-    for (std::size_t r = 0; r < interRankCross_.size(); ++r) {
-        const std::vector<std::uint32_t>& list = interRankCross_[r];
-        if (counts[r] != list.size() * sizeof(Entry))
-            throw std::logic_error(
-                fmt::format("rank {} sent {} bytes of cross pairs, {} expected: "
-                            "the ranks' states differ",
-                            r, counts[r], list.size() * sizeof(Entry)));
-        if (r == me) {
-            in += counts[r];
-            continue;
-        }
-        for (const std::uint32_t p : list) {
-            Entry e;
-            std::memcpy(static_cast<void*>(&e), in, sizeof e);  // Eigen vectors copy as bytes
-            in += sizeof e;
-            crossForces_[p] = e.force;
-            pairs_.crossTouching[p] = e.touching;
-        }
-    }
+    BlockExchange& x = exchange_;
+    x.clearFields();
+    x.add(particles_.position.data(), particleSlice);
+    x.add(particles_.velocity.data(), particleSlice);
+    x.add(particles_.angularVelocity.data(), particleSlice);
+    x.add(particles_.force.data(), particleSlice);
+    x.add(particles_.torque.data(), particleSlice);
+    drift_.resize(blocks);  // none yet after initialize() or restore()
+    x.add(drift_.data(), [](BlockRange r) { return Span{r.first, r.last}; });
+    if (blocks > 0) x.run(*ranks_, rankShares_);
+    particlesShared_ = true;
+    // Every rank completes every particle's half-kick now, so that all of them go on from the
+    // same state (one that looked at the particles alone would otherwise kick twice).
+    finishKick();
 }
 
 void Simulation::shareContacts() {
@@ -734,11 +699,11 @@ void Simulation::shareContacts() {
     contactsShared_ = true;
 }
 
-void Simulation::requireSharedContacts(const char* what) const {
-    if (!contactsShared_)
+void Simulation::requireSharedState(const char* what) const {
+    if (!contactsShared_ || !particlesShared_)
         throw std::logic_error(
-            fmt::format("Simulation::{} needs the contacts of every rank: "
-                        "call shareContacts() on every rank first",
+            fmt::format("Simulation::{} needs the particles and contacts of every rank: "
+                        "call shareState() on every rank first",
                         what));
 }
 
@@ -817,10 +782,17 @@ void Simulation::kickAndDrift() {
     a.lo = domainMin_, a.hi = domainMax_;
     a.half = half, a.dt = dt, a.pending = pending;
     // Max displacement since the last rebuild, and whether anyone left the domain, per block:
-    // a max and an "or" are exact in any order, so their reduction is deterministic.
+    // a max and an "or" are exact in any order, so their reduction is deterministic. On ranks,
+    // each moves its own blocks' particles (the others' are shared when someone needs them).
     drift_.assign(blocks, BlockDrift{});
     BlockDrift* const drift = drift_.data();
-    scheduler_.run(blocks, [=](std::uint32_t b) {
+    const BlockRange own = ranks_->size() == 1 || blocks == 0
+                               ? BlockRange{0, blocks}
+                               : rankShares_[static_cast<std::size_t>(ranks_->rank())];
+    if (ranks_->size() > 1) particlesShared_ = false;
+    const std::uint32_t firstOwn = own.first;
+    scheduler_.run(own.last - own.first, [=](std::uint32_t ownBlock) {
+        const std::uint32_t b = firstOwn + ownBlock;
         // The last force evaluation's second pass, fused into this one: the block's forces are
         // complete before its particles are kicked, and they are still in the cache.
         if (cross) addCrossForces(b);
@@ -858,7 +830,7 @@ void Simulation::finishKick() const {
 }
 
 Simulation::ContactState Simulation::contactState() const {
-    requireSharedContacts("contactState");
+    requireSharedState("contactState");
     const Particles& P = particles();  // completes the forces of the cross pairs
     ContactState out;
     out.force.resize(P.size());
@@ -878,7 +850,7 @@ Simulation::ContactState Simulation::contactState() const {
 }
 
 std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_t w) const {
-    requireSharedContacts("wallContactLoads");
+    requireSharedState("wallContactLoads");
     const Particles& P = particles();
     std::vector<WallContactLoad> out;
     const WallKinematics& kin = wallNow_[w];
@@ -909,7 +881,7 @@ std::vector<Simulation::WallContactLoad> Simulation::wallContactLoads(std::size_
 
 std::optional<ContactList> Simulation::contacts() const {
     if (!contactsRecorded_) return std::nullopt;
-    requireSharedContacts("contacts");
+    requireSharedState("contacts");
     const Particles& P = particles();  // completes the cross pairs (their buffer is read below)
     ContactList out;
     auto addPairs = [&](const std::vector<PairContact>& list,
@@ -937,6 +909,25 @@ std::optional<ContactList> Simulation::contacts() const {
 }
 
 Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
+    if (particlesShared_) return localParticleAt(slot);
+    // The particle's own rank holds its current state: it gives it to every rank.
+    const std::uint32_t block = slot / kBlockSize;
+    const BlockRange mine = rankShares_[static_cast<std::size_t>(ranks_->rank())];
+    std::vector<char> out, all;
+    if (block >= mine.first && block < mine.last) {
+        const ParticleAt p = localParticleAt(slot);
+        out.resize(sizeof p);
+        std::memcpy(out.data(), &p, sizeof p);
+    }
+    std::vector<std::size_t> counts;
+    ranks_->allGather(out, all, counts);
+    SDFDEM_ASSERT(all.size() == sizeof(ParticleAt), "exactly one rank owns each block");
+    ParticleAt p;
+    std::memcpy(static_cast<void*>(&p), all.data(), sizeof p);
+    return p;
+}
+
+Simulation::ParticleAt Simulation::localParticleAt(std::uint32_t slot) const {
     const Particles& P = particles_;
     Vec3 v = P.velocity[slot];
     if (kickPending_) {
@@ -952,24 +943,45 @@ Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     return {P.id[slot], P.position[slot], v};
 }
 
-void Simulation::requireFinitePositions() const {
+std::uint32_t Simulation::firstNonFinite(std::uint32_t first, std::uint32_t last) const {
     // Only a block whose drift found a particle outside can hold a non-finite one (outsideBox).
     const std::size_t n = particles_.size();
-    for (std::size_t b = 0; b < drift_.size(); ++b) {
+    for (std::uint32_t b = first; b < last; ++b) {
         if (!drift_[b].anyOutside) continue;
-        const std::size_t last = std::min(n, (b + 1) * kBlockSize);
-        for (std::size_t k = b * kBlockSize; k < last; ++k) {
-            const Vec3& x = particles_.position[k];
-            if (x.allFinite()) continue;
-            throw NonFiniteState(
-                fmt::format("step {} (t = {:.6g} s): particle {} has the non-finite position "
-                            "({}, {}, {}); the run became unstable",
-                            step_, time_, particles_.id[k], x.x(), x.y(), x.z()),
-                "the time step is too large for the contacts, or a value of the scenario is "
-                "not physical: check time_step against the contact time, the stiffness and the "
-                "materials");
-        }
+        const std::size_t end = std::min(n, (std::size_t{b} + 1) * kBlockSize);
+        for (std::size_t k = std::size_t{b} * kBlockSize; k < end; ++k)
+            if (!particles_.position[k].allFinite()) return static_cast<std::uint32_t>(k);
     }
+    return ~0u;
+}
+
+void Simulation::requireFinitePositions() const {
+    const std::uint32_t k = firstNonFinite(0, static_cast<std::uint32_t>(drift_.size()));
+    if (k == ~0u) return;
+    const Vec3& x = particles_.position[k];
+    throw NonFiniteState(
+        fmt::format("step {} (t = {:.6g} s): particle {} has the non-finite position "
+                    "({}, {}, {}); the run became unstable",
+                    step_, time_, particles_.id[k], x.x(), x.y(), x.z()),
+        "the time step is too large for the contacts, or a value of the scenario is "
+        "not physical: check time_step against the contact time, the stiffness and the "
+        "materials");
+}
+
+std::uint32_t Simulation::agreeOnDrift() const {
+    // Two particles approach by at most twice the largest displacement; a particle and a
+    // wall by the particle's displacement plus the wall's.
+    std::uint32_t bits = 0;
+    if (2.0 * maxDisplacement_ > skin_ || maxDisplacement_ + wallDisplacementSinceRebuild() > skin_)
+        bits |= 1u;
+    if (anyOutside_) bits |= 2u;
+    if (ranks_->size() == 1) return bits;
+    // On ranks each knows its own blocks' drift: the step's answer is the "or" of all.
+    if (anyOutside_) {
+        const BlockRange own = rankShares_[static_cast<std::size_t>(ranks_->rank())];
+        if (firstNonFinite(own.first, own.last) != ~0u) bits |= 4u;
+    }
+    return ranks_->bitwiseOr(bits);
 }
 
 void Simulation::removeLost() {
@@ -989,13 +1001,16 @@ void Simulation::step() {
         ++step_;
         time_ = static_cast<double>(step_) * dt_;
         for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(time_);
+        const std::uint32_t drift = agreeOnDrift();
+        anyOutside_ = (drift & 2u) != 0;
+        if (drift & 4u) shareState();  // every rank reports the same particle
         if (anyOutside_) requireFinitePositions();
-        // Two particles approach by at most twice the largest displacement; a particle and a
-        // wall by the particle's displacement plus the wall's.
-        bool mustRebuild = 2.0 * maxDisplacement_ > skin_ ||
-                           maxDisplacement_ + wallDisplacementSinceRebuild() > skin_;
+        bool mustRebuild = (drift & 1u) != 0;
         const std::size_t before = particles_.size();
-        insertDue(time_ + 0.5 * dt_);
+        if (insertionDueBy(time_ + 0.5 * dt_)) {
+            shareState();  // the new particles must miss every rank's
+            insertDue(time_ + 0.5 * dt_);
+        }
         if (particles_.size() != before) mustRebuild = true;
         // A particle that left the domain is removed at the next rebuild, not at once: it was
         // inside at the last one and has moved no more than half the skin and one step since,
@@ -1006,9 +1021,13 @@ void Simulation::step() {
         if (anyOutside_ && time_ - rebuildTime_ > (kMaxStepsOutside - 0.5) * dt_)
             mustRebuild = true;
         if (mustRebuild) {
+            shareState();  // the new lists and cut are made from every rank's particles
             if (anyOutside_) removeLost();
             const int every = std::max(1, scenario_.simulation.reorderEvery);
             rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
+        } else if (ranks_->size() > 1) {
+            halo_.shareKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
+                                  particles_.angularVelocity.data());
         }
         computeForces();
         kickPending_ = true;
@@ -1021,7 +1040,7 @@ void Simulation::setWallMotion(std::size_t w, const MotionSpec& motion) {
 }
 
 SimulationState Simulation::state() const {
-    requireSharedContacts("state");
+    requireSharedState("state");
     finishKick();
     SimulationState s;
     s.time = time_;
@@ -1047,6 +1066,7 @@ void Simulation::restore(const SimulationState& s) {
         rebuilds_ = s.rebuilds;
         rebuildTime_ = s.rebuildTime;
         particles_ = s.particles;
+        particlesShared_ = true;
         kickPending_ = false;
         crossPending_ = false;
         insertionDone_ = s.insertionDone;
@@ -1071,7 +1091,7 @@ void Simulation::restore(const SimulationState& s) {
 }
 
 std::string Simulation::stateHash() const {
-    requireSharedContacts("stateHash");
+    requireSharedState("stateHash");
     finishKick();
     std::vector<std::uint32_t> order(particles_.size());
     for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;

@@ -27,6 +27,7 @@
 #include "solver/engine/block_scheduler.h"
 #include "solver/engine/contact_record.h"
 #include "solver/engine/contact_table.h"
+#include "solver/engine/halo_exchange.h"
 #include "solver/engine/neighbor_list.h"
 #include "solver/engine/particles.h"
 #include "solver/engine/rank_group.h"
@@ -113,7 +114,7 @@ class Simulation {
     /// Loads the walls, checks the time step and the insertions. Throws UsageError naming the
     /// scenario's file/line/key on anything unusable. `warn` receives warnings (may be empty).
     /// `ranks`: the processes the run is shared between (rank_group.h); every rank must make
-    /// the same calls in the same order, as each step() and shareContacts() is a collective.
+    /// the same calls in the same order, as each step() and shareState() is a collective.
     explicit Simulation(const Scenario& scenario, std::function<void(const std::string&)> warn = {},
                         const RankGroup& ranks = singleProcess());
     ~Simulation();
@@ -125,20 +126,22 @@ class Simulation {
 
     void step();
 
-    /// Collective: gives every rank the contacts of every block as the last force evaluation
-    /// left them (springs, touching flags, recorded forces); each rank's force pass updated only
-    /// its own blocks'. Call it on every rank before state(), stateHash(), contacts(),
-    /// contactState() or wallContactLoads(), which refuse otherwise; a no-op in one process
-    /// and when nothing changed since the last call.
-    void shareContacts();
+    /// Collective: gives every rank every block's particles (positions, velocities at the end
+    /// of the step, forces) and contacts (springs, touching flags, recorded forces) as the
+    /// last step left them; between two calls each rank advances only its own blocks'. Call it
+    /// on every rank before particles(), state(), stateHash(), contacts(), contactState() or
+    /// wallContactLoads(), which refuse otherwise; a no-op in one process and when nothing
+    /// changed since the last call.
+    void shareState();
     const RankGroup& ranks() const { return *ranks_; }
     /// How evenly the force pass was shared between the ranks, over the force evaluations since
     /// this process started: a rank's load is its blocks' weight (particles, pair and wall
     /// contact candidates, rankShares), and the imbalance of an evaluation is the largest load
     /// over the mean (1: even; P: one rank did it all). 1 in one process.
-    /// And the ghosts: a rank's are the other ranks' particles its own particles' pair
-    /// candidates reach — what a spatial decomposition would copy into its halo each step; the
-    /// mean over the ranks and evaluations, and the largest of any rank (0 in one process).
+    /// And the ghosts: a rank's are the other ranks' particles its force pass reads (the far
+    /// ends of the cross pairs its blocks own), whose state their ranks send it after every
+    /// drift (halo_exchange.h); the mean over the ranks and evaluations, and the largest of any
+    /// rank (0 in one process).
     struct RankLoad {
         double meanImbalance = 1.0, maxImbalance = 1.0;
         double meanGhosts = 0.0, maxGhosts = 0.0;
@@ -151,13 +154,20 @@ class Simulation {
     double contactTime() const { return contactTime_; }
     double skin() const { return skin_; }
     std::uint64_t rebuildCount() const { return rebuilds_; }
-    /// The particles at the end of the last step (velocities at full step).
+    /// The particles at the end of the last step (velocities at full step). On ranks, after
+    /// shareState().
     const Particles& particles() const {
+        if (!particlesShared_) requireSharedState("particles");
         finishKick();
         return particles_;
     }
+    /// How many particles there are (on every rank, shared or not).
+    std::size_t particleCount() const { return particles_.size(); }
+    /// The id of the particle in `slot` (on every rank, shared or not).
+    std::uint64_t particleId(std::uint32_t slot) const { return particles_.id[slot]; }
     /// One particle at the end of the last step, without the pass over all particles that
-    /// particles() may make to complete their velocities (for reporting one contact).
+    /// particles() may make to complete their velocities (for reporting one contact). On ranks
+    /// whose state is not shared, a collective: the particle's rank gives it to all.
     struct ParticleAt {
         std::uint64_t id;
         Vec3 position, velocity;
@@ -233,13 +243,28 @@ class Simulation {
     template <typename Add>
     void forEachCrossForceOn(std::uint32_t b, const Add& add) const;
     void addCrossForces(std::uint32_t b) const;
-    /// The other ranks' part of the force evaluation (rank_group.h): their particles' complete
-    /// forces and torques, their blocks' statistics and wall loads.
-    void shareForces(std::uint32_t blocks);
-    /// Throws std::logic_error when the contacts are not shared (shareContacts) for `what`.
-    void requireSharedContacts(const char* what) const;
+    /// The other ranks' blocks' statistics and wall loads (rank_group.h): the step's
+    /// statistics are the whole run's on every rank.
+    void shareStatistics(std::uint32_t blocks);
+    /// Gives every rank every block's contacts (shareState's half for the contacts).
+    void shareContacts();
+    /// Gives every rank every block's particles and completes the deferred half-kick
+    /// (shareState's half for the particles).
+    void shareParticles();
+    /// Throws std::logic_error when the state is not shared (shareState) for `what`.
+    void requireSharedState(const char* what) const;
+    /// ParticleAt from this rank's own copy of the particle.
+    ParticleAt localParticleAt(std::uint32_t slot) const;
+    /// The first particle of blocks [first, last) whose position is not finite, or ~0u.
+    std::uint32_t firstNonFinite(std::uint32_t first, std::uint32_t last) const;
     /// Throws NonFiniteState when a particle's position stopped being finite.
     void requireFinitePositions() const;
+    /// True when an insertion (or a stream's batch) is due by `upToTime`.
+    bool insertionDueBy(double upToTime) const;
+    /// Whether the lists must be rebuilt after this step's drift, from every rank's particles:
+    /// bit 0 a particle moved too far (or a wall), bit 1 one left the domain, bit 2 one's
+    /// position is not finite. One collective on ranks.
+    std::uint32_t agreeOnDrift() const;
     /// Records the particles outside the domain as lost and removes them (lists to rebuild).
     void removeLost();
     double wallDisplacementSinceRebuild() const;
@@ -247,7 +272,8 @@ class Simulation {
     Scenario scenario_;
     std::function<void(const std::string&)> warn_;
     const RankGroup* ranks_;
-    bool contactsShared_ = true;  ///< every rank holds every block's contacts
+    bool contactsShared_ = true;   ///< every rank holds every block's contacts
+    bool particlesShared_ = true;  ///< every rank holds every block's particles
     /// Every rank's blocks, cut at the last rebuild (rankShares), and that cut's imbalance.
     std::vector<BlockRange> rankShares_;
     BlockExchange exchange_;  ///< its buffers are reused from step to step
@@ -258,15 +284,8 @@ class Simulation {
     double ghostsSum_ = 0.0, ghostsMax_ = 0.0;
     /// Cuts the blocks between the ranks by their weight in the new lists.
     void shareBlocks();
-    /// The current cut's ghosts per rank (RankLoad).
-    void countGhosts();
-    /// interRankCross_[r]: the cross pairs rank r's blocks own whose other particle is in
-    /// another rank's blocks, in pair order.
-    std::vector<std::vector<std::uint32_t>> interRankCross_;
-    std::vector<char> interRankOut_, interRankIn_;
-    /// Gives every rank the buffer entries and touching flags of the other ranks' cross pairs
-    /// (interRankCross_): what its blocks' second half of the cross pairs needs.
-    void shareInterRankCrossForces();
+    /// What the ranks send each other between rebuilds (halo_exchange.h), for the current cut.
+    HaloExchange halo_;
     ContactTable table_;
     std::vector<Wall> walls_;
     std::vector<WallKinematics> wallNow_, wallAtRebuild_;
@@ -291,9 +310,6 @@ class Simulation {
     std::vector<StreamState> streams_;   ///< per insertion (pattern = "stream")
     std::vector<double> batchInterval_;  ///< per insertion: a stream's, else 0
     std::vector<LostParticle> lost_;
-    struct CrossForce {
-        Vec3 force, torqueI, torqueJ;
-    };
     std::vector<CrossForce> crossForces_;
     struct BlockStats {
         std::uint64_t pairContacts = 0, wallContacts = 0, inside = 0;

@@ -99,7 +99,7 @@ void SeriesFile::append(const Simulation& sim, const std::string& extraValues) {
                  static_cast<unsigned long long>(sim.stepCount()), sim.particles().kineticEnergy(),
                  static_cast<unsigned long long>(st.pairContacts),
                  static_cast<unsigned long long>(st.wallContacts), st.maxOverlapRatio,
-                 sim.particles().size(), static_cast<unsigned long long>(sim.insertedCount()),
+                 sim.particleCount(), static_cast<unsigned long long>(sim.insertedCount()),
                  sim.lost().size(), static_cast<unsigned long long>(st.insideWalls));
     if (!extraValues.empty()) std::fprintf(file_, ",%s", extraValues.c_str());
     std::fputc('\n', file_);

@@ -23,7 +23,7 @@ nlohmann::json describeContact(const Simulation& sim, const OverlapExtreme& e, b
         j["with_wall"] =
             e.other < wallNames.size() ? wallNames[e.other] : fmt::format("#{}", e.other);
     else
-        j["with_particle_id"] = sim.particleAt(e.other).id;
+        j["with_particle_id"] = sim.particleId(e.other);
     return j;
 }
 

@@ -248,7 +248,7 @@ void RunOutputs::writeLastSnapshot(Simulation& sim) {
 }
 
 void RunOutputs::saveCheckpoint(Simulation& sim) {
-    sim.shareContacts();
+    sim.shareState();
     if (!writes_) return;
     if (dieFill_) dieFill_->saveRecord();
     writeCheckpoint(dir_ / "checkpoint.h5",
@@ -257,17 +257,17 @@ void RunOutputs::saveCheckpoint(Simulation& sim) {
                      std::filesystem::absolute(scenario_.file), scenario_.text, thisBuild()});
 }
 
-// Every rank calls the three writers at the same steps: each first shares the contacts (a
+// Every rank calls the three writers at the same steps: each first shares the state (a
 // collective), and only the rank that writes goes on.
 void RunOutputs::appendSeries(Simulation& sim) {
-    sim.shareContacts();
+    sim.shareState();
     if (!writes_) return;
     series_->append(
         sim, joinColumns(dieFill_ ? dieFill_->measure(sim) : std::string(), wallLoadValues(sim)));
 }
 
 void RunOutputs::writeSnapshot(Simulation& sim) {
-    sim.shareContacts();
+    sim.shareState();
     if (!writes_) {
         cadence_.snapshotWritten(sim.stepCount());
         return;

@@ -46,7 +46,7 @@ class RunOutputs {
     /// @param endStep  the run's last step (no interval checkpoint is taken there)
     /// @param dieFill  the die fill's observer, whose columns the series rows get; may be null
     /// @param writes   false on the ranks of an MPI run but rank 0: they keep the cadence and
-    ///                 share their contacts when an output is due (Simulation::shareContacts, a
+    ///                 share the state when an output is due (Simulation::shareState, a
     ///                 collective), and write nothing
     /// @throws UsageError when the directory cannot be written, InputError from the files
     RunOutputs(const RunConfig& config, Simulation& sim, std::uint64_t endStep,

@@ -79,7 +79,7 @@ void reportRunStart(Progress& progress, const Scenario& scenario, const Simulati
                                        lambda, lambda * lambda * lambda);
     progress.message(fmt::format(
         "{}: {} {}, {} walls, dt = {:.3g} s = t_c/{:.1f}, skin {:.3g} mm, until t = {:.4g} s",
-        scenario.simulation.name, sim.particles().size(), what, sim.walls().size(), sim.timeStep(),
+        scenario.simulation.name, sim.particleCount(), what, sim.walls().size(), sim.timeStep(),
         sim.contactTime() / sim.timeStep(), sim.skin() * 1e3, scenario.simulation.endTime));
 }
 

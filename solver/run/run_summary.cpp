@@ -85,8 +85,8 @@ nlohmann::json coarseGrainSummary(const Scenario& scenario, const Simulation& si
         {"ratio", lambda},
         {"particles_per_parcel", perParcel},
         {"insertions", insertions},
-        {"parcels", sim.particles().size()},
-        {"original_particles", perParcel * static_cast<double>(sim.particles().size())},
+        {"parcels", sim.particleCount()},
+        {"original_particles", perParcel * static_cast<double>(sim.particleCount())},
         {"inserted_parcels", sim.insertedCount()},
         {"inserted_original_particles", perParcel * static_cast<double>(sim.insertedCount())}};
     if (dieFill) {
@@ -124,7 +124,7 @@ nlohmann::json finalState(const Simulation& sim, const OverlapRecord& overlaps) 
     return {{"time", sim.time()},
             {"step", sim.stepCount()},
             {"kinetic_energy", sim.particles().kineticEnergy()},
-            {"particles", sim.particles().size()},
+            {"particles", sim.particleCount()},
             {"inserted", sim.insertedCount()},
             {"lost", sim.lost().size()},
             {"lost_ids", lostIds},
@@ -200,10 +200,10 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     summary["wall_clock_s"] = seconds;
     summary["total_wall_clock_s"] = facts.totalSeconds;
     summary["steps"] = facts.steps;
-    summary["particles"] = sim.particles().size();
+    summary["particles"] = sim.particleCount();
     summary["steps_per_s"] = seconds > 0 ? steps / seconds : 0.0;
     summary["particle_steps_per_s"] =
-        seconds > 0 ? steps * static_cast<double>(sim.particles().size()) / seconds : 0.0;
+        seconds > 0 ? steps * static_cast<double>(sim.particleCount()) / seconds : 0.0;
     summary["neighbour_rebuilds"] = sim.rebuildCount();
     // How evenly the MPI ranks shared the force pass (1 in one process; docs/scaling.md).
     const Simulation::RankLoad load = sim.rankLoad();
