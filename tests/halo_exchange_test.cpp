@@ -81,10 +81,11 @@ TEST(HaloExchange, EachRankGetsItsGhostsStateAndTheForcesOtherRanksComputedForIt
                 std::vector<Vec3> x(n, Vec3::Constant(nan)), v = x, w = x;
                 for (std::uint32_t k = 0; k < n; ++k)
                     if (rankOf(k, shares) == self)
-                        x[k] = ownersValue(k, 0), v[k] = ownersValue(k, 1), w[k] = ownersValue(k, 2);
-                std::vector<CrossForce> entries(pairs.cross.size(),
-                                                {Vec3::Constant(nan), Vec3::Constant(nan),
-                                                 Vec3::Constant(nan)});
+                        x[k] = ownersValue(k, 0), v[k] = ownersValue(k, 1),
+                        w[k] = ownersValue(k, 2);
+                std::vector<CrossForce> entries(
+                    pairs.cross.size(),
+                    {Vec3::Constant(nan), Vec3::Constant(nan), Vec3::Constant(nan)});
                 std::vector<std::uint8_t> touching(pairs.cross.size(), 7);
                 for (std::uint32_t p = 0; p < pairs.cross.size(); ++p)
                     if (rankOf(pairs.cross[p].i, shares) == self) {
@@ -103,14 +104,19 @@ TEST(HaloExchange, EachRankGetsItsGhostsStateAndTheForcesOtherRanksComputedForIt
                         v[k] != ownersValue(k, 1) || w[k] != ownersValue(k, 2))
                         fail += " ghost " + std::to_string(k);
                 }
+                std::size_t entriesIn = 0;
                 for (std::uint32_t p = 0; p < pairs.cross.size(); ++p) {
                     const std::uint32_t owner = rankOf(pairs.cross[p].i, shares);
                     if (owner == self || rankOf(pairs.cross[p].j, shares) != self) continue;
+                    ++entriesIn;
                     if (entries[p].force != ownersValue(p, 3) ||
                         entries[p].torqueJ != ownersValue(p, 5) || touching[p] != p % 2)
                         fail += " pair " + std::to_string(p);
                 }
                 if (halo.ghostsPerRank()[self] != expected[self].size()) fail += " count";
+                // 72 bytes a ghost (x, v, ω), 80 a pair's entry (three vectors and a flag).
+                if (halo.haloBytesPerRank()[self] != 72 * expected[self].size() + 80 * entriesIn)
+                    fail += " bytes";
             });
         for (std::thread& t : threads) t.join();
         std::size_t total = 0;

@@ -169,9 +169,21 @@ TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) 
         if (s.ranks == 1) {
             EXPECT_EQ(load["bytes_received_per_step"].get<double>(), 0.0);
             EXPECT_EQ(load["max_ghosts_per_rank"].get<double>(), 0.0);
+            EXPECT_EQ(load["state_gathers"].get<int>(), 0);
         } else {
-            EXPECT_GE(load["collectives_per_step"].get<double>(), 5.0);  // 2 allgathers, anyOf
-            EXPECT_GT(load["bytes_received_per_step"].get<double>(), 0.0);
+            // The agreement on the drift, the halo both ways, the statistics' counts and
+            // bytes, and the stop signal: six a step, and the gathers.
+            EXPECT_GE(load["collectives_per_step"].get<double>(), 6.0);
+            EXPECT_GT(load["halo_bytes_received_per_step"].get<double>(), 0.0);
+            EXPECT_GT(load["mean_halo_bytes_per_rank_per_step"].get<double>(), 0.0);
+            EXPECT_GT(load["least_seconds_in_collectives"].get<double>(), 0.0);
+            EXPECT_LE(load["least_seconds_in_collectives"].get<double>(),
+                      load["seconds_in_collectives"].get<double>());
+            EXPECT_GT(load["bytes_received_per_step"].get<double>(),
+                      load["halo_bytes_received_per_step"].get<double>());
+            // Gathered for the rebuilds and outputs only, not at every step.
+            EXPECT_GT(load["state_gathers"].get<int>(), 0);
+            EXPECT_LT(load["state_gathers"].get<int>(), j["steps"].get<int>() / 4);
             EXPECT_GT(load["mean_ghosts_per_rank"].get<double>(), 0.0);
             EXPECT_LE(load["mean_ghosts_per_rank"].get<double>(),
                       load["max_ghosts_per_rank"].get<double>());

@@ -71,9 +71,8 @@ class ThreadRanks {
                 std::vector<char>& box = all_.mail_[slot(m.rank) * p + me()];
                 if (box.size() != m.bytes.size())
                     error = "rank " + std::to_string(m.rank) + " sent " +
-                            std::to_string(box.size()) + " bytes to rank " +
-                            std::to_string(rank_) + ", which expected " +
-                            std::to_string(m.bytes.size());
+                            std::to_string(box.size()) + " bytes to rank " + std::to_string(rank_) +
+                            ", which expected " + std::to_string(m.bytes.size());
                 else
                     m.bytes = box;
             }

@@ -25,8 +25,7 @@ struct CrossEntry {
 
 }  // namespace
 
-void HaloExchange::build(const NeighborList& pairs, const std::vector<BlockRange>& shares,
-                         int me) {
+void HaloExchange::build(const NeighborList& pairs, const std::vector<BlockRange>& shares, int me) {
     const std::size_t ranks = shares.size();
     std::vector<std::uint32_t> rankOfBlock(pairs.blockCount(), 0);
     for (std::size_t r = 0; r < ranks; ++r)
@@ -43,6 +42,7 @@ void HaloExchange::build(const NeighborList& pairs, const std::vector<BlockRange
         return peers_[static_cast<std::size_t>(peerOf[r])];
     };
     std::vector<std::vector<std::uint32_t>> ghosts(ranks);
+    std::vector<std::size_t> entries(ranks, 0);
     const std::uint32_t self = static_cast<std::uint32_t>(me);
     for (std::uint32_t p = 0; p < pairs.cross.size(); ++p) {
         const std::uint32_t i = pairs.cross[p].i, j = pairs.cross[p].j;
@@ -51,6 +51,7 @@ void HaloExchange::build(const NeighborList& pairs, const std::vector<BlockRange
         const std::uint32_t other = rankOfBlock[j / kBlockSize];
         if (owner == other) continue;
         ghosts[owner].push_back(j);
+        ++entries[other];
         if (owner == self) {
             Peer& q = peer(other);
             q.receiveSlots.push_back(j);
@@ -62,9 +63,12 @@ void HaloExchange::build(const NeighborList& pairs, const std::vector<BlockRange
         }
     }
     ghostsPerRank_.assign(ranks, 0);
+    haloBytesPerRank_.assign(ranks, 0);
     for (std::size_t r = 0; r < ranks; ++r) {
         sortUnique(ghosts[r]);
         ghostsPerRank_[r] = ghosts[r].size();
+        haloBytesPerRank_[r] =
+            ghosts[r].size() * sizeof(Kinematics) + entries[r] * sizeof(CrossEntry);
     }
     for (Peer& q : peers_) {
         sortUnique(q.sendSlots);

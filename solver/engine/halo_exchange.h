@@ -52,6 +52,9 @@ class HaloExchange {
 
     /// Ghosts per rank for this cut, every rank's (the same on every rank).
     const std::vector<std::size_t>& ghostsPerRank() const { return ghostsPerRank_; }
+    /// The bytes a step's two exchanges bring to each rank for this cut (its ghosts' x, v, ω
+    /// and the entries of the pairs other ranks compute for its particles), every rank's.
+    const std::vector<std::size_t>& haloBytesPerRank() const { return haloBytesPerRank_; }
 
   private:
     struct Peer {
@@ -60,7 +63,7 @@ class HaloExchange {
         std::vector<std::uint32_t> sendPairs, receivePairs;  ///< cross pair indices, ascending
     };
     std::vector<Peer> peers_;
-    std::vector<std::size_t> ghostsPerRank_;
+    std::vector<std::size_t> ghostsPerRank_, haloBytesPerRank_;
     std::vector<PeerBytes> out_, in_;
     /// Sizes out_ and in_ for messages of `bytesPerItem` per slot (pairs = false) or per pair.
     void prepare(std::size_t bytesPerItem, bool pairs);

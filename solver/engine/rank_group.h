@@ -50,6 +50,8 @@ struct RankTraffic {
     std::uint64_t collectives = 0;    ///< calls
     std::uint64_t bytesSent = 0;      ///< this rank's own bytes, counted once per call
     std::uint64_t bytesReceived = 0;  ///< the other ranks' bytes it received
+    /// Of bytesReceived, those of exchangeWithPeers (the halo, point to point).
+    std::uint64_t peerBytesReceived = 0;
     /// Seconds inside them: moving the bytes, and waiting for the slowest rank to arrive.
     double seconds = 0.0;
 };

@@ -389,7 +389,7 @@ void Simulation::shareBlocks() {
     }
     shareImbalance_ =
         total == 0 ? 1.0 : static_cast<double>(largest) * ranks / static_cast<double>(total);
-    shareGhostsMean_ = shareGhostsMax_ = 0.0;
+    shareGhostsMean_ = shareGhostsMax_ = shareHaloBytesMean_ = 0.0;
     if (ranks == 1) return;
     halo_.build(pairs_, rankShares_, ranks_->rank());
     double sum = 0.0;
@@ -398,12 +398,16 @@ void Simulation::shareBlocks() {
         shareGhostsMax_ = std::max(shareGhostsMax_, static_cast<double>(g));
     }
     shareGhostsMean_ = sum / ranks;
+    double bytes = 0.0;
+    for (const std::size_t b : halo_.haloBytesPerRank()) bytes += static_cast<double>(b);
+    shareHaloBytesMean_ = bytes / ranks;
 }
 
 Simulation::RankLoad Simulation::rankLoad() const {
     if (imbalanceCount_ == 0) return {};
     const double evaluations = static_cast<double>(imbalanceCount_);
-    return {imbalanceSum_ / evaluations, imbalanceMax_, ghostsSum_ / evaluations, ghostsMax_};
+    return {imbalanceSum_ / evaluations, imbalanceMax_, ghostsSum_ / evaluations, ghostsMax_,
+            haloBytesSum_ / evaluations};
 }
 
 void Simulation::rebuildNow(bool reorder) {
@@ -434,6 +438,7 @@ void Simulation::computeForces() {
     imbalanceSum_ += shareImbalance_;
     imbalanceMax_ = std::max(imbalanceMax_, shareImbalance_);
     ghostsSum_ += shareGhostsMean_;
+    haloBytesSum_ += shareHaloBytesMean_;
     ghostsMax_ = std::max(ghostsMax_, shareGhostsMax_);
     ++imbalanceCount_;
     if (recordContacts_)
@@ -666,6 +671,7 @@ void Simulation::shareParticles() {
     x.add(drift_.data(), [](BlockRange r) { return Span{r.first, r.last}; });
     if (blocks > 0) x.run(*ranks_, rankShares_);
     particlesShared_ = true;
+    ++stateGathers_;
     // Every rank completes every particle's half-kick now, so that all of them go on from the
     // same state (one that looked at the particles alone would otherwise kick twice).
     finishKick();

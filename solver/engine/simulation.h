@@ -145,8 +145,12 @@ class Simulation {
     struct RankLoad {
         double meanImbalance = 1.0, maxImbalance = 1.0;
         double meanGhosts = 0.0, maxGhosts = 0.0;
+        /// The halo's bytes a rank receives a step (halo_exchange.h), mean over the ranks.
+        double meanHaloBytes = 0.0;
     };
     RankLoad rankLoad() const;
+    /// How often shareState() gathered every rank's particles to every rank (0 in one process).
+    std::uint64_t stateGathers() const { return stateGathers_; }
 
     double time() const { return time_; }
     std::uint64_t stepCount() const { return step_; }
@@ -274,6 +278,7 @@ class Simulation {
     const RankGroup* ranks_;
     bool contactsShared_ = true;   ///< every rank holds every block's contacts
     bool particlesShared_ = true;  ///< every rank holds every block's particles
+    std::uint64_t stateGathers_ = 0;
     /// Every rank's blocks, cut at the last rebuild (rankShares), and that cut's imbalance.
     std::vector<BlockRange> rankShares_;
     BlockExchange exchange_;  ///< its buffers are reused from step to step
@@ -282,6 +287,7 @@ class Simulation {
     std::uint64_t imbalanceCount_ = 0;
     double shareGhostsMean_ = 0.0, shareGhostsMax_ = 0.0;  ///< of the current cut
     double ghostsSum_ = 0.0, ghostsMax_ = 0.0;
+    double shareHaloBytesMean_ = 0.0, haloBytesSum_ = 0.0;
     /// Cuts the blocks between the ranks by their weight in the new lists.
     void shareBlocks();
     /// What the ranks send each other between rebuilds (halo_exchange.h), for the current cut.

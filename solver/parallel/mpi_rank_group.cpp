@@ -176,6 +176,7 @@ class MpiRankGroup final : public RankGroup {
                             MPI_COMM_WORLD, &requests.back()),
                   "MPI_Irecv");
             traffic_.bytesReceived += m.bytes.size();
+            traffic_.peerBytesReceived += m.bytes.size();
         }
         for (const PeerBytes& m : out) {
             requests.emplace_back();

@@ -164,6 +164,8 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     }
     facts.loopSeconds = loop.finish();
     facts.steps = sim.stepCount() - firstStep;
+    if (ranks.size() > 1)
+        facts.leastSecondsInCollectives = leastOverRanks(ranks, ranks.traffic().seconds);
 
     // 4. The end (or the interruption): last snapshot, pictures, checkpoint, summary.
     outputs.writeLastSnapshot(sim);

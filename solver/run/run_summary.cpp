@@ -1,7 +1,9 @@
 #include "solver/run/run_summary.h"
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -215,11 +217,15 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
         {"mean_imbalance", load.meanImbalance},
         {"max_imbalance", load.maxImbalance},
         {"mean_ghosts_per_rank", load.meanGhosts},
+        {"mean_halo_bytes_per_rank_per_step", load.meanHaloBytes},
         {"max_ghosts_per_rank", load.maxGhosts},
         {"collectives_per_step", static_cast<double>(traffic.collectives) * perStep},
         {"bytes_sent_per_step", static_cast<double>(traffic.bytesSent) * perStep},
         {"bytes_received_per_step", static_cast<double>(traffic.bytesReceived) * perStep},
+        {"halo_bytes_received_per_step", static_cast<double>(traffic.peerBytesReceived) * perStep},
+        {"state_gathers", sim.stateGathers()},
         {"seconds_in_collectives", traffic.seconds},
+        {"least_seconds_in_collectives", facts.leastSecondsInCollectives},
         {"share_in_collectives", seconds > 0 ? traffic.seconds / seconds : 0.0}};
     summary["snapshots"] = snapshotsJson(scenario.output, facts.snapshots);
     summary["simd"] = SDFDEM_SIMD_LEVEL;  // the build's SIMD level (cmake/Simd.cmake)
@@ -229,6 +235,20 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
     if (dieFill) summary["die_fill"] = dieFillSummary(scenario, sim, *dieFill);
     summary["coarse_grain"] = coarseGrainSummary(scenario, sim, dieFill);
     return summary;
+}
+
+double leastOverRanks(const RankGroup& ranks, double seconds) {
+    std::vector<char> mine(sizeof seconds), all;
+    std::memcpy(mine.data(), &seconds, sizeof seconds);
+    std::vector<std::size_t> counts;
+    ranks.allGather(mine, all, counts);
+    double least = seconds;
+    for (std::size_t k = 0; k + sizeof seconds <= all.size(); k += sizeof seconds) {
+        double s = 0.0;
+        std::memcpy(&s, all.data() + k, sizeof s);
+        least = std::min(least, s);
+    }
+    return least;
 }
 
 void writeRunSummary(const std::filesystem::path& path, const nlohmann::json& summary) {

@@ -54,7 +54,14 @@ struct RunFacts {
     double totalSeconds = 0.0;          ///< wall clock of the whole run so far
     std::vector<HashedFile> gridFiles;  ///< hashGridFiles, as the run started
     SnapshotCost snapshots;             ///< RunOutputs::snapshotCost at the end
+    /// On MPI ranks: the least seconds any rank spent in the step's collectives. The slowest
+    /// rank waits for nobody, so this is nearly what moving the bytes cost; rank 0's own time
+    /// also holds its waiting for the slowest. 0 in one process.
+    double leastSecondsInCollectives = 0.0;
 };
+
+/// Collective: the least of every rank's `seconds` (one allgather; `seconds` in one process).
+double leastOverRanks(const RankGroup& ranks, double seconds);
 
 /// @param scenario  as run (with the command line's overrides)
 /// @param sim       at the end of the run
