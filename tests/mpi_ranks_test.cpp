@@ -171,9 +171,10 @@ TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) 
             EXPECT_EQ(load["max_ghosts_per_rank"].get<double>(), 0.0);
             EXPECT_EQ(load["state_gathers"].get<int>(), 0);
         } else {
-            // The agreement on the drift, the halo both ways, the statistics' counts and
-            // bytes, and the stop signal: six a step, and the gathers.
-            EXPECT_GE(load["collectives_per_step"].get<double>(), 6.0);
+            // The agreement on the drift, the halo both ways, the statistics, and the stop
+            // signal: five a step, and the gathers.
+            EXPECT_GE(load["collectives_per_step"].get<double>(), 5.0);
+            EXPECT_LT(load["collectives_per_step"].get<double>(), 5.5);
             EXPECT_GT(load["halo_bytes_received_per_step"].get<double>(), 0.0);
             EXPECT_GT(load["mean_halo_bytes_per_rank_per_step"].get<double>(), 0.0);
             EXPECT_GT(load["least_seconds_in_collectives"].get<double>(), 0.0);

@@ -39,17 +39,22 @@ class ThreadRanks {
         int rank() const override { return rank_; }
         int size() const override { return static_cast<int>(all_.parts_.size()); }
         int ranksOnThisNode() const override { return size(); }
+        /// A rank whose bytes are not the count the others expect throws std::logic_error.
         void allGather(const std::vector<char>& mine, std::vector<char>& out,
-                       std::vector<std::size_t>& counts) const override {
+                       const std::vector<std::size_t>& counts) const override {
             all_.parts_[me()] = mine;
             all_.arriveAndWait();
             out.clear();
-            counts.clear();
-            for (const std::vector<char>& p : all_.parts_) {
+            std::string error;
+            for (std::size_t r = 0; r < all_.parts_.size(); ++r) {
+                const std::vector<char>& p = all_.parts_[r];
+                if (r >= counts.size() || p.size() != counts[r])
+                    error = "rank " + std::to_string(r) + " sent " + std::to_string(p.size()) +
+                            " bytes to an allGather that expected another count";
                 out.insert(out.end(), p.begin(), p.end());
-                counts.push_back(p.size());
             }
             all_.arriveAndWait();  // nobody overwrites a part another still reads
+            if (!error.empty()) throw std::logic_error(error);
         }
         std::uint32_t bitwiseOr(std::uint32_t mine) const override {
             all_.bits_[me()] = mine;

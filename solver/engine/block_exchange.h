@@ -41,9 +41,9 @@ class BlockExchange {
     void clearFields() { fields_.clear(); }
 
     /// Collective: packs this rank's slices of every field, gathers all ranks', and writes the
-    /// other ranks' slices into the arrays. Throws std::logic_error (an internal error, exit 3) if
-    /// a rank sent another size than its ranges imply (the ranks' states differ: a bug, never the
-    /// user's input).
+    /// other ranks' slices into the arrays. Each rank's size follows from its ranges, so only
+    /// the bytes travel; a rank whose slices have another size (the ranks' states differ: a
+    /// bug, never the user's input) makes the gather fail, an internal error (exit 3).
     /// @param shares  every rank's blocks (rankShares), the same on every rank
     void run(const RankGroup& ranks, const std::vector<BlockRange>& shares);
 
@@ -55,6 +55,7 @@ class BlockExchange {
     };
     std::vector<Field> fields_;
     std::vector<char> mine_, all_;
+    std::vector<std::size_t> counts_;
 };
 
 }  // namespace sdfdem

@@ -12,8 +12,9 @@ class SingleProcess final : public RankGroup {
     int size() const override { return 1; }
     int ranksOnThisNode() const override { return 1; }
     void allGather(const std::vector<char>& mine, std::vector<char>& all,
-                   std::vector<std::size_t>& counts) const override {
-        counts.assign(1, mine.size());
+                   const std::vector<std::size_t>& counts) const override {
+        SDFDEM_ASSERT(counts.size() == 1 && counts[0] == mine.size(),
+                      "one process gathers its own bytes");
         all = mine;
     }
     std::uint32_t bitwiseOr(std::uint32_t mine) const override { return mine; }

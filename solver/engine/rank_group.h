@@ -66,11 +66,14 @@ class RankGroup {
     /// the whole run.
     virtual int ranksOnThisNode() const = 0;
     /// Collective: every rank passes its bytes; every rank gets all of them, rank 0's first.
-    /// @param mine    this rank's bytes
+    /// Every rank knows how many bytes each sends (they derive it from the same state), so
+    /// only the bytes travel: one MPI_Allgatherv.
+    /// @param mine    this rank's bytes: counts[rank()] of them
     /// @param all     resized to the total and filled (kept between calls: its memory is reused)
-    /// @param counts  filled with the number of bytes from each rank
+    /// @param counts  the number of bytes from each rank, the same on every rank
+    /// @throws std::logic_error when mine is not counts[rank()] bytes long (an internal error)
     virtual void allGather(const std::vector<char>& mine, std::vector<char>& all,
-                           std::vector<std::size_t>& counts) const = 0;
+                           const std::vector<std::size_t>& counts) const = 0;
     /// Collective: the bitwise "or" of every rank's `mine`, on every rank (several yes/no
     /// questions a step must agree on, in one collective).
     virtual std::uint32_t bitwiseOr(std::uint32_t mine) const = 0;

@@ -920,12 +920,15 @@ Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     const std::uint32_t block = slot / kBlockSize;
     const BlockRange mine = rankShares_[static_cast<std::size_t>(ranks_->rank())];
     std::vector<char> out, all;
+    std::vector<std::size_t> counts(rankShares_.size(), 0);
+    for (std::size_t r = 0; r < rankShares_.size(); ++r)
+        if (block >= rankShares_[r].first && block < rankShares_[r].last)
+            counts[r] = sizeof(ParticleAt);
     if (block >= mine.first && block < mine.last) {
         const ParticleAt p = localParticleAt(slot);
         out.resize(sizeof p);
         std::memcpy(out.data(), &p, sizeof p);
     }
-    std::vector<std::size_t> counts;
     ranks_->allGather(out, all, counts);
     SDFDEM_ASSERT(all.size() == sizeof(ParticleAt), "exactly one rank owns each block");
     ParticleAt p;

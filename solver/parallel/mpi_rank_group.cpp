@@ -117,34 +117,31 @@ class MpiRankGroup final : public RankGroup {
     int size() const override { return size_; }
 
     void allGather(const std::vector<char>& mine, std::vector<char>& all,
-                   std::vector<std::size_t>& counts) const override {
+                   const std::vector<std::size_t>& counts) const override {
         const Clock::time_point start = Clock::now();
-        // MPI counts bytes in int: a rank's share of one exchange stays far below 2 GiB (it is
-        // its blocks' forces or contacts, tens of bytes a particle).
-        if (mine.size() > static_cast<std::size_t>(INT32_MAX))
-            throw std::runtime_error(
-                fmt::format("rank {} would send {} bytes at once, more than "
-                            "MPI's int counts hold",
-                            rank_, mine.size()));
-        const int count = static_cast<int>(mine.size());
-        std::vector<int> each(static_cast<std::size_t>(size_)), offset(each.size());
-        check(MPI_Allgather(&count, 1, MPI_INT, each.data(), 1, MPI_INT, MPI_COMM_WORLD),
-              "MPI_Allgather");
+        if (counts.size() != static_cast<std::size_t>(size_) ||
+            mine.size() != counts[static_cast<std::size_t>(rank_)])
+            throw std::logic_error(fmt::format("rank {} would send {} bytes where {} are expected",
+                                               rank_, mine.size(),
+                                               counts.size() > static_cast<std::size_t>(rank_)
+                                                   ? counts[static_cast<std::size_t>(rank_)]
+                                                   : 0));
+        // MPI counts bytes in int: a rank's share of one exchange stays far below 2 GiB (its
+        // blocks' particles, tens of bytes each).
+        std::vector<int> each(counts.size()), offset(counts.size());
         std::size_t total = 0;
-        counts.resize(each.size());
-        for (std::size_t r = 0; r < each.size(); ++r) {
-            if (total > static_cast<std::size_t>(INT32_MAX))
-                throw std::runtime_error("an exchange of more than 2 GiB between ranks");
-            offset[r] = static_cast<int>(total);
-            counts[r] = static_cast<std::size_t>(each[r]);
+        for (std::size_t r = 0; r < counts.size(); ++r) {
+            each[r] = messageCount(counts[r]);
+            offset[r] = messageCount(total);
             total += counts[r];
         }
+        messageCount(total);
         // resize(), not a new vector: the same size as the last step's zeroes nothing.
         all.resize(total);
-        check(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), each.data(), offset.data(),
-                             MPI_BYTE, MPI_COMM_WORLD),
+        check(MPI_Allgatherv(mine.data(), each[static_cast<std::size_t>(rank_)], MPI_BYTE,
+                             all.data(), each.data(), offset.data(), MPI_BYTE, MPI_COMM_WORLD),
               "MPI_Allgatherv");
-        traffic_.collectives += 2;  // the counts, then the bytes
+        traffic_.collectives += 1;
         traffic_.bytesSent += size_ > 1 ? mine.size() : 0;
         traffic_.bytesReceived += total - mine.size();
         traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();

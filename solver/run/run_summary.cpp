@@ -240,8 +240,9 @@ nlohmann::json runSummary(const Scenario& scenario, const Simulation& sim, const
 double leastOverRanks(const RankGroup& ranks, double seconds) {
     std::vector<char> mine(sizeof seconds), all;
     std::memcpy(mine.data(), &seconds, sizeof seconds);
-    std::vector<std::size_t> counts;
-    ranks.allGather(mine, all, counts);
+    ranks.allGather(
+        mine, all,
+        std::vector<std::size_t>(static_cast<std::size_t>(ranks.size()), sizeof seconds));
     double least = seconds;
     for (std::size_t k = 0; k + sizeof seconds <= all.size(); k += sizeof seconds) {
         double s = 0.0;
