@@ -16,3 +16,9 @@ target_link_libraries(diefill_snapshot PRIVATE sdfdem_output sdfdem_core CLI11::
 add_executable(sweep_compare diefill/sweep_compare.cpp)
 target_link_libraries(sweep_compare PRIVATE sdfdem_diefill sdfdem_imaging CLI11::CLI11 fmt::fmt
                       sdfdem_warnings)
+
+# bench/scaling: the halo exchange's own latency and rate between two ranks of this machine.
+if(TARGET sdfdem_parallel)
+  add_executable(exchange_probe scaling/exchange_probe.cpp)
+  target_link_libraries(exchange_probe PRIVATE sdfdem_parallel CLI11::CLI11 sdfdem_warnings)
+endif()
