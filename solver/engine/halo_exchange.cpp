@@ -98,60 +98,60 @@ void HaloExchange::prepare(std::size_t bytesPerItem, bool pairs) {
     in_.resize(ins);
 }
 
-void HaloExchange::shareKinematics(const RankGroup& ranks, Vec3* x, Vec3* v, Vec3* w) {
-    prepare(sizeof(Kinematics), false);
+template <typename Item, typename Pack, typename Unpack>
+void HaloExchange::exchange(const RankGroup& ranks, bool pairs, const Pack& pack,
+                            const Unpack& unpack) {
+    prepare(sizeof(Item), pairs);
     std::size_t o = 0;
     for (const Peer& q : peers_) {
-        if (q.sendSlots.empty()) continue;
+        const std::vector<std::uint32_t>& send = pairs ? q.sendPairs : q.sendSlots;
+        if (send.empty()) continue;
         char* to = out_[o++].bytes.data();
-        for (const std::uint32_t k : q.sendSlots) {
-            const Kinematics s{x[k], v[k], w[k]};
-            std::memcpy(to, &s, sizeof s);
-            to += sizeof s;
+        for (const std::uint32_t k : send) {
+            const Item item = pack(k);
+            std::memcpy(to, &item, sizeof item);
+            to += sizeof item;
         }
     }
     ranks.exchangeWithPeers(out_, in_);
     std::size_t i = 0;
     for (const Peer& q : peers_) {
-        if (q.receiveSlots.empty()) continue;
+        const std::vector<std::uint32_t>& receive = pairs ? q.receivePairs : q.receiveSlots;
+        if (receive.empty()) continue;
         const char* from = in_[i++].bytes.data();
-        for (const std::uint32_t k : q.receiveSlots) {
-            Kinematics s;
-            std::memcpy(static_cast<void*>(&s), from, sizeof s);  // Eigen vectors copy as bytes
-            from += sizeof s;
-            x[k] = s.x;
-            v[k] = s.v;
-            w[k] = s.w;
+        for (const std::uint32_t k : receive) {
+            Item item;
+            std::memcpy(static_cast<void*>(&item), from, sizeof item);  // Eigen copies as bytes
+            from += sizeof item;
+            unpack(k, item);
         }
     }
 }
 
+void HaloExchange::shareKinematics(const RankGroup& ranks, Vec3* x, Vec3* v, Vec3* w) {
+    exchange<Kinematics>(
+        ranks, false,
+        [&](std::uint32_t k) {
+            return Kinematics{x[k], v[k], w[k]};
+        },
+        [&](std::uint32_t k, const Kinematics& s) {
+            x[k] = s.x;
+            v[k] = s.v;
+            w[k] = s.w;
+        });
+}
+
 void HaloExchange::shareCrossForces(const RankGroup& ranks, CrossForce* entries,
                                     std::uint8_t* touching) {
-    prepare(sizeof(CrossEntry), true);
-    std::size_t o = 0;
-    for (const Peer& q : peers_) {
-        if (q.sendPairs.empty()) continue;
-        char* to = out_[o++].bytes.data();
-        for (const std::uint32_t p : q.sendPairs) {
-            const CrossEntry e{entries[p], touching[p]};
-            std::memcpy(to, &e, sizeof e);
-            to += sizeof e;
-        }
-    }
-    ranks.exchangeWithPeers(out_, in_);
-    std::size_t i = 0;
-    for (const Peer& q : peers_) {
-        if (q.receivePairs.empty()) continue;
-        const char* from = in_[i++].bytes.data();
-        for (const std::uint32_t p : q.receivePairs) {
-            CrossEntry e;
-            std::memcpy(static_cast<void*>(&e), from, sizeof e);
-            from += sizeof e;
+    exchange<CrossEntry>(
+        ranks, true,
+        [&](std::uint32_t p) {
+            return CrossEntry{entries[p], touching[p]};
+        },
+        [&](std::uint32_t p, const CrossEntry& e) {
             entries[p] = e.force;
             touching[p] = e.touching;
-        }
-    }
+        });
 }
 
 }  // namespace sdfdem

@@ -67,6 +67,10 @@ class HaloExchange {
     std::vector<PeerBytes> out_, in_;
     /// Sizes out_ and in_ for messages of `bytesPerItem` per slot (pairs = false) or per pair.
     void prepare(std::size_t bytesPerItem, bool pairs);
+    /// Sends pack(k) for each slot (or pair) k another rank reads, and gives unpack(k, item)
+    /// each one this rank receives.
+    template <typename Item, typename Pack, typename Unpack>
+    void exchange(const RankGroup& ranks, bool pairs, const Pack& pack, const Unpack& unpack);
 };
 
 }  // namespace sdfdem
