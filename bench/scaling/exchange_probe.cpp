@@ -18,7 +18,8 @@
 int main(int argc, char** argv) {
     int repeats = 200;
     CLI::App app("the halo exchange's latency and rate between two ranks of this machine");
-    app.add_option("--repeats", repeats, "exchanges of each size (median)")->check(CLI::PositiveNumber);
+    app.add_option("--repeats", repeats, "exchanges of each size (median)")
+        ->check(CLI::PositiveNumber);
     CLI11_PARSE(app, argc, argv);
     std::optional<sdfdem::MpiSession> mpi = sdfdem::MpiSession::startIfLaunched(argc, argv);
     if (!mpi || mpi->world().size() != 2) {
@@ -27,8 +28,8 @@ int main(int argc, char** argv) {
     }
     const sdfdem::RankGroup& ranks = mpi->world();
     const int other = 1 - ranks.rank();
-    for (const std::size_t bytes : {std::size_t{8}, std::size_t{1} << 16, std::size_t{1} << 20,
-                                    std::size_t{1} << 23}) {
+    for (const std::size_t bytes :
+         {std::size_t{8}, std::size_t{1} << 16, std::size_t{1} << 20, std::size_t{1} << 23}) {
         std::vector<sdfdem::PeerBytes> out{{other, std::vector<char>(bytes, 'x')}};
         std::vector<sdfdem::PeerBytes> in{{other, std::vector<char>(bytes)}};
         std::vector<double> seconds;
