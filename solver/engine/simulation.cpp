@@ -247,7 +247,7 @@ void Simulation::insertDue(double upToTime) {
         if (ins.pattern == InsertionSpec::Pattern::Stream) {
             // Every batch due by now, each seeing the ones before it as obstacles.
             StreamState& st = streams_[k];
-            while (!st.done && streamBatchTime(ins, batchInterval_[k], st.batches) <= upToTime)
+            while (insertionDue(k, upToTime))
                 addInserted(placeStreamBatch(ins, batchInterval_[k], scenario_.simulation.seed, k,
                                              density, insertionObstacles(), st, warn_),
                             k);
@@ -260,16 +260,17 @@ void Simulation::insertDue(double upToTime) {
     }
 }
 
+bool Simulation::insertionDue(std::size_t k, double upToTime) const {
+    const InsertionSpec& ins = scenario_.insertions[k];
+    if (insertionDone_[k] || ins.time > upToTime) return false;
+    if (ins.pattern != InsertionSpec::Pattern::Stream) return true;
+    const StreamState& st = streams_[k];
+    return !st.done && streamBatchTime(ins, batchInterval_[k], st.batches) <= upToTime;
+}
+
 bool Simulation::insertionDueBy(double upToTime) const {
-    // As insertDue() decides: the same test, without inserting.
-    for (std::size_t k = 0; k < scenario_.insertions.size(); ++k) {
-        const InsertionSpec& ins = scenario_.insertions[k];
-        if (insertionDone_[k] || ins.time > upToTime) continue;
-        if (ins.pattern != InsertionSpec::Pattern::Stream) return true;
-        const StreamState& st = streams_[k];
-        if (!st.done && streamBatchTime(ins, batchInterval_[k], st.batches) <= upToTime)
-            return true;
-    }
+    for (std::size_t k = 0; k < scenario_.insertions.size(); ++k)
+        if (insertionDue(k, upToTime)) return true;
     return false;
 }
 

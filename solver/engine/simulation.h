@@ -263,6 +263,9 @@ class Simulation {
     std::uint32_t firstNonFinite(std::uint32_t first, std::uint32_t last) const;
     /// Throws NonFiniteState when a particle's position stopped being finite.
     void requireFinitePositions() const;
+    /// True when insertion k (a stream: its next batch) is due by `upToTime`: what
+    /// insertDue() inserts, and what insertionDueBy() asks of every insertion.
+    bool insertionDue(std::size_t k, double upToTime) const;
     /// True when an insertion (or a stream's batch) is due by `upToTime`.
     bool insertionDueBy(double upToTime) const;
     /// Whether the lists must be rebuilt after this step's drift, from every rank's particles:
