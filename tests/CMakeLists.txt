@@ -82,6 +82,7 @@ add_executable(solver_tests
   run_memory_test.cpp
   checkpoint_test.cpp
   rank_group_test.cpp
+  rank_balance_test.cpp
   halo_exchange_test.cpp
   mpi_ranks_test.cpp
   sdfdem_cli_test.cpp)

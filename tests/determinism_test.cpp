@@ -92,7 +92,8 @@ Scenario pourIntoTheBox() {
                  "diameter = { distribution = \"normal\", mean = 0.5e-3, std = 0.05e-3, "
                  "min = 0.4e-3, max = 0.6e-3 }\npattern = \"stream\"\n"
                  "region = { min = [-0.0035, -0.0035, 0.006], max = [0.0035, 0.0035, 0.018] }\n"
-                 "rate = 100000.0\nstop = 0.02\nvelocity = [0.0, 0.0, -0.3]\n");
+                 "rate = 100000.0\nstop = " +
+                     stop + "\nvelocity = [0.0, 0.0, -0.3]\n");
     for (const auto& [a, b] :
          {std::pair<std::string, std::string>{"time_step = 3e-6", "time_step = 1.5e-6"},
           {"end_time = 0.06", "end_time = 0.024"},
@@ -105,7 +106,10 @@ Scenario pourIntoTheBox() {
 // The same run shared between 3 ranks (played by threads: the engine sees only its
 // RankGroup) ends in the plain process's state, and matches it wherever it is looked at
 // between: each rank advances its own blocks and the halo of the others', and shareState()
-// gives every rank the whole state. Unshared, the particles are refused, not stale.
+// gives every rank the whole state. Unshared, the particles are refused, not stale. The ranks
+// compare their busy times every 7 steps and cut again by the speeds measured each time
+// (rank_balance.h): threads on two cores run at any speed, so blocks change ranks between
+// rebuilds, at random, and the result does not move.
 TEST(Determinism, RanksPlayedByThreadsEndInThePlainProcesssStateHash) {
     const Scenario scenario = pourIntoTheBox();
     const auto steps = static_cast<std::uint64_t>(
@@ -127,11 +131,17 @@ TEST(Determinism, RanksPlayedByThreadsEndInThePlainProcesssStateHash) {
         std::vector<std::string> hashes(static_cast<std::size_t>(size));
         std::vector<int> energiesMatched(static_cast<std::size_t>(size), 0);
         std::vector<int> refused(static_cast<std::size_t>(size), 0);
+        std::vector<int> movedBySpeed(static_cast<std::size_t>(size), 0);
         std::vector<std::thread> threads;
         for (int r = 0; r < size; ++r)
             threads.emplace_back([&, r] {
                 ThreadRanks::Rank me(group, r);
                 Simulation sim(scenario, {}, me);
+                RankBalanceOptions balance;
+                balance.checkEvery = 7;
+                balance.threshold = 0.0;  // cut again at every comparison
+                balance.leastSeconds = 0.0;
+                sim.setRankBalance(balance);
                 sim.initialize();
                 std::size_t look = 0;
                 const auto lookAtAll = [&] {
@@ -145,8 +155,20 @@ TEST(Determinism, RanksPlayedByThreadsEndInThePlainProcesssStateHash) {
                         ++energiesMatched[static_cast<std::size_t>(r)];
                 };
                 lookAtAll();  // before the first step: the forces of initialize()
+                const auto sameCut = [](const std::vector<BlockRange>& a,
+                                        const std::vector<BlockRange>& b) {
+                    for (std::size_t k = 0; k < a.size(); ++k)
+                        if (a[k].first != b[k].first || a[k].last != b[k].last) return false;
+                    return a.size() == b.size();
+                };
                 while (sim.stepCount() < steps) {
+                    const std::vector<BlockRange> before = sim.blockShares();
+                    const std::uint64_t rebuilds = sim.rebuildCount();
+                    const std::uint64_t cuts = sim.rankLoad().cutsBySpeed;
                     sim.step();
+                    if (sim.rankLoad().cutsBySpeed > cuts && sim.rebuildCount() == rebuilds &&
+                        !sameCut(before, sim.blockShares()))
+                        ++movedBySpeed[static_cast<std::size_t>(r)];
                     if (sim.stepCount() % kLookEvery == 0) lookAtAll();
                 }
                 sim.shareState();

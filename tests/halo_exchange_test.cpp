@@ -1,7 +1,8 @@
 // What the ranks send each other between rebuilds (halo_exchange.h), with the ranks played by
-// threads: each rank's ghosts are exactly the other ranks' particles its own cross pairs reach,
-// counted here by testing every pair of particles, and after the exchanges its ghosts hold their
-// owners' values and its particles the forces other ranks computed for them.
+// threads: each rank's ghosts are exactly the other ranks' particles within reach of its own,
+// counted here by testing every pair of particles, and after the exchange they hold their
+// owners' values; the pairs it mirrors and the blocks that wait for ghosts are those the lists
+// say.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -35,7 +36,7 @@ std::vector<Vec3> packing() {
     return sorted;
 }
 
-/// The value rank-owned particle k, or pair p, is given by its owner.
+/// The value rank-owned particle k is given by its owner.
 Vec3 ownersValue(std::uint32_t k, int which) {
     return Vec3(k + 0.25 * which, -1.0 * k, 1e-3 * k + which);
 }
@@ -46,7 +47,7 @@ std::uint32_t rankOf(std::uint32_t slot, const std::vector<BlockRange>& shares) 
     return ~0u;
 }
 
-TEST(HaloExchange, EachRankGetsItsGhostsStateAndTheForcesOtherRanksComputedForIt) {
+TEST(HaloExchange, EachRankGetsTheStateOfTheOtherRanksParticlesWithinReachOfItsOwn) {
     const std::vector<Vec3> x0 = packing();
     const std::uint32_t n = static_cast<std::uint32_t>(x0.size());
     const std::vector<double> radius(n, kRadius);
@@ -60,14 +61,16 @@ TEST(HaloExchange, EachRankGetsItsGhostsStateAndTheForcesOtherRanksComputedForIt
         SCOPED_TRACE(std::to_string(size) + " ranks");
         const std::vector<BlockRange> shares =
             rankShares(std::vector<std::uint64_t>(pairs.blockCount(), 1), size);
-        // The ghosts of rank r, from every pair of spheres closer than 2r + skin: the
-        // higher-slot particle of a pair whose lower one is r's and which is another rank's.
+        // The ghosts of rank r, from every pair of spheres closer than 2r + skin: the other
+        // ranks' particles of the pairs with one of r's.
         std::vector<std::set<std::uint32_t>> expected(static_cast<std::size_t>(size));
         for (std::uint32_t a = 0; a < n; ++a)
             for (std::uint32_t b = a + 1; b < n; ++b)
                 if ((x0[a] - x0[b]).norm() < 2 * kRadius + kSkin &&
-                    rankOf(a, shares) != rankOf(b, shares))
+                    rankOf(a, shares) != rankOf(b, shares)) {
                     expected[rankOf(a, shares)].insert(b);
+                    expected[rankOf(b, shares)].insert(a);
+                }
 
         ThreadRanks group(size);
         std::vector<std::string> failures(static_cast<std::size_t>(size));
@@ -83,19 +86,10 @@ TEST(HaloExchange, EachRankGetsItsGhostsStateAndTheForcesOtherRanksComputedForIt
                     if (rankOf(k, shares) == self)
                         x[k] = ownersValue(k, 0), v[k] = ownersValue(k, 1),
                         w[k] = ownersValue(k, 2);
-                std::vector<CrossForce> entries(
-                    pairs.cross.size(),
-                    {Vec3::Constant(nan), Vec3::Constant(nan), Vec3::Constant(nan)});
-                std::vector<std::uint8_t> touching(pairs.cross.size(), 7);
-                for (std::uint32_t p = 0; p < pairs.cross.size(); ++p)
-                    if (rankOf(pairs.cross[p].i, shares) == self) {
-                        entries[p] = {ownersValue(p, 3), ownersValue(p, 4), ownersValue(p, 5)};
-                        touching[p] = p % 2;
-                    }
                 HaloExchange halo;
                 halo.build(pairs, shares, r);
-                halo.shareKinematics(me, x.data(), v.data(), w.data());
-                halo.shareCrossForces(me, entries.data(), touching.data());
+                halo.startKinematics(me, x.data(), v.data(), w.data());
+                halo.finishKinematics(me, x.data(), v.data(), w.data());
                 std::string& fail = failures[static_cast<std::size_t>(r)];
                 for (std::uint32_t k = 0; k < n; ++k) {
                     if (rankOf(k, shares) == self || !x[k].allFinite()) continue;
@@ -104,19 +98,24 @@ TEST(HaloExchange, EachRankGetsItsGhostsStateAndTheForcesOtherRanksComputedForIt
                         v[k] != ownersValue(k, 1) || w[k] != ownersValue(k, 2))
                         fail += " ghost " + std::to_string(k);
                 }
-                std::size_t entriesIn = 0;
+                // Mirrored: exactly the cross pairs another rank owns whose j is this rank's.
+                std::vector<std::uint32_t> mirrored;
+                std::set<std::uint32_t> waiting;
                 for (std::uint32_t p = 0; p < pairs.cross.size(); ++p) {
-                    const std::uint32_t owner = rankOf(pairs.cross[p].i, shares);
-                    if (owner == self || rankOf(pairs.cross[p].j, shares) != self) continue;
-                    ++entriesIn;
-                    if (entries[p].force != ownersValue(p, 3) ||
-                        entries[p].torqueJ != ownersValue(p, 5) || touching[p] != p % 2)
-                        fail += " pair " + std::to_string(p);
+                    const std::uint32_t ri = rankOf(pairs.cross[p].i, shares);
+                    const std::uint32_t rj = rankOf(pairs.cross[p].j, shares);
+                    if (ri != self && rj == self) mirrored.push_back(p);
+                    if (ri == self && rj != self) waiting.insert(pairs.cross[p].i / kBlockSize);
                 }
+                if (halo.mirroredPairs() != mirrored) fail += " mirrored";
+                const std::vector<std::uint32_t> waitingList(waiting.begin(), waiting.end());
+                if (halo.blocksWaitingForGhosts() != waitingList) fail += " waiting";
+                for (std::uint32_t b = 0; b < pairs.blockCount(); ++b)
+                    if (halo.waitsForGhosts(b) != (waiting.count(b) > 0))
+                        fail += " waits " + std::to_string(b);
                 if (halo.ghostsPerRank()[self] != expected[self].size()) fail += " count";
-                // 72 bytes a ghost (x, v, ω), 80 a pair's entry (three vectors and a flag).
-                if (halo.haloBytesPerRank()[self] != 72 * expected[self].size() + 80 * entriesIn)
-                    fail += " bytes";
+                // 72 bytes a ghost: x, v, ω.
+                if (halo.haloBytesPerRank()[self] != 72 * expected[self].size()) fail += " bytes";
             });
         for (std::thread& t : threads) t.join();
         std::size_t total = 0;

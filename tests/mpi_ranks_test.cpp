@@ -171,10 +171,15 @@ TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) 
             EXPECT_EQ(load["max_ghosts_per_rank"].get<double>(), 0.0);
             EXPECT_EQ(load["state_gathers"].get<int>(), 0);
         } else {
-            // The agreement on the drift, the halo both ways, the statistics, and the stop
-            // signal: five a step, and the gathers.
-            EXPECT_GE(load["collectives_per_step"].get<double>(), 5.0);
-            EXPECT_LT(load["collectives_per_step"].get<double>(), 5.5);
+            // The agreement on the drift, the halo, the statistics, and the stop signal: four a
+            // step, and the gathers and the comparisons of the ranks' busy times.
+            EXPECT_GE(load["collectives_per_step"].get<double>(), 4.0);
+            EXPECT_LT(load["collectives_per_step"].get<double>(), 4.5);
+            EXPECT_GT(load["balance_comparisons"].get<int>(), 0);
+            EXPECT_LE(load["balance_comparisons"].get<int>(), j["steps"].get<int>() / 100);
+            EXPECT_GE(load["max_busy_imbalance"].get<double>(),
+                      load["mean_busy_imbalance"].get<double>());
+            EXPECT_GE(load["mean_busy_imbalance"].get<double>(), 1.0);
             EXPECT_GT(load["halo_bytes_received_per_step"].get<double>(), 0.0);
             EXPECT_GT(load["mean_halo_bytes_per_rank_per_step"].get<double>(), 0.0);
             EXPECT_GT(load["least_seconds_in_collectives"].get<double>(), 0.0);

@@ -1,5 +1,6 @@
 // How a run's blocks are dealt to MPI ranks (rank_group.h) and their results shared between them
 // (block_exchange.h), with the ranks played by threads of one process.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -68,6 +69,43 @@ TEST(RankShares, EachRanksWeightIsWithinABlockOfTheMean) {
     // the weight. Cut by weight, its share ends inside the heavy ones.
     const std::vector<BlockRange> two = rankShares(weights, 2);
     EXPECT_LT(two[0].last, 10u);
+}
+
+// Ranks of different speeds: each rank's share of the weight is within a block's weight of
+// W s_r / Σ s, so that their busy times W_r / s_r are even; equal speeds cut as rankShares by
+// count does, whatever the unit of the speeds.
+TEST(RankShares, FasterRanksGetMoreWeightInProportion) {
+    const std::vector<BlockRange> two = rankShares(std::vector<std::uint64_t>(8, 1), {1.0, 3.0});
+    EXPECT_EQ(two[0].last, 2u);
+    EXPECT_EQ(two[1].last, 8u);
+    std::vector<std::uint64_t> weights;
+    for (int b = 0; b < 60; ++b) weights.push_back(100 + (b * 7919) % 400);
+    std::uint64_t total = 0, heaviest = 0;
+    for (std::uint64_t w : weights) total += w, heaviest = std::max(heaviest, w);
+    for (const std::vector<double>& speeds :
+         {std::vector<double>{1.0, 2.0, 1.0}, {0.3, 0.3, 0.9, 1.5}, {5.0, 1.0}}) {
+        const std::vector<BlockRange> shares = rankShares(weights, speeds);
+        ASSERT_EQ(shares.size(), speeds.size());
+        expectContiguousCover(shares, weights.size());
+        double speedSum = 0.0;
+        for (double sp : speeds) speedSum += sp;
+        for (std::size_t r = 0; r < shares.size(); ++r) {
+            std::uint64_t w = 0;
+            for (std::uint32_t b = shares[r].first; b < shares[r].last; ++b) w += weights[b];
+            const double fair = static_cast<double>(total) * speeds[r] / speedSum;
+            EXPECT_LE(std::abs(static_cast<double>(w) - fair), static_cast<double>(heaviest))
+                << "rank " << r << " of speed " << speeds[r];
+        }
+    }
+    for (int ranks : {1, 2, 3, 7}) {
+        const std::vector<BlockRange> byCount = rankShares(weights, ranks);
+        const std::vector<BlockRange> bySpeed =
+            rankShares(weights, std::vector<double>(static_cast<std::size_t>(ranks), 4.0));
+        for (int r = 0; r < ranks; ++r) {
+            EXPECT_EQ(byCount[r].first, bySpeed[r].first);
+            EXPECT_EQ(byCount[r].last, bySpeed[r].last);
+        }
+    }
 }
 
 // Each rank fills only its own blocks' slices of two arrays of different element types and

@@ -66,8 +66,20 @@ class ThreadRanks {
         }
         /// Every rank must call it (a collective here, unlike MPI's, where only peers wait).
         /// A message whose size is not the size its receiver expects throws std::logic_error.
-        void exchangeWithPeers(const std::vector<PeerBytes>& out,
+        /// The fake exchanges everything in the second half: between the halves nothing has
+        /// moved, as MPI allows.
+        void startPeerExchange(const std::vector<PeerBytes>& out,
                                std::vector<PeerBytes>& in) const override {
+            if (pendingOut_) throw std::logic_error("a peer exchange is already under way");
+            pendingOut_ = &out;
+            pendingIn_ = &in;
+        }
+        void finishPeerExchange() const override {
+            if (!pendingOut_) throw std::logic_error("no peer exchange to finish");
+            const std::vector<PeerBytes>& out = *pendingOut_;
+            std::vector<PeerBytes>& in = *pendingIn_;
+            pendingOut_ = nullptr;
+            pendingIn_ = nullptr;
             const std::size_t p = all_.parts_.size();
             for (const PeerBytes& m : out) all_.mail_[me() * p + slot(m.rank)] = m.bytes;
             all_.arriveAndWait();
@@ -95,6 +107,8 @@ class ThreadRanks {
         static std::size_t slot(int rank) { return static_cast<std::size_t>(rank); }
         ThreadRanks& all_;
         int rank_;
+        mutable const std::vector<PeerBytes>* pendingOut_ = nullptr;
+        mutable std::vector<PeerBytes>* pendingIn_ = nullptr;
     };
 
   private:

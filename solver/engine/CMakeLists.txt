@@ -16,6 +16,7 @@ set(SDFDEM_ENGINE_SOURCES
   insertion.cpp
   neighbor_list.cpp
   particles.cpp
+  rank_balance.cpp
   rank_group.cpp
   simulation.cpp
   spatial_order.cpp

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/error.h"
+
 namespace sdfdem {
 
 namespace {
@@ -15,12 +17,6 @@ void sortUnique(std::vector<std::uint32_t>& v) {
 /// A ghost's x, v and ω, as they travel.
 struct Kinematics {
     Vec3 x, v, w;
-};
-
-/// A cross pair's entry and touching flag, as they travel.
-struct CrossEntry {
-    CrossForce force;
-    std::uint8_t touching;
 };
 
 }  // namespace
@@ -42,116 +38,84 @@ void HaloExchange::build(const NeighborList& pairs, const std::vector<BlockRange
         return peers_[static_cast<std::size_t>(peerOf[r])];
     };
     std::vector<std::vector<std::uint32_t>> ghosts(ranks);
-    std::vector<std::size_t> entries(ranks, 0);
+    waits_.assign(pairs.blockCount(), 0);
+    waiting_.clear();
+    mirrored_.clear();
     const std::uint32_t self = static_cast<std::uint32_t>(me);
     for (std::uint32_t p = 0; p < pairs.cross.size(); ++p) {
         const std::uint32_t i = pairs.cross[p].i, j = pairs.cross[p].j;
-        // The pair's owner is the rank of i's block (its lower slot); j is its ghost there.
+        // The pair's owner is the rank of i's block (its lower slot); the other rank computes
+        // it too. Each reads the other's particle: a ghost.
         const std::uint32_t owner = rankOfBlock[i / kBlockSize];
         const std::uint32_t other = rankOfBlock[j / kBlockSize];
         if (owner == other) continue;
         ghosts[owner].push_back(j);
-        ++entries[other];
+        ghosts[other].push_back(i);
         if (owner == self) {
             Peer& q = peer(other);
             q.receiveSlots.push_back(j);
-            q.sendPairs.push_back(p);
+            q.sendSlots.push_back(i);
+            waits_[i / kBlockSize] = 1;
         } else if (other == self) {
             Peer& q = peer(owner);
+            q.receiveSlots.push_back(i);
             q.sendSlots.push_back(j);
-            q.receivePairs.push_back(p);
+            mirrored_.push_back(p);
         }
     }
+    for (std::uint32_t b = 0; b < waits_.size(); ++b)
+        if (waits_[b]) waiting_.push_back(b);
     ghostsPerRank_.assign(ranks, 0);
     haloBytesPerRank_.assign(ranks, 0);
     for (std::size_t r = 0; r < ranks; ++r) {
         sortUnique(ghosts[r]);
         ghostsPerRank_[r] = ghosts[r].size();
-        haloBytesPerRank_[r] =
-            ghosts[r].size() * sizeof(Kinematics) + entries[r] * sizeof(CrossEntry);
+        haloBytesPerRank_[r] = ghosts[r].size() * sizeof(Kinematics);
     }
+    // Peers in rank order: the messages are posted in the same order on every run. The
+    // messages' memory is kept until the next cut.
+    std::sort(peers_.begin(), peers_.end(),
+              [](const Peer& a, const Peer& b) { return a.rank < b.rank; });
+    out_.clear();
+    in_.clear();
     for (Peer& q : peers_) {
         sortUnique(q.sendSlots);
         sortUnique(q.receiveSlots);
+        out_.push_back({q.rank, std::vector<char>(q.sendSlots.size() * sizeof(Kinematics))});
+        in_.push_back({q.rank, std::vector<char>(q.receiveSlots.size() * sizeof(Kinematics))});
     }
-    // Peers in rank order: the messages are posted in the same order on every run.
-    std::sort(peers_.begin(), peers_.end(),
-              [](const Peer& a, const Peer& b) { return a.rank < b.rank; });
 }
 
-void HaloExchange::prepare(std::size_t bytesPerItem, bool pairs) {
-    // The messages' memory is kept from step to step: resize() of the same size is free.
-    std::size_t outs = 0, ins = 0;
-    const auto message = [](std::vector<PeerBytes>& list, std::size_t& count, int rank,
-                            std::size_t bytes) {
-        if (count == list.size()) list.emplace_back();
-        list[count].rank = rank;
-        list[count++].bytes.resize(bytes);
-    };
-    for (const Peer& q : peers_) {
-        const std::size_t send = (pairs ? q.sendPairs : q.sendSlots).size();
-        const std::size_t receive = (pairs ? q.receivePairs : q.receiveSlots).size();
-        if (send > 0) message(out_, outs, q.rank, send * bytesPerItem);
-        if (receive > 0) message(in_, ins, q.rank, receive * bytesPerItem);
-    }
-    out_.resize(outs);
-    in_.resize(ins);
-}
-
-template <typename Item, typename Pack, typename Unpack>
-void HaloExchange::exchange(const RankGroup& ranks, bool pairs, const Pack& pack,
-                            const Unpack& unpack) {
-    prepare(sizeof(Item), pairs);
-    std::size_t o = 0;
-    for (const Peer& q : peers_) {
-        const std::vector<std::uint32_t>& send = pairs ? q.sendPairs : q.sendSlots;
-        if (send.empty()) continue;
-        char* to = out_[o++].bytes.data();
-        for (const std::uint32_t k : send) {
-            const Item item = pack(k);
+void HaloExchange::startKinematics(const RankGroup& ranks, const Vec3* x, const Vec3* v,
+                                   const Vec3* w) {
+    SDFDEM_ASSERT(!inFlight_, "one halo exchange at a time");
+    for (std::size_t q = 0; q < peers_.size(); ++q) {
+        char* to = out_[q].bytes.data();
+        for (const std::uint32_t k : peers_[q].sendSlots) {
+            const Kinematics item{x[k], v[k], w[k]};
             std::memcpy(to, &item, sizeof item);
             to += sizeof item;
         }
     }
-    ranks.exchangeWithPeers(out_, in_);
-    std::size_t i = 0;
-    for (const Peer& q : peers_) {
-        const std::vector<std::uint32_t>& receive = pairs ? q.receivePairs : q.receiveSlots;
-        if (receive.empty()) continue;
-        const char* from = in_[i++].bytes.data();
-        for (const std::uint32_t k : receive) {
-            Item item;
+    ranks.startPeerExchange(out_, in_);
+    inFlight_ = true;
+}
+
+void HaloExchange::finishKinematics(const RankGroup& ranks, Vec3* x, Vec3* v, Vec3* w) {
+    SDFDEM_ASSERT(inFlight_, "finishKinematics after startKinematics");
+    ranks.finishPeerExchange();
+    inFlight_ = false;
+    for (std::size_t q = 0; q < peers_.size(); ++q) {
+        const char* from = in_[q].bytes.data();
+        for (const std::uint32_t k : peers_[q].receiveSlots) {
+            Kinematics item;
             std::memcpy(static_cast<void*>(&item), from, sizeof item);  // Eigen copies as bytes
             from += sizeof item;
-            unpack(k, item);
+            x[k] = item.x;
+            v[k] = item.v;
+            w[k] = item.w;
         }
     }
-}
-
-void HaloExchange::shareKinematics(const RankGroup& ranks, Vec3* x, Vec3* v, Vec3* w) {
-    exchange<Kinematics>(
-        ranks, false,
-        [&](std::uint32_t k) {
-            return Kinematics{x[k], v[k], w[k]};
-        },
-        [&](std::uint32_t k, const Kinematics& s) {
-            x[k] = s.x;
-            v[k] = s.v;
-            w[k] = s.w;
-        });
-}
-
-void HaloExchange::shareCrossForces(const RankGroup& ranks, CrossForce* entries,
-                                    std::uint8_t* touching) {
-    exchange<CrossEntry>(
-        ranks, true,
-        [&](std::uint32_t p) {
-            return CrossEntry{entries[p], touching[p]};
-        },
-        [&](std::uint32_t p, const CrossEntry& e) {
-            entries[p] = e.force;
-            touching[p] = e.touching;
-        });
 }
 
 }  // namespace sdfdem

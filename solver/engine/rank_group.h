@@ -5,11 +5,13 @@
 //
 // How a run is shared: every rank holds the whole state and makes the same rebuilds, insertions
 // and cuts; between two rebuilds each rank advances only its own contiguous range of blocks
-// (the ranges are cut anew at every rebuild, by the blocks' contact counts). Its force pass
-// reads its ghosts, the other ranks' particles at the far end of its cross pairs, which their
-// ranks send it after every drift, and it sends back the cross pairs' forces on their particles
-// (halo_exchange.h, point to point between the ranks whose blocks touch); only the blocks'
-// statistics go to every rank. The whole state is gathered (block_exchange.h) at a rebuild and
+// (the ranges are cut anew at every rebuild, by the blocks' contact counts and the ranks'
+// measured speeds, and between rebuilds when the ranks' busy times drift apart:
+// rank_balance.h). Its force pass reads its ghosts, the other ranks' particles in a cross pair
+// with its own, which their ranks send it after every drift (halo_exchange.h, point to point
+// between the ranks whose blocks touch, while it computes what needs no ghost); a pair across
+// two ranks is computed by both, each for its own particle. Only the blocks' statistics go to
+// every rank. The whole state is gathered (block_exchange.h) at a rebuild, at such a cut and
 // whenever something looks at all of it (an output, a die-fill check): Simulation::shareState.
 // A block computes exactly what it computes in one process, so the result is bit-identical for
 // any number of ranks and threads. Every rank holds every particle; the wall grids, the largest
@@ -44,15 +46,16 @@ struct PeerBytes {
     std::vector<char> bytes;
 };
 
-/// What one rank's step collectives (allGather, bitwiseOr, exchangeWithPeers) have done since
+/// What one rank's step collectives (allGather, bitwiseOr, the peer exchanges) have done since
 /// the group began.
 struct RankTraffic {
     std::uint64_t collectives = 0;    ///< calls
     std::uint64_t bytesSent = 0;      ///< this rank's own bytes, counted once per call
     std::uint64_t bytesReceived = 0;  ///< the other ranks' bytes it received
-    /// Of bytesReceived, those of exchangeWithPeers (the halo, point to point).
+    /// Of bytesReceived, those of the peer exchanges (the halo, point to point).
     std::uint64_t peerBytesReceived = 0;
-    /// Seconds inside them: moving the bytes, and waiting for the slowest rank to arrive.
+    /// Seconds inside them: moving the bytes, and waiting for the slowest rank to arrive (of a
+    /// peer exchange, the time in its two halves, not the computing between).
     double seconds = 0.0;
 };
 
@@ -79,14 +82,23 @@ class RankGroup {
     virtual std::uint32_t bitwiseOr(std::uint32_t mine) const = 0;
     /// Collective: true on every rank when `mine` is true on any of them.
     bool anyOf(bool mine) const { return bitwiseOr(mine ? 1u : 0u) != 0; }
-    /// Collective among the ranks that send each other bytes: each message of `out` goes to its
-    /// rank, and each message of `in` is filled from its rank. Both sides know every size in
-    /// advance (they derive them from the same lists), so only the bytes travel; a rank that
-    /// has no message to or from another does not wait for it. In one process both are empty.
+    /// Collective among the ranks that send each other bytes, in two halves so that the caller
+    /// can compute while the bytes travel: startPeerExchange posts the messages and returns at
+    /// once; finishPeerExchange waits until each message of `out` has gone to its rank and each
+    /// message of `in` is filled from its rank. Between the two, neither `out` nor `in` may be
+    /// touched, and no other peer exchange started. Both sides know every size in advance (they
+    /// derive them from the same lists), so only the bytes travel; a rank that has no message
+    /// to or from another does not wait for it. In one process both are empty.
     /// @param out  this rank's messages, at most one per other rank
     /// @param in   the messages it expects, each `bytes` already of the size its sender sends
-    virtual void exchangeWithPeers(const std::vector<PeerBytes>& out,
+    virtual void startPeerExchange(const std::vector<PeerBytes>& out,
                                    std::vector<PeerBytes>& in) const = 0;
+    virtual void finishPeerExchange() const = 0;
+    /// Both halves at once.
+    void exchangeWithPeers(const std::vector<PeerBytes>& out, std::vector<PeerBytes>& in) const {
+        startPeerExchange(out, in);
+        finishPeerExchange();
+    }
     /// Collective among the ranks of this machine: its first rank calls `make`; the bytes it
     /// returns are copied once into memory that every rank of the machine maps, and make's
     /// own copy is released. Every rank gets the same facts and bytes, 64-byte aligned or
@@ -121,5 +133,16 @@ struct BlockRange {
 /// Example:
 ///     rankShares({1, 1, 1, 1, 1, 1, 1}, 3)   // [0, 2), [2, 5), [5, 7)
 std::vector<BlockRange> rankShares(const std::vector<std::uint64_t>& weights, int ranks);
+
+/// The blocks of ranks that work at different speeds: as above, but rank r's share of the
+/// weight is s_r / Σ s (cut where the running sum comes nearest to W (s_0 + … + s_r) / Σ s), so
+/// that the ranks' busy times W_r / s_r are even (rank_balance.h). Equal speeds cut as above.
+///
+/// @param speeds  one per rank, > 0, in any unit
+///
+/// Example:
+///     rankShares({1, 1, 1, 1, 1, 1, 1, 1}, {1.0, 3.0})   // [0, 2), [2, 8)
+std::vector<BlockRange> rankShares(const std::vector<std::uint64_t>& weights,
+                                   const std::vector<double>& speeds);
 
 }  // namespace sdfdem

@@ -1,6 +1,7 @@
 #include "solver/engine/simulation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -19,6 +20,11 @@
 namespace sdfdem {
 
 namespace {
+
+/// Busy time for the ranks' balance (rank_balance.h).
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 /// A pair apart by √dist2 that touched at the last step still touches if its law is JKR and
 /// the gap has not reached the break (contact_law.h's jkrHolds). Out of line: it is the pair
@@ -373,26 +379,36 @@ void Simulation::shareBlocks() {
     // A block's force pass costs about one unit per particle (gravity, the kick), per pair
     // candidate (the distance test; the touching ones more) and per wall contact candidate.
     const std::uint32_t blocks = blockCountOf(particles_.size());
-    std::vector<std::uint64_t> weights(blocks);
+    blockWeights_.resize(blocks);
     for (std::uint32_t b = 0; b < blocks; ++b)
-        weights[b] = std::min<std::size_t>(kBlockSize, particles_.size() - b * kBlockSize) +
-                     (pairs_.withinStart[b + 1] - pairs_.withinStart[b]) +
-                     (pairs_.crossStart[b + 1] - pairs_.crossStart[b]) +
-                     (wallContacts_.blockStart[b + 1] - wallContacts_.blockStart[b]);
-    const int ranks = ranks_->size();
-    rankShares_ = rankShares(weights, ranks);
-    std::uint64_t total = 0, largest = 0;
-    for (const BlockRange& r : rankShares_) {
-        std::uint64_t w = 0;
-        for (std::uint32_t b = r.first; b < r.last; ++b) w += weights[b];
-        total += w;
-        largest = std::max(largest, w);
-    }
-    shareImbalance_ =
-        total == 0 ? 1.0 : static_cast<double>(largest) * ranks / static_cast<double>(total);
+        blockWeights_[b] = std::min<std::size_t>(kBlockSize, particles_.size() - b * kBlockSize) +
+                           (pairs_.withinStart[b + 1] - pairs_.withinStart[b]) +
+                           (pairs_.crossStart[b + 1] - pairs_.crossStart[b]) +
+                           (wallContacts_.blockStart[b + 1] - wallContacts_.blockStart[b]);
+    // By the ranks' speeds once they were measured (rank_balance.h), else evenly.
+    const std::vector<double>& speeds = balance_.speeds();
+    rankShares_ = speeds.empty() ? rankShares(blockWeights_, ranks_->size())
+                                 : rankShares(blockWeights_, speeds);
+    shareImbalance_ = predictedImbalance(blockWeights_, rankShares_, speeds);
+    const BlockRange own = rankShares_[static_cast<std::size_t>(ranks_->rank())];
+    ownWeight_ = 0.0;
+    for (std::uint32_t b = own.first; b < own.last; ++b)
+        ownWeight_ += static_cast<double>(blockWeights_[b]);
     shareGhostsMean_ = shareGhostsMax_ = shareHaloBytesMean_ = 0.0;
+    const int ranks = ranks_->size();
     if (ranks == 1) return;
     halo_.build(pairs_, rankShares_, ranks_->rank());
+    // This rank's copies of the pairs it mirrors, as the lists hold them now (every rank holds
+    // every contact at a cut), advanced here as their owner advances its own.
+    const std::vector<std::uint32_t>& mirrored = halo_.mirroredPairs();
+    mirrored_.resize(mirrored.size());
+    mirroredSpring_.resize(mirrored.size());
+    mirroredTouching_.resize(mirrored.size());
+    for (std::size_t k = 0; k < mirrored.size(); ++k) {
+        mirrored_[k] = pairs_.cross[mirrored[k]];
+        mirroredSpring_[k] = pairs_.crossSpring[mirrored[k]];
+        mirroredTouching_[k] = pairs_.crossTouching[mirrored[k]];
+    }
     double sum = 0.0;
     for (const std::size_t g : halo_.ghostsPerRank()) {
         sum += static_cast<double>(g);
@@ -404,11 +420,27 @@ void Simulation::shareBlocks() {
     shareHaloBytesMean_ = bytes / ranks;
 }
 
+bool Simulation::speedsCallForACut() {
+    const double measured = balance_.compare(*ranks_);
+    if (measured <= 0.0) return false;
+    const std::vector<BlockRange> cut = rankShares(blockWeights_, balance_.speeds());
+    return balance_.worthCutting(measured,
+                                 predictedImbalance(blockWeights_, cut, balance_.speeds()));
+}
+
 Simulation::RankLoad Simulation::rankLoad() const {
     if (imbalanceCount_ == 0) return {};
     const double evaluations = static_cast<double>(imbalanceCount_);
-    return {imbalanceSum_ / evaluations, imbalanceMax_, ghostsSum_ / evaluations, ghostsMax_,
-            haloBytesSum_ / evaluations};
+    const RankBalance::Report busy = balance_.report();
+    return {imbalanceSum_ / evaluations,
+            imbalanceMax_,
+            ghostsSum_ / evaluations,
+            ghostsMax_,
+            haloBytesSum_ / evaluations,
+            busy.meanBusyImbalance,
+            busy.maxBusyImbalance,
+            busy.comparisons,
+            busy.cuts};
 }
 
 void Simulation::rebuildNow(bool reorder) {
@@ -442,21 +474,51 @@ void Simulation::computeForces() {
     haloBytesSum_ += shareHaloBytesMean_;
     ghostsMax_ = std::max(ghostsMax_, shareGhostsMax_);
     ++imbalanceCount_;
-    if (recordContacts_)
-        scheduler_.run(own.last - first, [&](std::uint32_t b) { blockForces<true>(first + b); });
-    else
-        scheduler_.run(own.last - first, [&](std::uint32_t b) { blockForces<false>(first + b); });
+    // Parts of blocks, each on the scheduler's threads, with or without recording.
+    const auto forParts = [&](std::uint32_t count, const auto& blockOf, const auto& partOf) {
+        if (recordContacts_)
+            scheduler_.run(count,
+                           [&](std::uint32_t k) { blockForces<true>(blockOf(k), partOf(k)); });
+        else
+            scheduler_.run(count,
+                           [&](std::uint32_t k) { blockForces<false>(blockOf(k), partOf(k)); });
+    };
+    const bool onRanks = ranks_->size() > 1;
+    const auto busyStart = std::chrono::steady_clock::now();
+    // On ranks, the cross pairs that read ghosts wait for them: everything else is computed
+    // while the ghosts' state travels (HaloExchange::startKinematics, in step()).
+    forParts(
+        own.last - first, [first](std::uint32_t k) { return first + k; },
+        [&](std::uint32_t k) {
+            return onRanks && halo_.waitsForGhosts(first + k) ? BlockPart::kAllButCrossPairs
+                                                              : BlockPart::kAll;
+        });
     contactsRecorded_ = recordContacts_;
-    if (ranks_->size() == 1) {
+    if (!onRanks) {
         // The cross pairs' second half, adding their forces to the other block, is left to the
         // next pass over the particles (addCrossForces).
         crossPending_ = true;
     } else {
-        // On ranks the second half comes now, for this rank's blocks, with the entries of the
-        // cross pairs other ranks own; each rank integrates its own particles, and only the
-        // statistics go to all.
-        halo_.shareCrossForces(*ranks_, crossForces_.data(), pairs_.crossTouching.data());
+        balance_.addBusy(secondsSince(busyStart), ownWeight_);
+        if (ghostsInFlight_) {
+            halo_.finishKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
+                                   particles_.angularVelocity.data());
+            ghostsInFlight_ = false;
+        }
+        const auto crossStart = std::chrono::steady_clock::now();
+        // Then the cross pairs with ghosts: this rank's blocks' and, for its own particles, those
+        // other ranks own (mirrored); so every entry of a cross pair that reaches this rank's
+        // particles is here, and the second half comes now, for this rank's blocks. Each rank
+        // integrates its own particles, and only the statistics go to all.
+        const std::vector<std::uint32_t>& waiting = halo_.blocksWaitingForGhosts();
+        forParts(
+            static_cast<std::uint32_t>(waiting.size()), [&](std::uint32_t k) { return waiting[k]; },
+            [](std::uint32_t) { return BlockPart::kCrossPairs; });
+        forParts(
+            blockCountOf(mirrored_.size()), [](std::uint32_t k) { return k; },
+            [](std::uint32_t) { return BlockPart::kMirrored; });
         scheduler_.run(own.last - first, [&](std::uint32_t b) { addCrossForces(first + b); });
+        balance_.addBusySeconds(secondsSince(crossStart));
         shareStatistics(blocks);
         contactsShared_ = false;
         particlesShared_ = false;  // the other ranks' particles' new forces are theirs
@@ -528,7 +590,7 @@ inline void Simulation::wallForces(std::uint32_t b, BlockStats& st) {
 }
 
 template <bool Record>
-void Simulation::blockForces(std::uint32_t b) {
+void Simulation::blockForces(std::uint32_t b, BlockPart part) {
     // The loops read the arrays through raw pointers held in locals: Eigen's vector stores may
     // alias anything, so data reached through references (P's vectors, members) would be
     // reloaded from memory after every store.
@@ -546,13 +608,16 @@ void Simulation::blockForces(std::uint32_t b) {
     const std::uint32_t materials = table_.materialCount();
     const double dt = dt_;
     const Vec3 g = gravity_;
-    BlockStats st;
+    // The cross pairs of a block whose ghosts are under way come in a part of their own,
+    // after the rest: the statistics go on from where that part left them, in the same order.
+    BlockStats st = part == BlockPart::kCrossPairs ? blockStats_[b] : BlockStats{};
     const std::uint32_t first = b * kBlockSize;
     const std::uint32_t last = std::min<std::uint32_t>(first + kBlockSize, P.size());
-    for (std::uint32_t k = first; k < last; ++k) {
-        force[k] = mass[k] * g;
-        torque[k].setZero();
-    }
+    if (part == BlockPart::kAll || part == BlockPart::kAllButCrossPairs)
+        for (std::uint32_t k = first; k < last; ++k) {
+            force[k] = mass[k] * g;
+            torque[k].setZero();
+        }
     // Pairs are tested in list order; the touching ones are gathered kPairLanes at a time and
     // evaluated together (pair_force_batch.h), and their results are applied in list order, so
     // every particle sums its forces in the same order as one pair at a time. Two batches
@@ -612,27 +677,49 @@ void Simulation::blockForces(std::uint32_t b) {
         if (previousFull) evaluate(cur ^ 1, kPairLanes);
         if (n > 0) evaluate(cur, n);
     };
+    // A cross pair's buffer entry: the force on i and the torques on i and j.
+    const auto crossEntry = [&](int l) {
+        return CrossForce{Vec3(res.fx[l], res.fy[l], res.fz[l]),
+                          Vec3(res.tix[l], res.tiy[l], res.tiz[l]),
+                          Vec3(res.tjx[l], res.tjy[l], res.tjz[l])};
+    };
+    CrossForce* const crossOut = crossForces_.data();
+    if (part == BlockPart::kMirrored) {
+        // Chunk b of the cross pairs another rank owns and this one computes for its own
+        // particle j (halo_exchange.h), on this rank's copies of their springs and flags: the
+        // owner's arithmetic on the same values. The owner's statistics count them.
+        const std::uint32_t begin = b * kBlockSize;
+        const std::uint32_t end = std::min<std::uint32_t>(
+            begin + kBlockSize, static_cast<std::uint32_t>(mirrored_.size()));
+        const std::uint32_t* const index = halo_.mirroredPairs().data();
+        forTouchingPairs(mirrored_.data(), mirroredSpring_.data(), mirroredTouching_.data(), begin,
+                         end, [&](std::uint32_t p, int l) { crossOut[index[p]] = crossEntry(l); });
+        std::uint8_t* const touching = pairs_.crossTouching.data();
+        for (std::uint32_t p = begin; p < end; ++p) touching[index[p]] = mirroredTouching_[p];
+        return;
+    }
     const PairContact* const within = pairs_.within.data();
     Vec3* const withinForce = withinForce_.data();
-    forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
-                     pairs_.withinStart[b], pairs_.withinStart[b + 1], [&](std::uint32_t p, int l) {
-                         const std::uint32_t i = within[p].i, j = within[p].j;
-                         const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
-                         if constexpr (Record) withinForce[p] = f;
-                         force[i] += f;
-                         force[j] -= f;
-                         torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
-                         torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
-                     });
-    wallForces<Record>(b, st);
+    if (part != BlockPart::kCrossPairs) {
+        forTouchingPairs(within, pairs_.withinSpring.data(), pairs_.withinTouching.data(),
+                         pairs_.withinStart[b], pairs_.withinStart[b + 1],
+                         [&](std::uint32_t p, int l) {
+                             const std::uint32_t i = within[p].i, j = within[p].j;
+                             const Vec3 f(res.fx[l], res.fy[l], res.fz[l]);
+                             if constexpr (Record) withinForce[p] = f;
+                             force[i] += f;
+                             force[j] -= f;
+                             torque[i] += Vec3(res.tix[l], res.tiy[l], res.tiz[l]);
+                             torque[j] += Vec3(res.tjx[l], res.tjy[l], res.tjz[l]);
+                         });
+        wallForces<Record>(b, st);
+    }
     // Only touching cross pairs get a buffer entry: pass 2 reads their flags.
-    CrossForce* const crossOut = crossForces_.data();
-    forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(), pairs_.crossTouching.data(),
-                     pairs_.crossStart[b], pairs_.crossStart[b + 1], [&](std::uint32_t p, int l) {
-                         crossOut[p] = CrossForce{Vec3(res.fx[l], res.fy[l], res.fz[l]),
-                                                  Vec3(res.tix[l], res.tiy[l], res.tiz[l]),
-                                                  Vec3(res.tjx[l], res.tjy[l], res.tjz[l])};
-                     });
+    if (part != BlockPart::kAllButCrossPairs)
+        forTouchingPairs(pairs_.cross.data(), pairs_.crossSpring.data(),
+                         pairs_.crossTouching.data(), pairs_.crossStart[b],
+                         pairs_.crossStart[b + 1],
+                         [&](std::uint32_t p, int l) { crossOut[p] = crossEntry(l); });
     blockStats_[b] = st;
 }
 
@@ -798,6 +885,7 @@ void Simulation::kickAndDrift() {
                                : rankShares_[static_cast<std::size_t>(ranks_->rank())];
     if (ranks_->size() > 1) particlesShared_ = false;
     const std::uint32_t firstOwn = own.first;
+    const auto busyStart = std::chrono::steady_clock::now();
     scheduler_.run(own.last - own.first, [=](std::uint32_t ownBlock) {
         const std::uint32_t b = firstOwn + ownBlock;
         // The last force evaluation's second pass, fused into this one: the block's forces are
@@ -806,6 +894,7 @@ void Simulation::kickAndDrift() {
         const std::uint32_t first = b * kBlockSize;
         drift[b] = kickAndDriftBlock(a, first, std::min<std::uint32_t>(first + kBlockSize, n));
     });
+    balance_.addBusySeconds(secondsSince(busyStart));
     BlockDrift total;
     for (const BlockDrift& d : drift_) {
         total.maxDisplacement2 = std::max(total.maxDisplacement2, d.maxDisplacement2);
@@ -1030,14 +1119,22 @@ void Simulation::step() {
         // domain) is removed once the lists are kMaxStepsOutside old.
         if (anyOutside_ && time_ - rebuildTime_ > (kMaxStepsOutside - 0.5) * dt_)
             mustRebuild = true;
+        // The ranks compare their busy times now and then; a rebuild cuts by the speeds
+        // measured, and between rebuilds the ranks cut again when they wait for one another.
+        const bool cutAgain = ranks_->size() > 1 && balance_.checkDue(step_) && speedsCallForACut();
         if (mustRebuild) {
             shareState();  // the new lists and cut are made from every rank's particles
             if (anyOutside_) removeLost();
             const int every = std::max(1, scenario_.simulation.reorderEvery);
             rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
+        } else if (cutAgain) {
+            shareState();  // blocks change ranks: every rank takes them as they are now
+            shareBlocks();
+            balance_.countCut();
         } else if (ranks_->size() > 1) {
-            halo_.shareKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
+            halo_.startKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
                                   particles_.angularVelocity.data());
+            ghostsInFlight_ = true;  // computeForces() finishes it
         }
         computeForces();
         kickPending_ = true;

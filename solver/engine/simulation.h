@@ -30,6 +30,7 @@
 #include "solver/engine/halo_exchange.h"
 #include "solver/engine/neighbor_list.h"
 #include "solver/engine/particles.h"
+#include "solver/engine/rank_balance.h"
 #include "solver/engine/rank_group.h"
 #include "solver/engine/stream_insertion.h"
 #include "solver/engine/wall.h"
@@ -136,8 +137,9 @@ class Simulation {
     const RankGroup& ranks() const { return *ranks_; }
     /// How evenly the force pass was shared between the ranks, over the force evaluations since
     /// this process started: a rank's load is its blocks' weight (particles, pair and wall
-    /// contact candidates, rankShares), and the imbalance of an evaluation is the largest load
-    /// over the mean (1: even; P: one rank did it all). 1 in one process.
+    /// contact candidates, rankShares) over its measured speed (rank_balance.h; until measured,
+    /// the same for all), and the imbalance of an evaluation is the largest load over the mean
+    /// (1: even; P: one rank did it all). 1 in one process.
     /// And the ghosts: a rank's are the other ranks' particles its force pass reads (the far
     /// ends of the cross pairs its blocks own), whose state their ranks send it after every
     /// drift (halo_exchange.h); the mean over the ranks and evaluations, and the largest of any
@@ -147,8 +149,19 @@ class Simulation {
         double meanGhosts = 0.0, maxGhosts = 0.0;
         /// The halo's bytes a rank receives a step (halo_exchange.h), mean over the ranks.
         double meanHaloBytes = 0.0;
+        /// The busy times measured (rank_balance.h): the largest rank's over the mean, at the
+        /// comparisons; how many comparisons judged, and how many cuts between rebuilds they
+        /// called for.
+        double meanBusyImbalance = 1.0, maxBusyImbalance = 1.0;
+        std::uint64_t balanceComparisons = 0, cutsBySpeed = 0;
     };
     RankLoad rankLoad() const;
+    /// How the ranks compare their speeds and cut again (rank_balance.h); the defaults unless
+    /// a test asks for other. No effect on the results, which do not depend on the cut.
+    void setRankBalance(const RankBalanceOptions& options) { balance_.setOptions(options); }
+    /// Every rank's blocks in the current cut (the same on every rank; one range in one
+    /// process).
+    const std::vector<BlockRange>& blockShares() const { return rankShares_; }
     /// How often shareState() gathered every rank's particles to every rank (0 in one process).
     std::uint64_t stateGathers() const { return stateGathers_; }
 
@@ -282,7 +295,8 @@ class Simulation {
     bool contactsShared_ = true;   ///< every rank holds every block's contacts
     bool particlesShared_ = true;  ///< every rank holds every block's particles
     std::uint64_t stateGathers_ = 0;
-    /// Every rank's blocks, cut at the last rebuild (rankShares), and that cut's imbalance.
+    /// Every rank's blocks, cut at the last rebuild or by speed since (rankShares), and that
+    /// cut's predicted imbalance (predictedImbalance).
     std::vector<BlockRange> rankShares_;
     BlockExchange exchange_;  ///< its buffers are reused from step to step
     double shareImbalance_ = 1.0;
@@ -291,8 +305,14 @@ class Simulation {
     double shareGhostsMean_ = 0.0, shareGhostsMax_ = 0.0;  ///< of the current cut
     double ghostsSum_ = 0.0, ghostsMax_ = 0.0;
     double shareHaloBytesMean_ = 0.0, haloBytesSum_ = 0.0;
-    /// Cuts the blocks between the ranks by their weight in the new lists.
+    /// Cuts the blocks between the ranks by their weight in the current lists and the ranks'
+    /// speeds (rank_balance.h).
     void shareBlocks();
+    /// Collective: the ranks' busy times compared; true when they call for a cut now.
+    bool speedsCallForACut();
+    RankBalance balance_;
+    std::vector<std::uint64_t> blockWeights_;  ///< of the current lists (shareBlocks)
+    double ownWeight_ = 0.0;                   ///< of this rank's blocks in the current cut
     /// What the ranks send each other between rebuilds (halo_exchange.h), for the current cut.
     HaloExchange halo_;
     ContactTable table_;
@@ -327,12 +347,24 @@ class Simulation {
     std::vector<BlockStats> blockStats_;
     /// blockWallLoads_[b · walls + w]: block b's share of wall w's load, summed in block order.
     std::vector<WallLoad> blockWallLoads_;
-    /// Pass 1 of a force evaluation for block b: gravity, the block's own pairs, its wall
-    /// contacts and the cross pairs it owns (into crossForces_).
+    /// Pass 1 of a force evaluation for block b (or the part of it `part` names): gravity, the
+    /// block's own pairs, its wall contacts and the cross pairs it owns (into crossForces_).
     /// Record: also store each contact's force (contacts()); a template parameter, so that
     /// the pass without it is the same code as before.
+    /// Which part of a block's force pass to compute: all of it (one process; on ranks, a block
+    /// whose cross pairs read no ghost), all but the cross pairs, the cross pairs alone (after
+    /// the ghosts' state arrived), or a chunk of kBlockSize of the mirrored pairs (b: the
+    /// chunk; halo_exchange.h).
+    enum class BlockPart { kAll, kAllButCrossPairs, kCrossPairs, kMirrored };
     template <bool Record>
-    void blockForces(std::uint32_t b);
+    void blockForces(std::uint32_t b, BlockPart part);
+    /// The cross pairs another rank owns and this one computes for its own particles
+    /// (HaloExchange::mirroredPairs), with this rank's copies of their springs and flags.
+    std::vector<PairContact> mirrored_;
+    std::vector<Vec3> mirroredSpring_;
+    std::vector<std::uint8_t> mirroredTouching_;
+    /// Between HaloExchange::startKinematics (step) and finishKinematics (computeForces).
+    bool ghostsInFlight_ = false;
     /// The block's wall contacts: δ = r − φ along the grid's gradient. Inlined into
     /// blockForces(), as the loop it was.
     template <bool Record>

@@ -159,12 +159,13 @@ class MpiRankGroup final : public RankGroup {
         return out;
     }
 
-    void exchangeWithPeers(const std::vector<PeerBytes>& out,
+    void startPeerExchange(const std::vector<PeerBytes>& out,
                            std::vector<PeerBytes>& in) const override {
         const Clock::time_point start = Clock::now();
+        if (!requests_.empty()) throw std::logic_error("a peer exchange is already under way");
         // Every receive is posted before any send, so no pair of ranks waits on the other;
         // each message is one MPI message of a size both sides know (no probe, no count).
-        std::vector<MPI_Request> requests;
+        std::vector<MPI_Request>& requests = requests_;
         requests.reserve(out.size() + in.size());
         constexpr int kTag = 17;
         for (PeerBytes& m : in) {
@@ -182,8 +183,15 @@ class MpiRankGroup final : public RankGroup {
                   "MPI_Isend");
             traffic_.bytesSent += m.bytes.size();
         }
-        check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
-              "MPI_Waitall");
+        traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    void finishPeerExchange() const override {
+        const Clock::time_point start = Clock::now();
+        check(
+            MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE),
+            "MPI_Waitall");
+        requests_.clear();
         traffic_.collectives += 1;
         traffic_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
     }
@@ -255,8 +263,10 @@ class MpiRankGroup final : public RankGroup {
 
   private:
     using Clock = std::chrono::steady_clock;
-    mutable RankTraffic traffic_;    ///< a record kept by the const collectives
-    MPI_Comm node_ = MPI_COMM_NULL;  ///< the ranks of this machine, in world rank order
+    mutable RankTraffic traffic_;
+    mutable std::vector<MPI_Request> requests_;  ///< of the peer exchange under way    ///< a
+                                                 ///< record kept by the const collectives
+    MPI_Comm node_ = MPI_COMM_NULL;              ///< the ranks of this machine, in world rank order
     int rank_ = 0, size_ = 1, onNode_ = 1, rankOnNode_ = 0;
 };
 
