@@ -80,8 +80,9 @@ TEST(Determinism, OneAndThreeThreadsEndInTheSameStateHash) {
 }
 
 /// The box of tests/data/determinism.toml with a stream of 0.5 mm spheres poured into it while
-/// the pusher moves: 2,000 of them, four blocks when it ends (fewer than ranks at first).
-Scenario pourIntoTheBox() {
+/// the pusher moves: 2,000 of them, four blocks when it ends (fewer than ranks at first); or as
+/// many as 100,000 a second pour until `stop`.
+Scenario pourIntoTheBox(const std::string& stop = "0.02") {
     std::ifstream in(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
     std::stringstream buffer;
     buffer << in.rdbuf();
@@ -182,7 +183,46 @@ TEST(Determinism, RanksPlayedByThreadsEndInThePlainProcesssStateHash) {
                       static_cast<int>(energy.size()));
             // Looked at on a step without a rebuild, a rank's copy of the others is stale.
             EXPECT_GT(refused[static_cast<std::size_t>(r)], 0);
+            EXPECT_GT(movedBySpeed[static_cast<std::size_t>(r)], 0);
+            EXPECT_EQ(movedBySpeed[static_cast<std::size_t>(r)], movedBySpeed[0]);
         }
+    }
+}
+
+// 300 spheres poured fill one block, not a whole one: on 3 ranks the last rank has no block,
+// after the end of the particles, and the gathers of the state still give every rank the plain
+// process's state.
+TEST(Determinism, ARankWithNoBlockAfterTheLastParticleSharesTheRestOfTheState) {
+    const Scenario scenario = pourIntoTheBox("0.003");
+    constexpr std::uint64_t kSteps = 4000;
+    Simulation plain(scenario);
+    plain.initialize();
+    while (plain.stepCount() < kSteps) plain.step();
+    ASSERT_GT(plain.particles().size(), 0u);
+    ASSERT_LT(plain.particles().size(), 512u) << "one block, not full";
+    const std::string expected = plain.stateHash();
+    constexpr int kRanks = 3;
+    ThreadRanks group(kRanks);
+    std::vector<std::string> hashes(kRanks), lastShares(kRanks);
+    std::vector<std::thread> threads;
+    for (int r = 0; r < kRanks; ++r)
+        threads.emplace_back([&, r] {
+            ThreadRanks::Rank me(group, r);
+            Simulation sim(scenario, {}, me);
+            sim.setRankBalance(RankBalanceOptions{0, 1.05, 2e-3});  // the cut by weight alone
+            sim.initialize();
+            while (sim.stepCount() < kSteps) sim.step();
+            const BlockRange last = sim.blockShares().back();
+            lastShares[static_cast<std::size_t>(r)] =
+                std::to_string(last.first) + "-" + std::to_string(last.last);
+            sim.shareState();
+            hashes[static_cast<std::size_t>(r)] = sim.stateHash();
+        });
+    for (std::thread& t : threads) t.join();
+    for (int r = 0; r < kRanks; ++r) {
+        SCOPED_TRACE("rank " + std::to_string(r));
+        EXPECT_EQ(lastShares[static_cast<std::size_t>(r)], "1-1") << "the last rank has none";
+        EXPECT_EQ(hashes[static_cast<std::size_t>(r)], expected);
     }
 }
 

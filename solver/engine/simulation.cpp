@@ -745,7 +745,8 @@ void Simulation::shareParticles() {
     const std::uint32_t blocks = blockCountOf(particles_.size());
     const std::size_t n = particles_.size();
     const auto particleSlice = [n](BlockRange r) {
-        return Span{std::size_t{r.first} * kBlockSize,
+        // A rank with no blocks after the last, partial one holds the empty span at n.
+        return Span{std::min(n, std::size_t{r.first} * kBlockSize),
                     std::min(n, std::size_t{r.last} * kBlockSize)};
     };
     BlockExchange& x = exchange_;
