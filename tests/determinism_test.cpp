@@ -226,6 +226,37 @@ TEST(Determinism, ARankWithNoBlockAfterTheLastParticleSharesTheRestOfTheState) {
     }
 }
 
+// A stop wished by one rank reaches every rank in the next step's agreement, and only then.
+TEST(Determinism, EveryRankLearnsInTheSameStepThatOneAskedToStop) {
+    const Scenario scenario = pourIntoTheBox("0.003");
+    constexpr int kRanks = 3;
+    ThreadRanks group(kRanks);
+    std::vector<std::string> seen(kRanks);
+    std::vector<std::thread> threads;
+    for (int r = 0; r < kRanks; ++r)
+        threads.emplace_back([&, r] {
+            ThreadRanks::Rank me(group, r);
+            Simulation sim(scenario, {}, me);
+            sim.initialize();
+            std::string& log = seen[static_cast<std::size_t>(r)];
+            for (int k = 0; k < 6; ++k) {
+                sim.askToStop(r == 1 && k == 3);  // rank 1 wishes it before its fourth step
+                sim.step();
+                log += sim.stopAgreed() ? '1' : '0';
+            }
+        });
+    for (std::thread& t : threads) t.join();
+    for (int r = 0; r < kRanks; ++r) EXPECT_EQ(seen[static_cast<std::size_t>(r)], "000100") << r;
+    Simulation plain(scenario);
+    plain.initialize();
+    plain.askToStop(true);
+    plain.step();
+    EXPECT_TRUE(plain.stopAgreed());
+    plain.askToStop(false);
+    plain.step();
+    EXPECT_FALSE(plain.stopAgreed());
+}
+
 TEST(Determinism, EngineBuiltAtTheSimdLevelItNames) {
     // The test is compiled with its engine's flags: -march=x86-64-v3 for AVX2, none for SSE2.
 #ifdef __AVX2__

@@ -171,10 +171,10 @@ TEST_F(MpiRanks, ADieFillEndsInThePlainProcesssStateForEveryRankAndThreadCount) 
             EXPECT_EQ(load["max_ghosts_per_rank"].get<double>(), 0.0);
             EXPECT_EQ(load["state_gathers"].get<int>(), 0);
         } else {
-            // The agreement on the drift, the halo, the statistics, and the stop signal: four a
-            // step, and the gathers and the comparisons of the ranks' busy times.
-            EXPECT_GE(load["collectives_per_step"].get<double>(), 4.0);
-            EXPECT_LT(load["collectives_per_step"].get<double>(), 4.5);
+            // The agreement on the drift (and the stop signal), the halo, the statistics: three
+            // a step, and the gathers and the comparisons of the ranks' busy times.
+            EXPECT_GE(load["collectives_per_step"].get<double>(), 3.0);
+            EXPECT_LT(load["collectives_per_step"].get<double>(), 3.5);
             EXPECT_GT(load["balance_comparisons"].get<int>(), 0);
             EXPECT_LE(load["balance_comparisons"].get<int>(), j["steps"].get<int>() / 100);
             EXPECT_GE(load["max_busy_imbalance"].get<double>(),

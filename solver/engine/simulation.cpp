@@ -1075,6 +1075,7 @@ std::uint32_t Simulation::agreeOnDrift() const {
     if (2.0 * maxDisplacement_ > skin_ || maxDisplacement_ + wallDisplacementSinceRebuild() > skin_)
         bits |= 1u;
     if (anyOutside_) bits |= 2u;
+    if (stopWished_) bits |= 8u;  // askToStop: carried here, not in a collective of its own
     if (ranks_->size() == 1) return bits;
     // On ranks each knows its own blocks' drift: the step's answer is the "or" of all.
     if (anyOutside_) {
@@ -1103,6 +1104,7 @@ void Simulation::step() {
         for (std::size_t w = 0; w < walls_.size(); ++w) wallNow_[w] = walls_[w].motion.at(time_);
         const std::uint32_t drift = agreeOnDrift();
         anyOutside_ = (drift & 2u) != 0;
+        stopAgreed_ = (drift & 8u) != 0;
         if (drift & 4u) shareState();  // every rank reports the same particle
         if (anyOutside_) requireFinitePositions();
         bool mustRebuild = (drift & 1u) != 0;

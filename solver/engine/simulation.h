@@ -165,6 +165,13 @@ class Simulation {
     /// How often shareState() gathered every rank's particles to every rank (0 in one process).
     std::uint64_t stateGathers() const { return stateGathers_; }
 
+    /// Asks the ranks to stop: the next step() carries the wish in the agreement every step
+    /// makes anyway (one MPI_Allreduce), and after it stopAgreed() is true on every rank if
+    /// any rank asked, so all stop after the same step without a collective of their own.
+    void askToStop(bool wish) { stopWished_ = wish; }
+    /// Whether some rank asked to stop before the last step() (in one process: this one).
+    bool stopAgreed() const { return stopAgreed_; }
+
     double time() const { return time_; }
     std::uint64_t stepCount() const { return step_; }
     double timeStep() const { return dt_; }
@@ -285,6 +292,7 @@ class Simulation {
     /// bit 0 a particle moved too far (or a wall), bit 1 one left the domain, bit 2 one's
     /// position is not finite. One collective on ranks.
     std::uint32_t agreeOnDrift() const;
+    bool stopWished_ = false, stopAgreed_ = false;
     /// Records the particles outside the domain as lost and removes them (lists to rebuild).
     void removeLost();
     double wallDisplacementSinceRebuild() const;

@@ -151,13 +151,15 @@ RunResult runScenario(const RunOptions& options, Progress& progress) {
     StepLoopProgress loop(progress, scenario.simulation.name, sim, endStep);
     while (sim.stepCount() < endStep && !(fill && fill->done())) {
         const std::string phase = fill ? fill->phaseLabel() : "run";  // this step's phase
+        // Every rank stops after the same step, whichever got the signal: the step's own
+        // agreement on the drift carries it to all.
+        sim.askToStop(progress.wasInterrupted());
         stepOrSayWhereToGoBack(sim, config.outputDir);
         overlaps.observe(sim, phase, walls);
         if (fill) fill->afterStep(sim);
         outputs.afterStep(sim);
         loop.afterStep(sim, fill);
-        // Every rank stops at the same step, whichever got the signal (a collective).
-        if (ranks.anyOf(progress.wasInterrupted())) {
+        if (sim.stopAgreed()) {
             facts.interrupted = true;
             break;
         }
