@@ -226,6 +226,56 @@ TEST(Determinism, ARankWithNoBlockAfterTheLastParticleSharesTheRestOfTheState) {
     }
 }
 
+// The particles of the largest overlaps, which summary.json reports, come to every rank with
+// the statistics: at every step the same bits as the plain process's particleAt().
+TEST(Determinism, EveryRankHasTheParticlesOfTheLargestOverlapsAsOneProcessHasThem) {
+    Scenario scenario = loadScenarioFile(SDFDEM_SOURCE_DIR "/tests/data/determinism.toml");
+    scenario.simulation.threads = 1;
+    constexpr std::uint64_t kSteps = 8000;
+    const auto same = [](const Simulation::ParticleAt& a, const Simulation::ParticleAt& b) {
+        return a.id == b.id && a.position == b.position && a.velocity == b.velocity;
+    };
+    std::vector<Simulation::ParticleAt> expected;  // pair, wall at every step
+    Simulation plain(scenario);
+    plain.initialize();
+    std::uint64_t stepsWithBoth = 0;
+    while (plain.stepCount() < kSteps) {
+        plain.step();
+        const StepStatistics& st = plain.statistics();
+        const bool both = st.maxPairOverlap.slot != OverlapExtreme::kNoSlot &&
+                          st.maxWallOverlap.slot != OverlapExtreme::kNoSlot;
+        stepsWithBoth += both ? 1 : 0;
+        for (const bool wall : {false, true}) {
+            const OverlapExtreme& e = wall ? st.maxWallOverlap : st.maxPairOverlap;
+            expected.push_back(e.slot == OverlapExtreme::kNoSlot ? Simulation::ParticleAt{}
+                                                                 : plain.particleAt(e.slot));
+            const Simulation::ParticleAt got = plain.maxOverlapParticle(wall);
+            EXPECT_TRUE(same(expected.back(), got)) << "step " << plain.stepCount();
+        }
+    }
+    ASSERT_GT(stepsWithBoth, kSteps / 2) << "the spheres touch the walls and each other";
+    constexpr int kRanks = 3;
+    ThreadRanks group(kRanks);
+    std::vector<std::uint64_t> matched(kRanks, 0);
+    std::vector<std::thread> threads;
+    for (int r = 0; r < kRanks; ++r)
+        threads.emplace_back([&, r] {
+            ThreadRanks::Rank me(group, r);
+            Simulation sim(scenario, {}, me);
+            sim.initialize();
+            std::size_t k = 0;
+            while (sim.stepCount() < kSteps) {
+                sim.step();
+                for (const bool wall : {false, true})
+                    if (same(sim.maxOverlapParticle(wall), expected[k++]))
+                        ++matched[static_cast<std::size_t>(r)];
+            }
+        });
+    for (std::thread& t : threads) t.join();
+    for (int r = 0; r < kRanks; ++r)
+        EXPECT_EQ(matched[static_cast<std::size_t>(r)], expected.size()) << "rank " << r;
+}
+
 // A stop wished by one rank reaches every rank in the next step's agreement, and only then.
 TEST(Determinism, EveryRankLearnsInTheSameStepThatOneAskedToStop) {
     const Scenario scenario = pourIntoTheBox("0.003");

@@ -5,10 +5,14 @@
 // the fields were added; after the collective it unpacks every other rank's slices in the same
 // order, from the ranks' ranges every rank holds (rankShares), so no index travels.
 //
+// A per-rank field has the same number of elements for every rank, at the rank's index (what
+// a rank found over its blocks as a whole).
+//
 // Example:
 //   BlockExchange x;
 //   x.add(force.data(), [&](BlockRange r) { return particleSpan(r); });
 //   x.add(stats.data(), [](BlockRange r) { return Span{r.first, r.last}; });
+//   x.addPerRank(found.data(), 2);   // elements [2r, 2r + 2) are rank r's
 //   x.run(ranks, shares);   // every rank now holds every block's forces and statistics
 #pragma once
 
@@ -33,7 +37,17 @@ class BlockExchange {
     /// @param slice  the elements that belong to a block range
     template <typename T>
     void add(T* data, std::function<Span(BlockRange)> slice) {
-        fields_.push_back({reinterpret_cast<char*>(data), sizeof(T), std::move(slice)});
+        fields_.push_back({reinterpret_cast<char*>(data), sizeof(T),
+                           [slice = std::move(slice)](int, BlockRange r) { return slice(r); }});
+    }
+    /// Adds an array of `perRank` elements for each rank, rank r's at [r · perRank, …).
+    template <typename T>
+    void addPerRank(T* data, std::size_t perRank) {
+        fields_.push_back(
+            {reinterpret_cast<char*>(data), sizeof(T), [perRank](int rank, BlockRange) {
+                 const std::size_t first = static_cast<std::size_t>(rank) * perRank;
+                 return Span{first, first + perRank};
+             }});
     }
 
     /// Forgets the fields (their arrays may have moved); keeps the buffers' memory for the next
@@ -51,7 +65,7 @@ class BlockExchange {
     struct Field {
         char* data;
         std::size_t elementSize;
-        std::function<Span(BlockRange)> slice;
+        std::function<Span(int, BlockRange)> slice;  ///< a rank's elements
     };
     std::vector<Field> fields_;
     std::vector<char> mine_, all_;

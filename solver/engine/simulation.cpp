@@ -725,9 +725,31 @@ void Simulation::blockForces(std::uint32_t b, BlockPart part) {
 
 void Simulation::shareStatistics(std::uint32_t blocks) {
     if (ranks_->size() == 1 || blocks == 0) return;
+    // This rank's largest overlaps over its blocks, in block order as sumBlockStatistics takes
+    // them: the whole run's largest is the largest of the ranks', the lowest rank's on a tie,
+    // so its particle travels here, with the statistics, and not in a gather of its own.
+    const BlockRange own = rankShares_[static_cast<std::size_t>(ranks_->rank())];
+    OverlapExtreme pair, wall;
+    for (std::uint32_t b = own.first; b < own.last; ++b) {
+        pair.offer(blockStats_[b].pair.ratio, blockStats_[b].pair.slot, blockStats_[b].pair.other);
+        wall.offer(blockStats_[b].wall.ratio, blockStats_[b].wall.slot, blockStats_[b].wall.other);
+    }
+    rankOverlapParticles_.assign(2 * static_cast<std::size_t>(ranks_->size()), ParticleAt{});
+    // After this force pass the step's kick is pending: the velocity particleAt will give.
+    const auto kicked = [&](std::uint32_t slot) {
+        if (slot == OverlapExtreme::kNoSlot) return ParticleAt{};
+        const Particles& P = particles_;
+        Vec3 v = P.velocity[slot];
+        v += (0.5 * dt_ * P.invMass[slot]) * P.force[slot];  // as localParticleAt, finishKick
+        return ParticleAt{P.id[slot], P.position[slot], v};
+    };
+    const std::size_t me = 2 * static_cast<std::size_t>(ranks_->rank());
+    rankOverlapParticles_[me] = kicked(pair.slot);
+    rankOverlapParticles_[me + 1] = kicked(wall.slot);
     const std::size_t walls = walls_.size();
     BlockExchange& x = exchange_;
     x.clearFields();
+    x.addPerRank(rankOverlapParticles_.data(), 2);
     x.add(blockStats_.data(), [](BlockRange r) { return Span{r.first, r.last}; });
     x.add(blockWallLoads_.data(), [walls](BlockRange r) {
         return Span{r.first * walls, r.last * walls};
@@ -1025,6 +1047,18 @@ Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     ParticleAt p;
     std::memcpy(static_cast<void*>(&p), all.data(), sizeof p);
     return p;
+}
+
+Simulation::ParticleAt Simulation::maxOverlapParticle(bool wall) const {
+    const std::uint32_t slot = wall ? stats_.maxWallOverlap.slot : stats_.maxPairOverlap.slot;
+    if (slot == OverlapExtreme::kNoSlot) return {};
+    if (ranks_->size() == 1 || particlesShared_) return localParticleAt(slot);
+    const std::uint32_t block = slot / kBlockSize;
+    for (std::size_t r = 0; r < rankShares_.size(); ++r)
+        if (block >= rankShares_[r].first && block < rankShares_[r].last)
+            return rankOverlapParticles_[2 * r + (wall ? 1 : 0)];
+    SDFDEM_ASSERT(false, "every block is some rank's");
+    return {};
 }
 
 Simulation::ParticleAt Simulation::localParticleAt(std::uint32_t slot) const {

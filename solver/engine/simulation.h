@@ -193,10 +193,15 @@ class Simulation {
     /// particles() may make to complete their velocities (for reporting one contact). On ranks
     /// whose state is not shared, a collective: the particle's rank gives it to all.
     struct ParticleAt {
-        std::uint64_t id;
-        Vec3 position, velocity;
+        std::uint64_t id = 0;
+        Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
     };
     ParticleAt particleAt(std::uint32_t slot) const;
+    /// The particle of the last step's largest particle–particle overlap (wall: particle–wall),
+    /// statistics().maxPairOverlap's (maxWallOverlap's), as particleAt gives it, but on ranks
+    /// without a collective of its own: each rank's largest came with the statistics. A
+    /// default ParticleAt when there is none.
+    ParticleAt maxOverlapParticle(bool wall) const;
     const std::vector<Wall>& walls() const { return walls_; }
     WallKinematics wallKinematics(std::size_t wall) const;
     const ContactTable& contactTable() const { return table_; }
@@ -279,6 +284,9 @@ class Simulation {
     void requireSharedState(const char* what) const;
     /// ParticleAt from this rank's own copy of the particle.
     ParticleAt localParticleAt(std::uint32_t slot) const;
+    /// Per rank, the particles of its blocks' largest pair and wall overlaps (2r, 2r + 1), as
+    /// particleAt will give them after this step (shareStatistics).
+    std::vector<ParticleAt> rankOverlapParticles_;
     /// The first particle of blocks [first, last) whose position is not finite, or ~0u.
     std::uint32_t firstNonFinite(std::uint32_t first, std::uint32_t last) const;
     /// Throws NonFiniteState when a particle's position stopped being finite.

@@ -11,8 +11,9 @@ namespace {
 nlohmann::json describeContact(const Simulation& sim, const OverlapExtreme& e, bool wall,
                                const std::string& phase,
                                const std::vector<std::string>& wallNames) {
-    // One particle's velocity, not particles(): a new largest overlap can come every step.
-    const Simulation::ParticleAt a = sim.particleAt(e.slot);
+    // The overlap's particle as the statistics brought it, not particles() (a pass over all)
+    // or particleAt() (on ranks a collective): a new largest overlap can come every step.
+    const Simulation::ParticleAt a = sim.maxOverlapParticle(wall);
     nlohmann::json j = {{"over_r", e.ratio},
                         {"time", sim.time()},
                         {"phase", phase},
