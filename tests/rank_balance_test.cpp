@@ -2,6 +2,7 @@
 // ranks played by threads of one process and the busy times given, not measured.
 #include <cstdint>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -111,6 +112,30 @@ TEST(RankBalance, CutsOnlyWhenTheWaitIsLargeAndTheNewCutRemovesIt) {
     always.threshold = 0.0;
     EXPECT_TRUE(RankBalance(always).worthCutting(1.0, 1.0));
     EXPECT_FALSE(RankBalance(always).worthCutting(0.0, 1.0));
+}
+
+// A cut must pay for itself: what it would save the slowest rank in one more window like the
+// last is at least twice what the last cut cost, the slowest rank's time for it.
+TEST(RankBalance, ACutMustSaveTwiceWhatTheLastOneCost) {
+    // 5 ms saved: worth a cut that cost 1 ms, not one that cost 10.
+    for (const auto& [lastCut, expected] : {std::pair{0.001, true}, std::pair{0.01, false}}) {
+        ThreadRanks group(2);
+        std::vector<int> worth(2);
+        std::vector<std::thread> threads;
+        for (int r = 0; r < 2; ++r)
+            threads.emplace_back([&, r] {
+                ThreadRanks::Rank me(group, r);
+                RankBalance balance;
+                balance.countCut(r == 1 ? lastCut : 0.0);  // rank 1's cut was the slower
+                balance.addBusy(r == 0 ? 0.02 : 0.03, 100.0);
+                const double measured = balance.compare(me);  // 0.03 against 0.025: 1.2
+                // The slowest rank's 30 ms would become 30 (1 − 1.0 / 1.2) = 5 ms shorter.
+                worth[static_cast<std::size_t>(r)] = balance.worthCutting(measured, 1.0);
+            });
+        for (std::thread& t : threads) t.join();
+        EXPECT_EQ(worth[0], expected) << "last cut " << lastCut << " s";
+        EXPECT_EQ(worth[1], expected) << "last cut " << lastCut << " s";
+    }
 }
 
 }  // namespace

@@ -9,7 +9,7 @@ namespace {
 
 /// What one rank tells the others at a comparison.
 struct BusyRecord {
-    double seconds, work;
+    double seconds, work, cutSeconds;
 };
 
 }  // namespace
@@ -17,19 +17,22 @@ struct BusyRecord {
 double RankBalance::compare(const RankGroup& ranks) {
     const std::size_t p = static_cast<std::size_t>(ranks.size());
     std::vector<char> mine(sizeof(BusyRecord)), all;
-    const BusyRecord own{busySeconds_, work_};
+    const BusyRecord own{busySeconds_, work_, cutSeconds_};
     std::memcpy(mine.data(), &own, sizeof own);
     ranks.allGather(mine, all, std::vector<std::size_t>(p, sizeof(BusyRecord)));
     std::vector<BusyRecord> busy(p);
     std::memcpy(busy.data(), all.data(), p * sizeof(BusyRecord));
 
-    double slowest = 0.0, sum = 0.0;
+    double slowest = 0.0, sum = 0.0, cutCost = 0.0;
     for (const BusyRecord& b : busy) {
         slowest = std::max(slowest, b.seconds);
         sum += b.seconds;
+        cutCost = std::max(cutCost, b.cutSeconds);
     }
+    cutCost_ = cutCost;
     if (slowest < options_.leastSeconds) return 0.0;  // too little to judge: go on counting
     busySeconds_ = work_ = 0.0;
+    window_ = slowest;
 
     // s_r = W_r / t_r, for the ranks that did work; the others get the mean of those.
     std::vector<double> speeds(p, 0.0);
@@ -60,9 +63,12 @@ double RankBalance::compare(const RankGroup& ranks) {
 bool RankBalance::worthCutting(double measured, double predicted) const {
     if (measured <= 0.0) return false;  // nothing judged
     if (options_.threshold <= 0.0) return true;
-    // Worth a gather of the state only when the ranks wait noticeably and the new cut would
-    // take away at least a fifth of that wait.
-    return measured > options_.threshold && predicted - 1.0 < 0.8 * (measured - 1.0);
+    // Worth a gather of the state only when the ranks wait noticeably, the new cut would take
+    // away at least a fifth of that wait, and one more window like the last would save the
+    // slowest rank twice what the last cut cost.
+    const double saving = window_ * (1.0 - predicted / measured);
+    return measured > options_.threshold && predicted - 1.0 < 0.8 * (measured - 1.0) &&
+           saving >= 2.0 * cutCost_;
 }
 
 RankBalance::Report RankBalance::report() const {

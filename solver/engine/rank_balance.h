@@ -12,8 +12,12 @@
 //
 // and a cut that gives rank r the share s_r / Σ_q s_q of the weight W makes every busy time
 // W / Σ_q s_q: even. When the busy times measured differ by more than `threshold` (the
-// largest over the mean) and the cut by speeds predicts them closer, the ranks cut again at
-// once (one gather of the state); every later rebuild cuts by the speeds last measured.
+// largest over the mean), the cut by speeds predicts them closer, and what it would save the
+// slowest rank over one more window like the last, t_max (1 − predicted / measured), is at
+// least twice what the last cut cost (a gather of the state and new lists: measured, the
+// slowest rank's), the ranks cut again at once; every later rebuild cuts by the speeds last
+// measured. The cost rule keeps the ranks from chasing a moment's noise with cuts that cost
+// more than the wait they remove.
 //
 // The result does not depend on the cut (a block computes the same arithmetic whichever rank
 // holds it), so timings move work between ranks, never results: the state stays bit-identical
@@ -68,10 +72,10 @@ class RankBalance {
         return options_.checkEvery > 0 && step % options_.checkEvery == 0;
     }
 
-    /// Collective: every rank's busy seconds and work since the last comparison that judged
-    /// (one allGather of 16 bytes a rank). When the slowest rank has at least leastSeconds,
-    /// updates speeds() and returns the busy imbalance measured (the largest busy time over the
-    /// mean, ≥ 1); otherwise keeps accumulating and returns 0.
+    /// Collective: every rank's busy seconds and work since the last comparison that judged,
+    /// and the seconds of its last cut (one allGather of 24 bytes a rank). When the slowest rank
+    /// has at least leastSeconds, updates speeds() and returns the busy imbalance measured (the
+    /// largest busy time over the mean, ≥ 1); otherwise keeps accumulating and returns 0.
     double compare(const RankGroup& ranks);
 
     /// The ranks' speeds (weight a second, relative: their mean is 1), or empty before any
@@ -79,11 +83,15 @@ class RankBalance {
     const std::vector<double>& speeds() const { return speeds_; }
 
     /// Whether to cut again now, from the busy imbalance measured and the one the cut by
-    /// speeds predicts.
+    /// speeds predicts, against what the last cut cost (countCut).
     bool worthCutting(double measured, double predicted) const;
 
-    /// Counts a cut made by worthCutting's answer.
-    void countCut() { ++cuts_; }
+    /// Counts a cut made by worthCutting's answer, which took this rank `seconds`; the next
+    /// comparison tells every rank the slowest rank's.
+    void countCut(double seconds) {
+        ++cuts_;
+        cutSeconds_ = seconds;
+    }
 
     struct Report {
         std::uint64_t comparisons = 0;  ///< comparisons that judged
@@ -94,7 +102,9 @@ class RankBalance {
 
   private:
     RankBalanceOptions options_;
-    double busySeconds_ = 0.0, work_ = 0.0;
+    double busySeconds_ = 0.0, work_ = 0.0, cutSeconds_ = 0.0;
+    double window_ = 0.0;   ///< the slowest busy time of the last window judged
+    double cutCost_ = 0.0;  ///< the last cut's seconds, the slowest rank's
     std::vector<double> speeds_;
     std::uint64_t comparisons_ = 0, cuts_ = 0;
     double imbalanceSum_ = 0.0, imbalanceMax_ = 1.0;

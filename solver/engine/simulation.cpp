@@ -1165,9 +1165,10 @@ void Simulation::step() {
             const int every = std::max(1, scenario_.simulation.reorderEvery);
             rebuildNow((rebuilds_ % static_cast<std::uint64_t>(every)) == 0);
         } else if (cutAgain) {
+            const auto cutStart = std::chrono::steady_clock::now();
             shareState();  // blocks change ranks: every rank takes them as they are now
             shareBlocks();
-            balance_.countCut();
+            balance_.countCut(secondsSince(cutStart));
         } else if (ranks_->size() > 1) {
             halo_.startKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
                                   particles_.angularVelocity.data());
