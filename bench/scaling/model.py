@@ -10,7 +10,7 @@ Measured here, read from OUT/runs/million_pP/summary.json:
          for f faces shared with other ranks, c fitted on the run whose cut has the most shared
          faces per rank (8 ranks: octants, 3 faces each);
   h      the halo's bytes a ghost: rank_load.mean_halo_bytes_per_rank_per_step over the ghosts
-         (72 bytes of x, v, w a ghost and 80 a cross pair's force, as many as the cut has);
+         (72 bytes of x, v and w a ghost; no force travels: both ranks of a cross pair compute it);
   r      the rest of what a rank receives, which grows with the whole run, not with its halo:
          every block's statistics each step and every particle at each rebuild and output
          (bytes_received_per_step less halo_bytes_received_per_step, 2 ranks), per particle of
@@ -22,12 +22,14 @@ Measured here, read from OUT/runs/million_pP/summary.json:
          other ranks wait for;
 and the gear die's pour (OUT/runs/memory_p1), a second, cheaper compute per particle-step.
 Cited, not measured: a 100 Gb/s network (InfiniBand EDR: 12.5 GB/s per node link; MPI
-latency alpha = 2 us, above the adapter's 0.6 us); 64 ranks (cores) a node; the halo's two
-exchanges a step each costing one latency (every message of an exchange is posted at once)
-plus its bytes; allreduces of 2 log2(P) latencies (Thakur, Rabenseifner & Gropp 2005), two a
-step (the drift agreement and the stop signal), and for the distributed store a third, of the
-statistics. Nothing overlaps communication with compute. The "halo a step" columns include
-the wait for the heaviest rank (the imbalance times the compute).
+latency alpha = 2 us, above the adapter's 0.6 us); 64 ranks (cores) a node; the halo's one
+exchange a step costing one latency (every message is posted at once) plus its bytes;
+allreduces of 2 log2(P) latencies (Thakur, Rabenseifner & Gropp 2005), two a step (the drift
+agreement and the stop signal), and for the distributed store a third, of the statistics.
+The exchange travels while the rank computes everything that reads no ghost (as built): the
+model hides it behind the compute less the ghosts' share of it (g/n of the compute, about the
+cross pairs that wait), and counts only what is left. The "halo a step" columns are that
+remainder and the wait for the heaviest rank (the imbalance times the compute).
 """
 import json
 import math
@@ -37,7 +39,7 @@ import sys
 ALPHA = 2e-6          # s, MPI latency over the network
 BETA = 12.5e9         # B/s, a node's 100 Gb/s link
 RANKS_PER_NODE = 64
-HALO_EXCHANGES = 2    # the ghosts' state after the drift, the cross forces after the force pass
+HALO_EXCHANGES = 1    # the ghosts' state after the drift
 PARTICLE_BYTES = 1247  # measured peak memory per parcel of the 1M run (bench/million_parcels)
 
 
@@ -82,8 +84,9 @@ def main():
           f"{two['steps']} steps); on-node exchange {node_alpha * 1e6:.1f} us + "
           f"{on_node_rate / 1e9:.1f} GB/s; force-pass imbalance {imbalance:.3f}\n")
 
-    def halo(n, p, ghosts=None):
-        """Seconds of one step's halo exchanges for a rank of n particles on p ranks."""
+    def halo(n, p, ghosts=None, overlap=True):
+        """Seconds of one step's halo exchange for a rank of n particles on p ranks that the
+        compute of what reads no ghost does not hide (all of it without the overlap)."""
         if p == 1:
             return 0.0, 0
         ranks_here = min(p, RANKS_PER_NODE)
@@ -95,7 +98,8 @@ def main():
             node_faces = 6 if nodes >= 8 else {2: 1, 4: 2}.get(nodes, 3)
             node_ghosts = c * node_faces * (n * ranks_here) ** (2 / 3)
             seconds = max(seconds, node_ghosts * h / BETA + HALO_EXCHANGES * ALPHA)
-        return seconds, ghosts
+        hidden = n * t_c * max(0.0, 1.0 - ghosts / n) if overlap else 0.0
+        return max(0.0, seconds - hidden), ghosts
 
     def rest_of_run(n_all, p):
         """Seconds a step of what grows with the whole run: statistics and gathers."""
@@ -128,13 +132,14 @@ def main():
           "scenarios/diefill_gear.toml on 1 rank here)"
           + (f", {t_die * 1e9:.0f} ns" if t_die else "") + ":\n")
     print("| ranks | nodes | particles | ghosts a rank | compute a step | halo a step | "
-          "efficiency | efficiency, gear pour |")
-    print("|---|---|---|---|---|---|---|---|")
+          "efficiency | efficiency, halo not overlapped | efficiency, gear pour |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for p in (1, 8, 64, 128, 512, 1024):
         comm, ghosts = halo(1e5, p)
         comm += 3 * allreduce(p)
         comp = 1e5 * t_c
         wait = (imbalance - 1) if p > 1 else 0.0  # for the heaviest rank, a share of compute
+        exposed = halo(1e5, p, overlap=False)[0] + 3 * allreduce(p) + wait * comp
         die_eff = "–"
         if t_die:
             dcomp = 1e5 * t_die
@@ -142,7 +147,7 @@ def main():
         comm += wait * comp
         print(f"| {p} | {max(1, p // RANKS_PER_NODE)} | {p * 1e5:,.0f} | {ghosts:,.0f} | "
               f"{comp * 1e3:.2f} ms | {comm * 1e3:.2f} ms | {100 * comp / (comp + comm):.0f} % | "
-              f"{die_eff} |")
+              f"{100 * comp / (comp + exposed):.0f} % | {die_eff} |")
 
     print(f"\nStrong scaling of the {n_total:,} particles (projected, store distributed; the "
           "ghosts of 2, 4 and 8 ranks are those measured):\n")
