@@ -202,23 +202,19 @@ TEST(Determinism, ARankWithNoBlockAfterTheLastParticleSharesTheRestOfTheState) {
     ASSERT_LT(plain.particles().size(), 512u) << "one block, not full";
     const std::string expected = plain.stateHash();
     constexpr int kRanks = 3;
-    ThreadRanks group(kRanks);
     std::vector<std::string> hashes(kRanks), lastShares(kRanks);
-    std::vector<std::thread> threads;
-    for (int r = 0; r < kRanks; ++r)
-        threads.emplace_back([&, r] {
-            ThreadRanks::Rank me(group, r);
-            Simulation sim(scenario, {}, me);
-            sim.setRankBalance(RankBalanceOptions{0, 1.05, 2e-3});  // the cut by weight alone
-            sim.initialize();
-            while (sim.stepCount() < kSteps) sim.step();
-            const BlockRange last = sim.blockShares().back();
-            lastShares[static_cast<std::size_t>(r)] =
-                std::to_string(last.first) + "-" + std::to_string(last.last);
-            sim.shareState();
-            hashes[static_cast<std::size_t>(r)] = sim.stateHash();
-        });
-    for (std::thread& t : threads) t.join();
+    ThreadRanks::runOnEach(kRanks, [&](ThreadRanks::Rank& me) {
+        const int r = me.rank();
+        Simulation sim(scenario, {}, me);
+        sim.setRankBalance(RankBalanceOptions{0, 1.05, 2e-3});  // the cut by weight alone
+        sim.initialize();
+        while (sim.stepCount() < kSteps) sim.step();
+        const BlockRange last = sim.blockShares().back();
+        lastShares[static_cast<std::size_t>(r)] =
+            std::to_string(last.first) + "-" + std::to_string(last.last);
+        sim.shareState();
+        hashes[static_cast<std::size_t>(r)] = sim.stateHash();
+    });
     for (int r = 0; r < kRanks; ++r) {
         SCOPED_TRACE("rank " + std::to_string(r));
         EXPECT_EQ(lastShares[static_cast<std::size_t>(r)], "1-1") << "the last rank has none";
@@ -255,23 +251,19 @@ TEST(Determinism, EveryRankHasTheParticlesOfTheLargestOverlapsAsOneProcessHasThe
     }
     ASSERT_GT(stepsWithBoth, kSteps / 2) << "the spheres touch the walls and each other";
     constexpr int kRanks = 3;
-    ThreadRanks group(kRanks);
     std::vector<std::uint64_t> matched(kRanks, 0);
-    std::vector<std::thread> threads;
-    for (int r = 0; r < kRanks; ++r)
-        threads.emplace_back([&, r] {
-            ThreadRanks::Rank me(group, r);
-            Simulation sim(scenario, {}, me);
-            sim.initialize();
-            std::size_t k = 0;
-            while (sim.stepCount() < kSteps) {
-                sim.step();
-                for (const bool wall : {false, true})
-                    if (same(sim.maxOverlapParticle(wall), expected[k++]))
-                        ++matched[static_cast<std::size_t>(r)];
-            }
-        });
-    for (std::thread& t : threads) t.join();
+    ThreadRanks::runOnEach(kRanks, [&](ThreadRanks::Rank& me) {
+        const int r = me.rank();
+        Simulation sim(scenario, {}, me);
+        sim.initialize();
+        std::size_t k = 0;
+        while (sim.stepCount() < kSteps) {
+            sim.step();
+            for (const bool wall : {false, true})
+                if (same(sim.maxOverlapParticle(wall), expected[k++]))
+                    ++matched[static_cast<std::size_t>(r)];
+        }
+    });
     for (int r = 0; r < kRanks; ++r)
         EXPECT_EQ(matched[static_cast<std::size_t>(r)], expected.size()) << "rank " << r;
 }
@@ -280,22 +272,18 @@ TEST(Determinism, EveryRankHasTheParticlesOfTheLargestOverlapsAsOneProcessHasThe
 TEST(Determinism, EveryRankLearnsInTheSameStepThatOneAskedToStop) {
     const Scenario scenario = pourIntoTheBox("0.003");
     constexpr int kRanks = 3;
-    ThreadRanks group(kRanks);
     std::vector<std::string> seen(kRanks);
-    std::vector<std::thread> threads;
-    for (int r = 0; r < kRanks; ++r)
-        threads.emplace_back([&, r] {
-            ThreadRanks::Rank me(group, r);
-            Simulation sim(scenario, {}, me);
-            sim.initialize();
-            std::string& log = seen[static_cast<std::size_t>(r)];
-            for (int k = 0; k < 6; ++k) {
-                sim.askToStop(r == 1 && k == 3);  // rank 1 wishes it before its fourth step
-                sim.step();
-                log += sim.stopAgreed() ? '1' : '0';
-            }
-        });
-    for (std::thread& t : threads) t.join();
+    ThreadRanks::runOnEach(kRanks, [&](ThreadRanks::Rank& me) {
+        const int r = me.rank();
+        Simulation sim(scenario, {}, me);
+        sim.initialize();
+        std::string& log = seen[static_cast<std::size_t>(r)];
+        for (int k = 0; k < 6; ++k) {
+            sim.askToStop(r == 1 && k == 3);  // rank 1 wishes it before its fourth step
+            sim.step();
+            log += sim.stopAgreed() ? '1' : '0';
+        }
+    });
     for (int r = 0; r < kRanks; ++r) EXPECT_EQ(seen[static_cast<std::size_t>(r)], "000100") << r;
     Simulation plain(scenario);
     plain.initialize();

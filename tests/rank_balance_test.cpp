@@ -119,20 +119,16 @@ TEST(RankBalance, CutsOnlyWhenTheWaitIsLargeAndTheNewCutRemovesIt) {
 TEST(RankBalance, ACutMustSaveTwiceWhatTheLastOneCost) {
     // 5 ms saved: worth a cut that cost 1 ms, not one that cost 10.
     for (const auto& [lastCut, expected] : {std::pair{0.001, true}, std::pair{0.01, false}}) {
-        ThreadRanks group(2);
         std::vector<int> worth(2);
-        std::vector<std::thread> threads;
-        for (int r = 0; r < 2; ++r)
-            threads.emplace_back([&, r] {
-                ThreadRanks::Rank me(group, r);
-                RankBalance balance;
-                balance.countCut(r == 1 ? lastCut : 0.0);  // rank 1's cut was the slower
-                balance.addBusy(r == 0 ? 0.02 : 0.03, 100.0);
-                const double measured = balance.compare(me);  // 0.03 against 0.025: 1.2
-                // The slowest rank's 30 ms would become 30 (1 − 1.0 / 1.2) = 5 ms shorter.
-                worth[static_cast<std::size_t>(r)] = balance.worthCutting(measured, 1.0);
-            });
-        for (std::thread& t : threads) t.join();
+        ThreadRanks::runOnEach(2, [&](ThreadRanks::Rank& me) {
+            const int r = me.rank();
+            RankBalance balance;
+            balance.countCut(r == 1 ? lastCut : 0.0);  // rank 1's cut was the slower
+            balance.addBusy(r == 0 ? 0.02 : 0.03, 100.0);
+            const double measured = balance.compare(me);  // 0.03 against 0.025: 1.2
+            // The slowest rank's 30 ms would become 30 (1 − 1.0 / 1.2) = 5 ms shorter.
+            worth[static_cast<std::size_t>(r)] = balance.worthCutting(measured, 1.0);
+        });
         EXPECT_EQ(worth[0], expected) << "last cut " << lastCut << " s";
         EXPECT_EQ(worth[1], expected) << "last cut " << lastCut << " s";
     }

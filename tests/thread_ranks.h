@@ -7,6 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "solver/engine/rank_group.h"
@@ -110,6 +111,20 @@ class ThreadRanks {
         mutable const std::vector<PeerBytes>* pendingOut_ = nullptr;
         mutable std::vector<PeerBytes>* pendingIn_ = nullptr;
     };
+
+    /// Runs f(rank) for every rank of a new group of `size`, each on a thread of its own, and
+    /// returns when all have.
+    template <typename F>
+    static void runOnEach(int size, const F& f) {
+        ThreadRanks group(size);
+        std::vector<std::thread> threads;
+        for (int r = 0; r < size; ++r)
+            threads.emplace_back([&group, &f, r] {
+                Rank me(group, r);
+                f(me);
+            });
+        for (std::thread& t : threads) t.join();
+    }
 
   private:
     std::vector<std::vector<char>> parts_;
