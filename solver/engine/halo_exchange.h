@@ -54,11 +54,8 @@ class HaloExchange {
     void startKinematics(const RankGroup& ranks, const Vec3* x, const Vec3* v, const Vec3* w);
     /// Collective, second half: waits for the ghosts' x, v and ω and writes them.
     void finishKinematics(const RankGroup& ranks, Vec3* x, Vec3* v, Vec3* w);
-    /// Both halves at once.
-    void shareKinematics(const RankGroup& ranks, Vec3* x, Vec3* v, Vec3* w) {
-        startKinematics(ranks, x, v, w);
-        finishKinematics(ranks, x, v, w);
-    }
+    /// Between startKinematics and finishKinematics.
+    bool inFlight() const { return inFlight_; }
 
     /// Whether block b (this rank's) has a cross pair with a ghost, so that its cross pairs
     /// wait for finishKinematics.

@@ -500,11 +500,9 @@ void Simulation::computeForces() {
         crossPending_ = true;
     } else {
         balance_.addBusy(secondsSince(busyStart), ownWeight_);
-        if (ghostsInFlight_) {
+        if (halo_.inFlight())  // started after the drift (step)
             halo_.finishKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
                                    particles_.angularVelocity.data());
-            ghostsInFlight_ = false;
-        }
         const auto crossStart = std::chrono::steady_clock::now();
         // Then the cross pairs with ghosts: this rank's blocks' and, for its own particles, those
         // other ranks own (mirrored); so every entry of a cross pair that reaches this rank's
@@ -735,13 +733,11 @@ void Simulation::shareStatistics(std::uint32_t blocks) {
         wall.offer(blockStats_[b].wall.ratio, blockStats_[b].wall.slot, blockStats_[b].wall.other);
     }
     rankOverlapParticles_.assign(2 * static_cast<std::size_t>(ranks_->size()), ParticleAt{});
-    // After this force pass the step's kick is pending: the velocity particleAt will give.
+    // After this force pass (its cross forces added) the step's kick is pending: the velocity
+    // particleAt will give.
     const auto kicked = [&](std::uint32_t slot) {
-        if (slot == OverlapExtreme::kNoSlot) return ParticleAt{};
-        const Particles& P = particles_;
-        Vec3 v = P.velocity[slot];
-        v += (0.5 * dt_ * P.invMass[slot]) * P.force[slot];  // as localParticleAt, finishKick
-        return ParticleAt{P.id[slot], P.position[slot], v};
+        return slot == OverlapExtreme::kNoSlot ? ParticleAt{}
+                                               : halfKickedParticleAt(slot, particles_.force[slot]);
     };
     const std::size_t me = 2 * static_cast<std::size_t>(ranks_->rank());
     rankOverlapParticles_[me] = kicked(pair.slot);
@@ -1030,14 +1026,11 @@ std::optional<ContactList> Simulation::contacts() const {
 Simulation::ParticleAt Simulation::particleAt(std::uint32_t slot) const {
     if (particlesShared_) return localParticleAt(slot);
     // The particle's own rank holds its current state: it gives it to every rank.
-    const std::uint32_t block = slot / kBlockSize;
-    const BlockRange mine = rankShares_[static_cast<std::size_t>(ranks_->rank())];
+    const std::size_t holder = rankHolding(slot);
     std::vector<char> out, all;
     std::vector<std::size_t> counts(rankShares_.size(), 0);
-    for (std::size_t r = 0; r < rankShares_.size(); ++r)
-        if (block >= rankShares_[r].first && block < rankShares_[r].last)
-            counts[r] = sizeof(ParticleAt);
-    if (block >= mine.first && block < mine.last) {
+    counts[holder] = sizeof(ParticleAt);
+    if (holder == static_cast<std::size_t>(ranks_->rank())) {
         const ParticleAt p = localParticleAt(slot);
         out.resize(sizeof p);
         std::memcpy(out.data(), &p, sizeof p);
@@ -1053,27 +1046,33 @@ Simulation::ParticleAt Simulation::maxOverlapParticle(bool wall) const {
     const std::uint32_t slot = wall ? stats_.maxWallOverlap.slot : stats_.maxPairOverlap.slot;
     if (slot == OverlapExtreme::kNoSlot) return {};
     if (ranks_->size() == 1 || particlesShared_) return localParticleAt(slot);
+    return rankOverlapParticles_[2 * rankHolding(slot) + (wall ? 1 : 0)];
+}
+
+std::size_t Simulation::rankHolding(std::uint32_t slot) const {
     const std::uint32_t block = slot / kBlockSize;
     for (std::size_t r = 0; r < rankShares_.size(); ++r)
-        if (block >= rankShares_[r].first && block < rankShares_[r].last)
-            return rankOverlapParticles_[2 * r + (wall ? 1 : 0)];
+        if (block >= rankShares_[r].first && block < rankShares_[r].last) return r;
     SDFDEM_ASSERT(false, "every block is some rank's");
-    return {};
+    return 0;
 }
 
 Simulation::ParticleAt Simulation::localParticleAt(std::uint32_t slot) const {
     const Particles& P = particles_;
+    if (!kickPending_) return {P.id[slot], P.position[slot], P.velocity[slot]};
+    Vec3 f = P.force[slot];
+    if (crossPending_)
+        forEachCrossForceOn(slot / kBlockSize, [&](std::uint32_t k, const Vec3& fk, const Vec3&) {
+            if (k == slot) f += fk;
+        });
+    return halfKickedParticleAt(slot, f);
+}
+
+Simulation::ParticleAt Simulation::halfKickedParticleAt(std::uint32_t slot, const Vec3& f) const {
+    // The same operations finishKick() would do for this particle: the same bits.
+    const Particles& P = particles_;
     Vec3 v = P.velocity[slot];
-    if (kickPending_) {
-        // The same operations finishKick() would do for this particle: the same bits.
-        Vec3 f = P.force[slot];
-        if (crossPending_)
-            forEachCrossForceOn(slot / kBlockSize,
-                                [&](std::uint32_t k, const Vec3& fk, const Vec3&) {
-                                    if (k == slot) f += fk;
-                                });
-        v += (0.5 * dt_ * P.invMass[slot]) * f;
-    }
+    v += (0.5 * dt_ * P.invMass[slot]) * f;
     return {P.id[slot], P.position[slot], v};
 }
 
@@ -1170,9 +1169,9 @@ void Simulation::step() {
             shareBlocks();
             balance_.countCut(secondsSince(cutStart));
         } else if (ranks_->size() > 1) {
+            // computeForces() finishes it, after what reads no ghost.
             halo_.startKinematics(*ranks_, particles_.position.data(), particles_.velocity.data(),
                                   particles_.angularVelocity.data());
-            ghostsInFlight_ = true;  // computeForces() finishes it
         }
         computeForces();
         kickPending_ = true;

@@ -284,6 +284,11 @@ class Simulation {
     void requireSharedState(const char* what) const;
     /// ParticleAt from this rank's own copy of the particle.
     ParticleAt localParticleAt(std::uint32_t slot) const;
+    /// The particle in `slot` with the step's pending half-kick by force f applied, as
+    /// finishKick() applies it: the same bits.
+    ParticleAt halfKickedParticleAt(std::uint32_t slot, const Vec3& f) const;
+    /// The rank whose blocks hold `slot` in the current cut.
+    std::size_t rankHolding(std::uint32_t slot) const;
     /// Per rank, the particles of its blocks' largest pair and wall overlaps (2r, 2r + 1), as
     /// particleAt will give them after this step (shareStatistics).
     std::vector<ParticleAt> rankOverlapParticles_;
@@ -379,8 +384,6 @@ class Simulation {
     std::vector<PairContact> mirrored_;
     std::vector<Vec3> mirroredSpring_;
     std::vector<std::uint8_t> mirroredTouching_;
-    /// Between HaloExchange::startKinematics (step) and finishKinematics (computeForces).
-    bool ghostsInFlight_ = false;
     /// The block's wall contacts: δ = r − φ along the grid's gradient. Inlined into
     /// blockForces(), as the loop it was.
     template <bool Record>
